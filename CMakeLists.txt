@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.16)
+# C is needed as soon as anything links pcl_io/pcl_surface: VTK drags in MPI::MPI_C.
+project(vantage VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Tests and benchmarks only when Vantage is the top-level project (as fmt/CLI11 do).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(VANTAGE_TOP_LEVEL ON)
+else()
+  set(VANTAGE_TOP_LEVEL OFF)
+endif()
+option(VANTAGE_BUILD_TESTS "Build the test suite" ${VANTAGE_TOP_LEVEL})
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+# Plugins live beside the libraries in lib/vantage/plugins, in the build tree and once installed.
+set(VANTAGE_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/vantage/plugins)
+set(VANTAGE_BUILD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/vantage/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+set(VANTAGE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+include(VantagePlugin)
+add_subdirectory(plugins)
+
+if(VANTAGE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# find_package(vantage) for out-of-tree plugins.
+include(CMakePackageConfigHelpers)
+install(EXPORT vantageTargets NAMESPACE vantage:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+configure_package_config_file(cmake/vantageConfig.cmake.in ${PROJECT_BINARY_DIR}/vantageConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vantageConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vantageConfig.cmake ${PROJECT_BINARY_DIR}/vantageConfigVersion.cmake
+  cmake/VantagePlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)

@@ -1,0 +1,185 @@
+// The `vantage` command: run, validate, plugins, describe.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "vantage/config.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/mission.hpp"
+#include "vantage/registry.hpp"
+#include "vantage/version.hpp"
+
+using namespace vantage;
+
+namespace {
+
+std::vector<std::string> searchPath(const std::vector<std::string>& extra) {
+  std::vector<std::string> dirs = extra;
+  for (const auto& d : PluginRegistry::defaultSearchPath()) dirs.push_back(d);
+  return dirs;
+}
+
+nlohmann::json schemaJson(const ParamSchema& schema) {
+  nlohmann::json params = nlohmann::json::array();
+  for (const auto& s : schema.specs()) {
+    nlohmann::json p{{"name", s.name}, {"type", toString(s.type)}, {"unit", s.unit}, {"doc", s.doc}};
+    p["default"] = s.default_value ? formatValue(*s.default_value) : std::string("(unset)");
+    if (s.min) p["min"] = *s.min;
+    if (s.max) p["max"] = *s.max;
+    if (!s.choices.empty()) p["choices"] = s.choices;
+    params.push_back(p);
+  }
+  return params;
+}
+
+void printSchemaTable(const ParamSchema& schema) {
+  if (schema.specs().empty()) {
+    std::cout << "  (no parameters)\n";
+    return;
+  }
+  for (const auto& s : schema.specs()) {
+    std::string def = s.default_value ? formatValue(*s.default_value) : "(unset)";
+    std::cout << "  " << s.name << " (" << toString(s.type) << (s.unit.empty() ? "" : ", " + s.unit) << ") = " << def;
+    const std::string c = s.constraint();
+    if (!c.empty()) std::cout << "  [" << c << "]";
+    std::cout << "\n      " << s.doc << "\n";
+  }
+}
+
+void setupLogging(const std::string& level) {
+  auto logger = spdlog::stderr_color_mt("vantage");
+  logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(level));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Vantage " VANTAGE_VERSION_STRING
+               ": next-best-view planning for object modelling with UAVs.\n"
+               "Examples:\n"
+               "  vantage run configs/thesis.yaml --out results/demo\n"
+               "  vantage run configs/thesis.yaml --set scorer.sigma=0.2 --seed 3\n"
+               "  vantage validate configs/cage_router.yaml\n"
+               "  vantage plugins\n"
+               "  vantage describe hill_climb",
+               "vantage"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  std::vector<std::string> plugin_dirs;
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--plugin-path", plugin_dirs, "extra plugin folder (searched first; also VANTAGE_PLUGIN_PATH)");
+  app.set_version_flag("--version", std::string(VANTAGE_VERSION_STRING " (" VANTAGE_GIT_DESCRIBE ")"));
+
+  std::string config_path, out_dir;
+  std::vector<std::string> sets;
+  long long seed = -1;
+  auto* run = app.add_subcommand("run", "run one mission and write its results");
+  run->add_option("config", config_path, "mission config (YAML)")->required();
+  run->add_option("--out", out_dir, "run directory (default: results/<mission name>)");
+  run->add_option("--set", sets, "override a config value, e.g. --set scorer.sigma=0.2 (repeatable)");
+  run->add_option("--seed", seed, "override the config's seed")->check(CLI::NonNegativeNumber);
+
+  auto* validate = app.add_subcommand("validate", "check a config without running it");
+  validate->add_option("config", config_path, "mission config (YAML)")->required();
+  validate->add_option("--set", sets, "override a config value (repeatable)");
+  bool print_resolved = false;
+  validate->add_flag("--print", print_resolved, "print the resolved config");
+
+  bool json = false;
+  auto* plugins = app.add_subcommand("plugins", "list every plugin by role");
+  plugins->add_flag("--json", json, "machine-readable output with every parameter schema");
+
+  std::string name;
+  auto* describe = app.add_subcommand("describe", "show a plugin's parameters (or a core section's)");
+  describe->add_option("name", name, "plugin name, or a core section (scene, camera, map, ...)")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  setupLogging(log_level);
+
+  try {
+    PluginRegistry registry(searchPath(plugin_dirs));
+    if (*plugins) {
+      if (json) {
+        nlohmann::json j = nlohmann::json::object();
+        for (int r = 0; r < kRoleCount; ++r) {
+          nlohmann::json arr = nlohmann::json::array();
+          for (const auto* p : registry.plugins(static_cast<Role>(r)))
+            arr.push_back({{"name", p->name}, {"summary", p->summary}, {"library", p->library},
+                           {"parameters", schemaJson(p->schema)}});
+          j[toString(static_cast<Role>(r))] = arr;
+        }
+        std::cout << j.dump(2) << "\n";
+      } else {
+        for (int r = 0; r < kRoleCount; ++r) {
+          const Role role = static_cast<Role>(r);
+          std::cout << toString(role) << " (default: " << defaultPluginType(role) << ")\n";
+          for (const auto* p : registry.plugins(role)) std::printf("  %-22s %s\n", p->name.c_str(), p->summary.c_str());
+        }
+      }
+      return 0;
+    }
+    if (*describe) {
+      const auto& sections = CoreSections::names();
+      if (std::find(sections.begin(), sections.end(), name) != sections.end()) {
+        std::cout << "core section '" << name << "'\n";
+        printSchemaTable(CoreSections::schema(name));
+        return 0;
+      }
+      auto found = registry.findAnyRole(name);
+      if (found.empty()) {
+        std::string all;
+        for (const auto& p : registry.plugins()) all += (all.empty() ? "" : ", ") + p.name;
+        throw PluginError("no plugin named '" + name + "'; available: " + all);
+      }
+      for (const auto* p : found) {
+        std::cout << toString(p->role) << " '" << p->name << "': " << p->summary << "\n  library: " << p->library
+                  << "\nparameters:\n";
+        printSchemaTable(p->schema);
+      }
+      return 0;
+    }
+    std::vector<Override> overrides;
+    for (const auto& s : sets) overrides.push_back(parseOverride(s));
+    if (seed >= 0) overrides.push_back({"seed", std::to_string(seed)});
+    MissionConfig cfg = loadConfig(config_path, registry, overrides);
+    if (*validate) {
+      if (print_resolved) {
+        YAML::Emitter e;
+        e << cfg.resolved();
+        std::cout << e.c_str() << "\n";
+      }
+      std::cout << config_path << ": valid (" << cfg.name << ", seed " << cfg.seed << ")\n";
+      return 0;
+    }
+    if (out_dir.empty()) out_dir = "results/" + cfg.name;
+    RunOptions opt;
+    opt.out_dir = out_dir;
+    MissionSummary s = runMission(cfg, registry, opt);
+    std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), s.status.c_str(), s.termination.c_str());
+    std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
+                s.target_cells);
+    std::printf("  surface coverage     : %.1f %%\n", 100.0 * s.surface_coverage);
+    std::printf("  main / help clouds   : %zu / %zu\n", s.main_clouds, s.help_clouds);
+    std::printf("  views evaluated      : %zu\n", s.views_evaluated);
+    std::printf("  path / flight time   : %.2f m / %.1f s\n", s.path_length_m, s.flight_time_s);
+    if (s.model_chamfer_m >= 0)
+      std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n", 1000 * s.model_chamfer_m,
+                  1000 * s.model_accuracy_m, 1000 * s.model_completeness_m);
+    std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
+    return 0;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vantage: internal error: %s\n", e.what());
+    return 3;
+  }
+}

@@ -1,0 +1,30 @@
+#pragma once
+// Model quality against the ground truth.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace vantage {
+namespace sim {
+struct Mesh;
+}
+
+/// Area-weighted random samples of the mesh surface. Faces looking straight down (normal z <
+/// -0.99: the face an object rests on) are left out: no camera above the floor can see them.
+std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t count, std::uint64_t seed);
+
+struct SurfaceMetrics {
+  double coverage = 0;         ///< share of ground-truth samples with a point within `radius`
+  double accuracy_m = 0;       ///< mean distance model -> ground truth
+  double completeness_m = 0;   ///< mean distance ground truth -> model
+  double chamfer_m = 0;        ///< (accuracy + completeness) / 2
+};
+
+/// Share of `ground_truth` samples that have a point of `points` within `radius_m`.
+double surfaceCoverage(const std::vector<Eigen::Vector3f>& ground_truth, const std::vector<Eigen::Vector3f>& points,
+                       double radius_m);
+SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& ground_truth,
+                                    const std::vector<Eigen::Vector3f>& model, double radius_m);
+
+}  // namespace vantage

@@ -1,0 +1,35 @@
+#pragma once
+// Output helpers: every file is written to a temporary sibling and renamed into place, so a
+// crash never leaves a half-written file under the final name.
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace vantage {
+
+/// Calls `write` on a stream to `path`.tmp.<pid>, flushes, then renames it onto `path`.
+/// Throws IoError naming the path; the temporary file is removed on failure.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+/// Same for writers that need a file name (PCL, OctoMap): `write(tmp_path)`.
+void writeFileAtomicallyVia(const std::string& path, const std::function<void(const std::string& tmp)>& write);
+
+void ensureDirectory(const std::string& dir);
+
+}  // namespace vantage
+
+#include <vector>
+#include <Eigen/Core>
+#include "vantage/geometry.hpp"
+
+namespace vantage {
+/// Binary PCD v0.7 (PCL's format) with the sensor pose in VIEWPOINT, written atomically.
+void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points, const Pose& viewpoint = Pose::Identity());
+/// Reads x y z of a PCD written by writePcd or by PCL (ascii or binary, float xyz first).
+std::vector<Eigen::Vector3f> readPcd(const std::string& path);
+}  // namespace vantage
+
+namespace vantage {
+/// Binary little-endian PLY with float x y z vertices (MeshLab, CloudCompare, PCL read it), atomically.
+void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points);
+}  // namespace vantage

@@ -1,0 +1,41 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "vantage/geometry.hpp"
+#include "vantage/plugin.hpp"
+
+namespace vantage {
+
+/// Why a view was evaluated (views.csv column `kind`).
+enum class ViewKind { Initial, Climb, Grid, Sample, Rejected };
+const char* toString(ViewKind kind);
+
+struct EvaluatedView {
+  View view;
+  double score = 0.0;
+  ViewKind kind = ViewKind::Initial;
+  int seed_index = -1;  ///< initial view this one was derived from
+};
+
+struct OptimizerResult {
+  enum class Status { Success, NoValidView };
+  Status status = Status::Success;
+  std::string message;
+  View best;
+  double best_score = 0.0;
+  int seed_index = -1;  ///< the initial view the best one grew from (path planners use it)
+  std::vector<EvaluatedView> evaluated;  ///< every view scored or rejected, initial views excluded
+  std::size_t evaluations = 0;           ///< scorer calls (views) made by the optimizer
+  std::size_t cache_hits = 0;            ///< evaluations saved by remembering scores
+};
+
+/// Improves on the scored initial views (thesis §4.4). Uses MissionContext::scorer and ::collision.
+class Optimizer : public Plugin {
+ public:
+  ~Optimizer() override;
+  /// Precondition: initial.size() == initial_scores.size() > 0.
+  virtual OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& initial_scores) = 0;
+};
+
+}  // namespace vantage

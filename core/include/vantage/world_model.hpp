@@ -1,0 +1,68 @@
+#pragma once
+// The world model: an OctoMap occupancy octree (thesis §3.1, METHOD.md Eq. 3.1).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vantage/geometry.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace vantage {
+
+struct MapOptions {
+  double resolution_m = 0.025;  ///< leaf edge; the thesis' map appears to be 2.5 cm
+  double prob_hit = 0.7;        ///< P(occupied | hit), OctoMap's default
+  double prob_miss = 0.4;       ///< P(occupied | ray passed), OctoMap's default
+  double clamp_min = 0.1192;    ///< lower clamping of the leaf probability
+  double clamp_max = 0.971;     ///< upper clamping
+  double max_range_m = -1.0;    ///< rays longer than this are truncated (no hit); < 0: unlimited
+};
+
+class WorldModel {
+ public:
+  explicit WorldModel(const MapOptions& options = {});
+  ~WorldModel();
+  WorldModel(WorldModel&&) noexcept;
+  WorldModel& operator=(WorldModel&&) noexcept;
+
+  /// Log-odds update along every ray from `sensor_origin_world` to each point (world frame):
+  /// misses along the ray, a hit at its end point. L(n|z1:t) = L(n|z1:t-1) + L(n|zt), clamped.
+  void insertCloud(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world);
+
+  /// Occupancy probability of the leaf containing `p_world`; 0.5 when never observed.
+  double occupancy(const Eigen::Vector3d& p_world) const;
+  bool isObserved(const Eigen::Vector3d& p_world) const;
+
+  /// Leaves whose centre lies inside `box` and that were never observed.
+  std::size_t countUnknown(const Box3d& box) const;
+  /// Number of leaf cells whose centre lies inside `box`.
+  std::size_t countCells(const Box3d& box) const;
+
+  /// Incremented by every map update; lets consumers cache snapshots (see OccupancyGrid).
+  std::uint64_t revision() const { return revision_; }
+  const MapOptions& options() const { return options_; }
+  double resolution() const { return options_.resolution_m; }
+  /// Bounding box of everything observed so far (empty box when nothing is).
+  Box3d observedBounds() const;
+
+  /// Writes OctoMap's binary format (.bt: maximum-likelihood occupied/free), atomically.
+  void saveBinary(const std::string& path) const;
+  /// Loads a .bt file; throws IoError with the path when it is missing or not an OcTree.
+  static WorldModel loadBinary(const std::string& path, const MapOptions& options = {});
+
+  const octomap::OcTree& octree() const { return *tree_; }
+  octomap::OcTree& octree() { return *tree_; }
+
+ private:
+  MapOptions options_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  std::uint64_t revision_ = 0;
+};
+
+}  // namespace vantage

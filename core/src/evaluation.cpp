@@ -1,0 +1,91 @@
+#include "vantage/evaluation.hpp"
+
+#include <algorithm>
+#include <random>
+
+#include <nanoflann.hpp>
+
+#include "vantage/sim/scene.hpp"
+
+namespace vantage {
+
+namespace {
+struct Cloud {
+  const std::vector<Eigen::Vector3f>& pts;
+  std::size_t kdtree_get_point_count() const { return pts.size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const { return false; }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3>;
+
+// Distance from each query to its nearest point of `cloud` (infinity when the cloud is empty).
+std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries, const std::vector<Eigen::Vector3f>& cloud) {
+  std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
+  if (cloud.empty()) return out;
+  Cloud adaptor{cloud};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    std::size_t idx;
+    float d2;
+    nanoflann::KNNResultSet<float> rs(1);
+    rs.init(&idx, &d2);
+    tree.findNeighbors(rs, queries[i].data(), nanoflann::SearchParams());
+    out[i] = std::sqrt(double(d2));
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t count, std::uint64_t seed) {
+  std::vector<double> cum;
+  std::vector<int> tri;
+  double total = 0;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const auto& t = mesh.triangles[i];
+    const Eigen::Vector3f n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const double a = 0.5 * n.norm();
+    if (a <= 0 || n.z() / n.norm() < -0.99f) continue;
+    total += a;
+    cum.push_back(total);
+    tri.push_back(static_cast<int>(i));
+  }
+  std::vector<Eigen::Vector3f> out;
+  if (cum.empty()) return out;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  out.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t j = std::lower_bound(cum.begin(), cum.end(), u(rng) * total) - cum.begin();
+    const auto& t = mesh.triangles[tri[std::min(j, tri.size() - 1)]];
+    double a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Eigen::Vector3f& p0 = mesh.vertices[t[0]];
+    out.push_back(p0 + float(a) * (mesh.vertices[t[1]] - p0) + float(b) * (mesh.vertices[t[2]] - p0));
+  }
+  return out;
+}
+
+double surfaceCoverage(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& pts, double radius) {
+  if (gt.empty()) return 0.0;
+  const auto d = nearestDistances(gt, pts);
+  return double(std::count_if(d.begin(), d.end(), [&](double x) { return x <= radius; })) / double(gt.size());
+}
+
+SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& model,
+                                    double radius) {
+  SurfaceMetrics m;
+  if (gt.empty() || model.empty()) return m;
+  const auto d_gt = nearestDistances(gt, model);
+  const auto d_model = nearestDistances(model, gt);
+  m.coverage = double(std::count_if(d_gt.begin(), d_gt.end(), [&](double x) { return x <= radius; })) / gt.size();
+  for (double x : d_model) m.accuracy_m += x;
+  for (double x : d_gt) m.completeness_m += x;
+  m.accuracy_m /= double(d_model.size());
+  m.completeness_m /= double(d_gt.size());
+  m.chamfer_m = 0.5 * (m.accuracy_m + m.completeness_m);
+  return m;
+}
+
+}  // namespace vantage

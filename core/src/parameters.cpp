@@ -1,0 +1,162 @@
+#include "vantage/parameters.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace vantage {
+
+const char* toString(ParamType type) {
+  switch (type) {
+    case ParamType::Bool: return "bool";
+    case ParamType::Int: return "int";
+    case ParamType::Double: return "double";
+    case ParamType::String: return "string";
+    case ParamType::Vector3: return "vector3";
+  }
+  return "?";
+}
+
+namespace {
+std::string formatNumber(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+std::string formatValue(const ParamValue& value) {
+  struct Visitor {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(long long i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return formatNumber(d); }
+    std::string operator()(const std::string& s) const { return s; }
+    std::string operator()(const Eigen::Vector3d& v) const {
+      return "[" + formatNumber(v.x()) + ", " + formatNumber(v.y()) + ", " + formatNumber(v.z()) + "]";
+    }
+  };
+  return std::visit(Visitor{}, value);
+}
+
+std::string ParamSpec::constraint() const {
+  if (!choices.empty()) {
+    std::string s = "one of {";
+    for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
+    return s + "}";
+  }
+  if (min && max) return "in [" + formatNumber(*min) + ", " + formatNumber(*max) + "]";
+  if (min) return ">= " + formatNumber(*min);
+  if (max) return "<= " + formatNumber(*max);
+  return "";
+}
+
+std::string ParamSpec::check(const ParamValue& value) const {
+  double v = 0;
+  if (auto* i = std::get_if<long long>(&value)) v = static_cast<double>(*i);
+  else if (auto* d = std::get_if<double>(&value)) v = *d;
+  else if (auto* s = std::get_if<std::string>(&value)) {
+    if (choices.empty()) return "";
+    for (const auto& c : choices)
+      if (c == *s) return "";
+    return constraint();
+  } else {
+    return "";
+  }
+  if (!std::isfinite(v)) return "a finite number";
+  if ((min && v < *min) || (max && v > *max)) return constraint();
+  return "";
+}
+
+ParamSpec& ParamSchema::add(ParamSpec spec) {
+  for (const auto& s : specs_)
+    if (s.name == spec.name) throw std::logic_error("parameter '" + spec.name + "' declared twice");
+  specs_.push_back(std::move(spec));
+  return specs_.back();
+}
+
+ParamSpec& ParamSchema::addBool(const std::string& name, bool def, const std::string& doc) {
+  return add({name, ParamType::Bool, ParamValue(def), {}, {}, {}, "", doc});
+}
+ParamSpec& ParamSchema::addInt(const std::string& name, long long def, const std::string& doc) {
+  return add({name, ParamType::Int, ParamValue(def), {}, {}, {}, "", doc});
+}
+ParamSpec& ParamSchema::addDouble(const std::string& name, double def, const std::string& doc) {
+  return add({name, ParamType::Double, ParamValue(def), {}, {}, {}, "", doc});
+}
+ParamSpec& ParamSchema::addString(const std::string& name, const std::string& def, const std::string& doc) {
+  return add({name, ParamType::String, ParamValue(def), {}, {}, {}, "", doc});
+}
+ParamSpec& ParamSchema::addVector3(const std::string& name, const Eigen::Vector3d& def, const std::string& doc) {
+  return add({name, ParamType::Vector3, ParamValue(def), {}, {}, {}, "", doc});
+}
+ParamSpec& ParamSchema::addOptional(const std::string& name, ParamType type, const std::string& doc) {
+  return add({name, type, std::nullopt, {}, {}, {}, "", doc});
+}
+
+const ParamSpec* ParamSchema::find(const std::string& name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string ParamSchema::names() const {
+  std::string s;
+  for (std::size_t i = 0; i < specs_.size(); ++i) s += (i ? ", " : "") + specs_[i].name;
+  return s.empty() ? "(none)" : s;
+}
+
+ParamSet::ParamSet(const ParamSchema& schema) {
+  for (const auto& s : schema.specs())
+    if (s.default_value) values_[s.name] = *s.default_value;
+}
+
+const ParamValue& ParamSet::at(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) throw std::logic_error("parameter '" + name + "' is not set");
+  return it->second;
+}
+
+template <class T>
+static const T& typed(const ParamValue& v, const std::string& name, const char* want) {
+  if (auto* p = std::get_if<T>(&v)) return *p;
+  throw std::logic_error("parameter '" + name + "' is not of type " + want);
+}
+
+bool ParamSet::getBool(const std::string& name) const { return typed<bool>(at(name), name, "bool"); }
+long long ParamSet::getInt(const std::string& name) const { return typed<long long>(at(name), name, "int"); }
+double ParamSet::getDouble(const std::string& name) const {
+  const auto& v = at(name);
+  if (auto* i = std::get_if<long long>(&v)) return static_cast<double>(*i);
+  return typed<double>(v, name, "double");
+}
+const std::string& ParamSet::getString(const std::string& name) const {
+  return typed<std::string>(at(name), name, "string");
+}
+Eigen::Vector3d ParamSet::getVector3(const std::string& name) const {
+  return typed<Eigen::Vector3d>(at(name), name, "vector3");
+}
+
+YAML::Node ParamSet::toYaml(const ParamSchema& schema) const {
+  YAML::Node node(YAML::NodeType::Map);
+  for (const auto& spec : schema.specs()) {
+    auto it = values_.find(spec.name);
+    if (it == values_.end()) continue;
+    const ParamValue& v = it->second;
+    if (auto* b = std::get_if<bool>(&v)) node[spec.name] = *b;
+    else if (auto* i = std::get_if<long long>(&v)) node[spec.name] = *i;
+    else if (auto* d = std::get_if<double>(&v)) node[spec.name] = *d;
+    else if (auto* s = std::get_if<std::string>(&v)) node[spec.name] = *s;
+    else if (auto* e = std::get_if<Eigen::Vector3d>(&v)) {
+      YAML::Node seq(YAML::NodeType::Sequence);
+      for (int k = 0; k < 3; ++k) seq.push_back((*e)[k]);
+      seq.SetStyle(YAML::EmitterStyle::Flow);
+      node[spec.name] = seq;
+    }
+  }
+  return node;
+}
+
+}  // namespace vantage

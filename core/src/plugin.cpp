@@ -1,0 +1,87 @@
+#include "vantage/plugin.hpp"
+
+#include <thread>
+
+#include "vantage/context.hpp"
+#include "vantage/parallel.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/executor.hpp"
+#include "vantage/roles/initializer.hpp"
+#include "vantage/roles/modeler.hpp"
+#include "vantage/roles/optimizer.hpp"
+#include "vantage/roles/path_planner.hpp"
+#include "vantage/roles/scorer.hpp"
+
+namespace vantage {
+
+// Out-of-line destructors anchor each role's vtable and typeinfo in the core library, so
+// dynamic_cast works across plugin libraries.
+Plugin::~Plugin() = default;
+Initializer::~Initializer() = default;
+Scorer::~Scorer() = default;
+Optimizer::~Optimizer() = default;
+PathPlanner::~PathPlanner() = default;
+CollisionChecker::~CollisionChecker() = default;
+Executor::~Executor() = default;
+Modeler::~Modeler() = default;
+
+static const char* kRoleNames[kRoleCount] = {"initializer", "scorer", "optimizer", "path_planner",
+                                             "collision_checker", "executor", "modeler"};
+
+const char* toString(Role role) { return kRoleNames[static_cast<int>(role)]; }
+
+bool parseRole(const std::string& s, Role& role) {
+  for (int i = 0; i < kRoleCount; ++i)
+    if (s == kRoleNames[i]) {
+      role = static_cast<Role>(i);
+      return true;
+    }
+  return false;
+}
+
+const char* toString(ViewKind kind) {
+  switch (kind) {
+    case ViewKind::Initial: return "initial";
+    case ViewKind::Climb: return "climb";
+    case ViewKind::Grid: return "grid";
+    case ViewKind::Sample: return "sample";
+    case ViewKind::Rejected: return "rejected";
+  }
+  return "?";
+}
+
+const char* toString(PlanResult::Status s) {
+  switch (s) {
+    case PlanResult::Status::Success: return "success";
+    case PlanResult::Status::Blocked: return "blocked";
+    case PlanResult::Status::Timeout: return "timeout";
+    case PlanResult::Status::InvalidGoal: return "invalid_goal";
+  }
+  return "?";
+}
+
+double pathLength(const View& start, const std::vector<View>& waypoints) {
+  double len = 0;
+  Eigen::Vector3d prev = start.position_m;
+  for (const auto& w : waypoints) {
+    len += (w.position_m - prev).norm();
+    prev = w.position_m;
+  }
+  return len;
+}
+
+std::mt19937_64 MissionContext::rng(const std::string& stream) const {
+  // FNV-1a of the stream name mixed with the seed: independent, reproducible streams.
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : stream) h = (h ^ c) * 1099511628211ULL;
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
+  return std::mt19937_64(seq);
+}
+
+int hardwareThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n ? static_cast<int>(n) : 1;
+}
+
+}  // namespace vantage

@@ -1,0 +1,152 @@
+#include "vantage/registry.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include <boost/dll/library_info.hpp>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+
+#include "vantage/errors.hpp"
+#include "vantage/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vantage {
+
+PluginRegistry::PluginRegistry(const std::vector<std::string>& directories) {
+  std::vector<std::string> seen;
+  for (const auto& d : directories) {
+    std::error_code ec;
+    if (d.empty() || !fs::is_directory(d, ec)) continue;
+    const std::string canon = fs::canonical(d, ec).string();
+    if (std::find(seen.begin(), seen.end(), canon) != seen.end()) continue;
+    seen.push_back(canon);
+    directories_.push_back(canon);
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(canon, ec))
+      if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());  // deterministic order and messages
+    for (const auto& f : files) scanLibrary(f);
+  }
+}
+
+PluginRegistry::~PluginRegistry() = default;
+
+std::vector<std::string> PluginRegistry::defaultSearchPath() {
+  std::vector<std::string> dirs;
+  boost::dll::fs::error_code ec;
+  const fs::path exe = boost::dll::program_location(ec).string();
+  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "lib" / "vantage" / "plugins").string());
+  dirs.push_back(VANTAGE_INSTALL_PLUGIN_DIR);
+  if (const char* env = std::getenv("VANTAGE_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) dirs.push_back(item);
+  }
+  return dirs;
+}
+
+void PluginRegistry::scanLibrary(const std::string& file) {
+  std::vector<std::string> symbols;
+  try {
+    boost::dll::library_info info(file);
+    symbols = info.symbols(BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION));
+  } catch (const std::exception& e) {
+    throw PluginError("cannot read plugin library '" + file + "': " + e.what());
+  }
+  if (symbols.empty())
+    throw PluginError("library '" + file + "' exports no Vantage plugin (no symbols in section '" +
+                      BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION) +
+                      "'); was it built with a VANTAGE_EXPORT_* macro? Remove it from the plugin path.");
+  auto lib = std::make_shared<boost::dll::shared_library>();
+  try {
+    lib->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginError("cannot load plugin library '" + file + "': " + e.what());
+  }
+  for (const auto& sym : symbols) {
+    const PluginDescriptor& d = lib->get_alias<const PluginDescriptor>(sym);
+    if (d.abi_version != VANTAGE_PLUGIN_ABI_VERSION)
+      throw PluginError("plugin library '" + file + "' was built against Vantage plugin ABI " +
+                        std::to_string(d.abi_version) + ", this core (" VANTAGE_VERSION_STRING ") has ABI " +
+                        std::to_string(VANTAGE_PLUGIN_ABI_VERSION) + "; rebuild the plugin");
+    if (const PluginInfo* other = tryFind(d.role, d.name))
+      throw PluginError(std::string("duplicate ") + toString(d.role) + " '" + d.name + "': defined in '" +
+                        other->library + "' and in '" + file + "'");
+    PluginInfo info;
+    info.role = d.role;
+    info.name = d.name;
+    info.summary = d.summary;
+    info.library = file;
+    info.descriptor = &d;
+    info.handle = lib;
+    try {
+      info.schema = d.schema();
+    } catch (const std::exception& e) {
+      throw PluginError(std::string("plugin '") + d.name + "' in '" + file + "' failed to declare its parameters: " +
+                        e.what());
+    }
+    plugins_.push_back(std::move(info));
+  }
+}
+
+std::vector<const PluginInfo*> PluginRegistry::plugins(Role role) const {
+  std::vector<const PluginInfo*> out;
+  for (const auto& p : plugins_)
+    if (p.role == role) out.push_back(&p);
+  std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->name < b->name; });
+  return out;
+}
+
+const PluginInfo* PluginRegistry::tryFind(Role role, const std::string& name) const {
+  for (const auto& p : plugins_)
+    if (p.role == role && p.name == name) return &p;
+  return nullptr;
+}
+
+const PluginInfo& PluginRegistry::find(Role role, const std::string& name) const {
+  if (const PluginInfo* p = tryFind(role, name)) return *p;
+  std::string avail;
+  for (const auto* p : plugins(role)) avail += (avail.empty() ? "" : ", ") + p->name;
+  std::string msg = std::string("unknown ") + toString(role) + " '" + name + "'; available: " +
+                    (avail.empty() ? "(none)" : avail);
+  if (directories_.empty()) msg += " (no plugin directory found; set VANTAGE_PLUGIN_PATH)";
+  throw PluginError(msg);
+}
+
+std::vector<const PluginInfo*> PluginRegistry::findAnyRole(const std::string& name) const {
+  std::vector<const PluginInfo*> out;
+  for (const auto& p : plugins_)
+    if (p.name == name) out.push_back(&p);
+  return out;
+}
+
+std::shared_ptr<Plugin> PluginRegistry::createPlugin(Role role, const std::string& name) const {
+  const PluginInfo& info = find(role, name);
+  Plugin* raw = nullptr;
+  try {
+    raw = info.descriptor->create();
+  } catch (const std::exception& e) {
+    throw PluginError(std::string(toString(role)) + " '" + name + "' failed to construct: " + e.what());
+  }
+  raw->type_name_ = name;
+  // The deleter holds the library: the object's code is never unloaded before the object dies.
+  auto lib = info.handle;
+  return std::shared_ptr<Plugin>(raw, [lib](Plugin* p) { delete p; });
+}
+
+void configurePlugin(Plugin& plugin, Role role, MissionContext& context, const ParamSet& params) {
+  try {
+    plugin.configure(context, params);
+  } catch (const Error& e) {
+    throw PluginError(std::string(toString(role)) + " '" + plugin.typeName() + "' failed to configure: " + e.what());
+  } catch (const std::exception& e) {
+    throw PluginError(std::string(toString(role)) + " '" + plugin.typeName() + "' failed to configure: " + e.what());
+  }
+}
+
+}  // namespace vantage

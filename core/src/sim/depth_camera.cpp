@@ -1,0 +1,45 @@
+#include "vantage/sim/depth_camera.hpp"
+
+#include "vantage/sim/scene.hpp"
+
+namespace vantage::sim {
+
+DepthCamera::DepthCamera(const Scene& scene, const CameraModel& camera, const DepthNoise& noise, int pixel_step)
+    : scene_(scene), camera_(camera), noise_(noise), step_(std::max(1, pixel_step)) {
+  scene_.build();
+}
+
+std::vector<float> DepthCamera::depthImage(const Pose& T, std::mt19937_64* rng) const {
+  const int w = camera_.width / step_, h = camera_.height / step_;
+  std::vector<float> depth(static_cast<std::size_t>(w) * h, 0.f);
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Vector3d o = T.translation();
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      // A camera-frame ray with z = 1: the hit distance along it is the depth.
+      const Eigen::Vector3d ray = camera_.pixelRay((c + 0.5) * step_, (r + 0.5) * step_);
+      const double z = scene_.intersect(o, R * ray, camera_.far_m);
+      if (z < camera_.near_m || z > camera_.far_m) continue;
+      double zn = z;
+      if (rng && noise_.enabled) zn += noise_.sigma(z) * gauss(*rng);
+      depth[static_cast<std::size_t>(r) * w + c] = static_cast<float>(zn);
+    }
+  return depth;
+}
+
+std::vector<Eigen::Vector3f> DepthCamera::capture(const Pose& T, std::mt19937_64& rng) const {
+  const std::vector<float> depth = depthImage(T, &rng);
+  const int w = camera_.width / step_;
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(depth.size());
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    if (depth[i] <= 0.f) continue;
+    const int r = static_cast<int>(i / w), c = static_cast<int>(i % w);
+    const Eigen::Vector3d ray = camera_.pixelRay((c + 0.5) * step_, (r + 0.5) * step_);
+    pts.push_back((ray * depth[i]).cast<float>());
+  }
+  return pts;
+}
+
+}  // namespace vantage::sim

@@ -1,0 +1,294 @@
+#include "vantage/sim/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include <embree3/rtcore.h>
+#include <yaml-cpp/yaml.h>
+
+#include "vantage/config.hpp"
+#include "vantage/errors.hpp"
+
+namespace vantage::sim {
+
+struct Scene::Bvh {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~Bvh() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+Scene::Scene() = default;
+Scene::~Scene() = default;
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+
+void Scene::add(SceneObject object) {
+  objects_.push_back(std::move(object));
+  bvh_.reset();
+}
+
+const Mesh& Scene::targetMesh() const {
+  static const Mesh kEmpty;
+  for (const auto& o : objects_)
+    if (o.is_target) return o.mesh;
+  return kEmpty;
+}
+
+void Scene::build() const {
+  auto bvh = std::make_unique<Bvh>();
+  bvh->device = rtcNewDevice("threads=1");
+  if (!bvh->device) throw Error("Embree: cannot create a device");
+  bvh->scene = rtcNewScene(bvh->device);
+  for (const auto& o : objects_) {
+    if (o.mesh.triangles.empty()) continue;
+    RTCGeometry g = rtcNewGeometry(bvh->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                         3 * sizeof(float), o.mesh.vertices.size()));
+    for (std::size_t i = 0; i < o.mesh.vertices.size(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * i + k] = o.mesh.vertices[i][k];
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(unsigned), o.mesh.triangles.size()));
+    for (std::size_t i = 0; i < o.mesh.triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(o.mesh.triangles[i][k]);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(bvh->scene, g);
+    rtcReleaseGeometry(g);
+  }
+  rtcCommitScene(bvh->scene);
+  bvh_ = std::move(bvh);
+}
+
+double Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const {
+  if (!bvh_) build();
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = float(origin.x());
+  rh.ray.org_y = float(origin.y());
+  rh.ray.org_z = float(origin.z());
+  rh.ray.dir_x = float(dir.x());
+  rh.ray.dir_y = float(dir.y());
+  rh.ray.dir_z = float(dir.z());
+  rh.ray.tnear = 0.f;
+  rh.ray.tfar = float(t_max);
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0.f;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(bvh_->scene, &ctx, &rh);
+  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0 : double(rh.ray.tfar);
+}
+
+const std::vector<std::string>& builtinScenes() {
+  static const std::vector<std::string> names = {"thesis_validation", "cage"};
+  return names;
+}
+
+const std::vector<std::string>& cageObjects() {
+  static const std::vector<std::string> names = {"cereal", "extinguisher", "head", "dinos", "router"};
+  return names;
+}
+
+namespace {
+
+Pose at(const Eigen::Vector3d& p, double yaw = 0.0) {
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = p;
+  return T;
+}
+
+// Procedural stand-ins for the thesis' objects (Table 5.4), each inside its bounding cylinder
+// (radius r, height h) with its base at z = 0 and its axis on z. Interpretations, documented in
+// docs/scenes.md: the thesis gives only r, h and the centre.
+Mesh proceduralObject(const std::string& name, double r, double h) {
+  Mesh m;
+  if (name == "cereal") {
+    // A cereal box whose half-diagonal is r: 0.19 x 0.05 x h.
+    const double w = 0.19, d = 0.05;
+    m = transformed(makeBox({w, d, h}), at({0, 0, h / 2}));
+  } else if (name == "extinguisher") {
+    const double body_r = 0.075, body_h = 0.80 * h;
+    m = transformed(makeCylinder(body_r, body_h, 32), at({0, 0, body_h / 2}));
+    m.append(transformed(makeCone(body_r, 0.02, 0.10 * h, 32), at({0, 0, body_h})));
+    m.append(transformed(makeCylinder(0.015, 0.10 * h, 12), at({0, 0, 0.95 * h})));
+    // The hose nozzle sticks out sideways to the cylinder's radius.
+    Pose nozzle = at({0.5 * (r + body_r) - 0.005, 0, 0.85 * h});
+    nozzle.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    m.append(transformed(makeCylinder(0.012, r - body_r + 0.01, 12), nozzle));
+  } else if (name == "head") {
+    // A bust: an ellipsoid 2r wide, 0.7 * 2r deep, h tall.
+    m = transformed(makeSphere(0.5, 32), at({0, 0, h / 2}), Eigen::Vector3d(2 * r, 1.4 * r, h));
+  } else if (name == "dinos") {
+    m = transformed(makeBox({1.6 * r, 0.8 * r, 0.45 * h}), at({0, 0, 0.225 * h}));
+    m.append(transformed(makeCylinder(0.25 * r, 0.4 * h, 16), at({0.45 * r, 0, 0.65 * h})));
+    m.append(transformed(makeSphere(0.3 * r, 16), at({0.45 * r, 0, 0.85 * h + 0.0})));
+  } else if (name == "router") {
+    const double body_h = 0.18 * h;
+    m = transformed(makeBox({1.5 * r, 0.9 * r, body_h}), at({0, 0, body_h / 2}));
+    for (double x : {-0.6 * r, 0.0, 0.6 * r})
+      m.append(transformed(makeCylinder(0.012, h - body_h, 12), at({x, -0.4 * r, body_h + (h - body_h) / 2})));
+  } else {  // the validation cylinder
+    m = transformed(makeCylinder(r, h, 48), at({0, 0, h / 2}));
+  }
+  return m;
+}
+
+// A mesh scaled uniformly to fit the bounding cylinder (r, h), base at z = 0, axis on z.
+Mesh fitMesh(const Mesh& mesh, double r, double h, bool y_up) {
+  Mesh m = mesh;
+  if (y_up)
+    for (auto& v : m.vertices) v = Eigen::Vector3f(v.x(), -v.z(), v.y());
+  const Box3d b = m.bounds();
+  const Eigen::Vector3d c = b.center();
+  double mesh_r = 0;
+  for (const auto& v : m.vertices) mesh_r = std::max(mesh_r, std::hypot(v.x() - c.x(), v.y() - c.y()));
+  const double mesh_h = b.sizes().z();
+  if (mesh_r <= 0 || mesh_h <= 0) throw IoError("mesh is degenerate (zero extent)");
+  const double s = std::min(r / mesh_r, h / mesh_h);
+  for (auto& v : m.vertices)
+    v = Eigen::Vector3f(float((v.x() - c.x()) * s), float((v.y() - c.y()) * s), float((v.z() - b.min().z()) * s));
+  return m;
+}
+
+void addFloor(Scene& s, double half) {
+  s.add({"floor", transformed(makeBox({2 * half, 2 * half, 0.02}), at({0, 0, -0.01})), false});
+}
+
+void addSupport(Scene& s, const TargetObject& t, double footprint) {
+  const double base = t.center_m.z() - t.height_m / 2;
+  if (base < 0.01) return;
+  s.add({"support", transformed(makeBox({footprint, footprint, base}), at({t.center_m.x(), t.center_m.y(), base / 2})),
+         false});
+}
+
+struct CageObject {
+  const char* name;
+  double r, h;
+  Eigen::Vector3d c;
+};
+const CageObject kCage[] = {{"cereal", 0.0975, 0.28, {0, 0, 0.85}},
+                            {"extinguisher", 0.09, 0.5, {-1.0, -1.4, 0.25}},
+                            {"head", 0.175, 0.16, {0, 0, 0.92}},
+                            {"dinos", 0.08, 0.2, {1.1, -1.0, 0.83}},
+                            {"router", 0.16, 0.235, {1.2, 0, 0.91}}};
+
+}  // namespace
+
+Scene makeBuiltinScene(const std::string& name, const std::string& object, const std::string& object_mesh) {
+  Scene s;
+  s.name = name;
+  std::string shape;
+  if (name == "thesis_validation") {
+    s.target = {{0, 0, 1.0}, 0.1, 0.2};
+    shape = "cylinder";
+    addFloor(s, 4.0);
+    // A slim stand, narrower than the object, as in §5.2.1's figures.
+    s.add({"stand", transformed(makeCylinder(0.05, 0.9, 24), at({0, 0, 0.45})), false});
+    s.workspace = Box3d(Eigen::Vector3d(-3, -3, 0.1), Eigen::Vector3d(3, 3, 3));
+  } else if (name == "cage") {
+    const CageObject* found = nullptr;
+    for (const auto& o : kCage)
+      if (object == o.name) found = &o;
+    if (!found) {
+      std::string all;
+      for (const auto& o : cageObjects()) all += (all.empty() ? "" : ", ") + o;
+      throw ConfigError("cage scene: unknown object '" + object + "'; expected one of {" + all + "}");
+    }
+    s.target = {found->c, found->r, found->h};
+    shape = object;
+    s.name = "cage/" + object;
+    addFloor(s, 2.0);
+    // 3 x 3 x 3 m cage: walls as solid panels (a net is opaque to a depth camera at this range).
+    const double half = 1.5, wall_t = 0.02;
+    s.add({"wall_x+", transformed(makeBox({wall_t, 3.0, 3.0}), at({half + wall_t / 2, 0, 1.5})), false});
+    s.add({"wall_x-", transformed(makeBox({wall_t, 3.0, 3.0}), at({-half - wall_t / 2, 0, 1.5})), false});
+    s.add({"wall_y+", transformed(makeBox({3.0, wall_t, 3.0}), at({0, half + wall_t / 2, 1.5})), false});
+    s.add({"wall_y-", transformed(makeBox({3.0, wall_t, 3.0}), at({0, -half - wall_t / 2, 1.5})), false});
+    addSupport(s, s.target, std::max(0.3, 2 * found->r + 0.1));
+    s.workspace = Box3d(Eigen::Vector3d(-half, -half, 0.1), Eigen::Vector3d(half, half, 2.9));
+  } else {
+    throw ConfigError("unknown scene '" + name + "'");
+  }
+  const TargetObject& t = s.target;
+  Mesh local = object_mesh.empty() ? proceduralObject(shape, t.radius_m, t.height_m)
+                                   : fitMesh(loadMesh(object_mesh), t.radius_m, t.height_m, false);
+  s.add({"target", transformed(local, at({t.center_m.x(), t.center_m.y(), t.center_m.z() - t.height_m / 2})), true});
+  return s;
+}
+
+Scene loadSceneFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw IoError("scene file '" + path + "' cannot be opened");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": YAML syntax error: " + e.msg);
+  }
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  ParamSchema top;
+  top.addVector3("workspace_min", {-1.5, -1.5, 0.1}, "where the UAV may fly, min corner").withUnit("m");
+  top.addVector3("workspace_max", {1.5, 1.5, 2.9}, "where the UAV may fly, max corner").withUnit("m");
+  top.addBool("floor", true, "add a floor plane at z = 0");
+  ParamSet ts = validateParams(top, root, path, "", {"objects"});
+  Scene s;
+  s.name = std::filesystem::path(path).stem().string();
+  s.workspace = Box3d(ts.getVector3("workspace_min"), ts.getVector3("workspace_max"));
+  if (ts.getBool("floor")) addFloor(s, 0.5 * s.workspace.sizes().head<2>().maxCoeff() + 1.0);
+  ParamSchema obj;
+  obj.addString("name", "object", "object name");
+  obj.addString("shape", "mesh", "primitive or mesh").oneOf({"mesh", "box", "cylinder", "sphere"});
+  obj.addString("mesh", "", "mesh file (PLY/OBJ/OFF/STL), relative to the scene file");
+  obj.addString("up", "z", "the mesh file's up axis").oneOf({"z", "y"});
+  obj.addVector3("size", {0.2, 0.2, 0.2}, "box size, or (2r, 2r, h) of a cylinder/sphere; a mesh is fitted to it")
+      .withUnit("m");
+  obj.addVector3("position", {0, 0, 0}, "centre of the object's base (bottom face)").withUnit("m");
+  obj.addDouble("yaw_deg", 0.0, "rotation about z").withUnit("deg");
+  obj.addBool("target", false, "the object to model (exactly one)");
+  const YAML::Node objects = root["objects"];
+  if (!objects || !objects.IsSequence() || objects.size() == 0)
+    throw ConfigError(path + ": 'objects' must be a non-empty list of objects");
+  int targets = 0;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const std::string key = "objects[" + std::to_string(i) + "]";
+    ParamSet p = validateParams(obj, objects[i], path, key);
+    const Eigen::Vector3d size = p.getVector3("size");
+    const std::string shape = p.getString("shape");
+    Mesh local;
+    if (shape == "mesh") {
+      std::string file = p.getString("mesh");
+      if (file.empty()) throw ConfigError(path + ": " + key + ".mesh: a mesh object needs a mesh file");
+      if (std::filesystem::path(file).is_relative()) file = (dir / file).string();
+      local = fitMesh(loadMesh(file), 0.5 * std::max(size.x(), size.y()), size.z(), p.getString("up") == "y");
+    } else if (shape == "box") {
+      local = transformed(makeBox(size), at({0, 0, size.z() / 2}));
+    } else if (shape == "cylinder") {
+      local = transformed(makeCylinder(0.5, 1.0, 48), at({0, 0, size.z() / 2}), size);
+    } else {
+      local = transformed(makeSphere(0.5, 32), at({0, 0, size.z() / 2}), size);
+    }
+    const Pose T = at(p.getVector3("position"), p.getDouble("yaw_deg") * M_PI / 180.0);
+    SceneObject so{p.getString("name"), transformed(local, T), p.getBool("target")};
+    if (so.is_target) {
+      ++targets;
+      const Box3d b = so.mesh.bounds();
+      double r = 0;
+      for (const auto& v : so.mesh.vertices)
+        r = std::max(r, std::hypot(v.x() - b.center().x(), v.y() - b.center().y()));
+      s.target = {b.center(), r, b.sizes().z()};
+    }
+    s.add(std::move(so));
+  }
+  if (targets != 1)
+    throw ConfigError(path + ": exactly one object needs 'target: true' (found " + std::to_string(targets) + ")");
+  return s;
+}
+
+}  // namespace vantage::sim

@@ -1,0 +1,140 @@
+#include "vantage/world_model.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include <octomap/OcTree.h>
+
+#include "vantage/errors.hpp"
+#include "vantage/io.hpp"
+#include "vantage/occupancy_grid.hpp"
+
+namespace vantage {
+
+namespace {
+std::unique_ptr<octomap::OcTree> makeTree(const MapOptions& o) {
+  auto tree = std::make_unique<octomap::OcTree>(o.resolution_m);
+  tree->setProbHit(o.prob_hit);
+  tree->setProbMiss(o.prob_miss);
+  tree->setClampingThresMin(o.clamp_min);
+  tree->setClampingThresMax(o.clamp_max);
+  return tree;
+}
+
+// Index range of cells whose centre (i + 0.5) * res lies in [lo, hi].
+void centreRange(double lo, double hi, double res, long& i0, long& i1) {
+  i0 = static_cast<long>(std::ceil(lo / res - 0.5));
+  i1 = static_cast<long>(std::floor(hi / res - 0.5));
+}
+}  // namespace
+
+WorldModel::WorldModel(const MapOptions& options) : options_(options), tree_(makeTree(options)) {}
+WorldModel::~WorldModel() = default;
+WorldModel::WorldModel(WorldModel&&) noexcept = default;
+WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
+
+void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin) {
+  octomap::Pointcloud pc;
+  pc.reserve(points.size());
+  for (const auto& p : points) pc.push_back(p.x(), p.y(), p.z());
+  tree_->insertPointCloud(pc, octomap::point3d(origin.x(), origin.y(), origin.z()), options_.max_range_m,
+                          /*lazy_eval=*/false, /*discretize=*/false);
+  ++revision_;
+}
+
+double WorldModel::occupancy(const Eigen::Vector3d& p) const {
+  const octomap::OcTreeNode* n = tree_->search(p.x(), p.y(), p.z());
+  return n ? n->getOccupancy() : 0.5;
+}
+
+bool WorldModel::isObserved(const Eigen::Vector3d& p) const { return tree_->search(p.x(), p.y(), p.z()) != nullptr; }
+
+template <class Fn>
+static void forEachCellKey(const octomap::OcTree& tree, const Box3d& box, Fn&& fn) {
+  const double res = tree.getResolution();
+  long lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) centreRange(box.min()[a], box.max()[a], res, lo[a], hi[a]);
+  const long offset = static_cast<long>(tree.coordToKey(0.0));  // tree_max_val is protected
+  for (long z = lo[2]; z <= hi[2]; ++z)
+    for (long y = lo[1]; y <= hi[1]; ++y)
+      for (long x = lo[0]; x <= hi[0]; ++x)
+        fn(octomap::OcTreeKey(static_cast<octomap::key_type>(x + offset), static_cast<octomap::key_type>(y + offset),
+                              static_cast<octomap::key_type>(z + offset)));
+}
+
+std::size_t WorldModel::countUnknown(const Box3d& box) const {
+  std::size_t n = 0;
+  forEachCellKey(*tree_, box, [&](const octomap::OcTreeKey& k) { n += tree_->search(k) == nullptr; });
+  return n;
+}
+
+std::size_t WorldModel::countCells(const Box3d& box) const {
+  std::size_t n = 0;
+  forEachCellKey(*tree_, box, [&](const octomap::OcTreeKey&) { ++n; });
+  return n;
+}
+
+Box3d WorldModel::observedBounds() const {
+  if (tree_->size() == 0) return Box3d();
+  double x0, y0, z0, x1, y1, z1;
+  tree_->getMetricMin(x0, y0, z0);
+  tree_->getMetricMax(x1, y1, z1);
+  return Box3d(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1));
+}
+
+void WorldModel::saveBinary(const std::string& path) const {
+  writeFileAtomicallyVia(path, [&](const std::string& tmp) {
+    if (!tree_->writeBinaryConst(tmp)) throw IoError("cannot write map '" + path + "'");
+  });
+}
+
+WorldModel WorldModel::loadBinary(const std::string& path, const MapOptions& options) {
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw IoError("cannot open map '" + path + "': no such file or not readable");
+  probe.close();
+  octomap::OcTree tmp(0.1);
+  if (!tmp.readBinary(path)) throw IoError("'" + path + "' is not an OctoMap binary (.bt) file");
+  MapOptions o = options;
+  o.resolution_m = tmp.getResolution();
+  WorldModel m(o);
+  if (!m.tree_->readBinary(path)) throw IoError("'" + path + "' is not an OctoMap binary (.bt) file");
+  m.revision_ = 1;
+  return m;
+}
+
+OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {
+  revision_ = map.revision();
+  long lo[3], n[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<long>(std::floor(region.min()[a] / res_));
+    const long hi = static_cast<long>(std::ceil(region.max()[a] / res_));
+    n[a] = std::max(1L, hi - lo[a]);
+    origin_[a] = lo[a] * res_;
+  }
+  nx_ = static_cast<int>(n[0]);
+  ny_ = static_cast<int>(n[1]);
+  nz_ = static_cast<int>(n[2]);
+  p_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0.5f);
+  const octomap::OcTree& tree = map.octree();
+  if (tree.size() == 0) return;
+  const long offset = static_cast<long>(tree.coordToKey(0.0));  // tree_max_val is protected
+  auto key = [&](long i) { return static_cast<octomap::key_type>(i + offset); };
+  octomap::OcTreeKey kmin(key(lo[0]), key(lo[1]), key(lo[2]));
+  octomap::OcTreeKey kmax(key(lo[0] + n[0] - 1), key(lo[1] + n[1] - 1), key(lo[2] + n[2] - 1));
+  for (auto it = tree.begin_leafs_bbx(kmin, kmax), end = tree.end_leafs_bbx(); it != end; ++it) {
+    const float p = static_cast<float>(it->getOccupancy());
+    // A pruned leaf spans several cells: fill all of them inside the grid.
+    const octomap::OcTreeKey k = it.getIndexKey();
+    const long span = 1L << (tree.getTreeDepth() - it.getDepth());
+    long c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = std::max(0L, static_cast<long>(k[a]) - offset - lo[a]);
+      c1[a] = std::min(n[a], static_cast<long>(k[a]) - offset - lo[a] + span);
+    }
+    for (long z = c0[2]; z < c1[2]; ++z)
+      for (long y = c0[1]; y < c1[1]; ++y)
+        for (long x = c0[0]; x < c1[0]; ++x) p_[index(int(x), int(y), int(z))] = p;
+  }
+}
+
+}  // namespace vantage

@@ -1,0 +1,1 @@
+vantage_add_plugin(collision_checker octomap_clearance SOURCES octomap_clearance.cpp)

@@ -1,0 +1,156 @@
+// A point is free when it lies in the workspace and no obstacle cell (occupied, and optionally
+// unknown) is within the clearance. Queries are O(1): per map revision the checker computes a
+// Euclidean distance transform of the obstacle cells over the workspace (Felzenszwalb &
+// Huttenlocher's separable lower-envelope algorithm), so hill climbing and the 65,856-view grid
+// cost one lookup per view.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <octomap/OcTree.h>
+
+#include "vantage/context.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/world_model.hpp"
+
+namespace vantage::collision_checker {
+
+namespace {
+// "No obstacle": large but finite, so that the parabola intersections below stay exact.
+constexpr double kFar = 1e12;
+
+// 1-D squared distance transform of f (0 at obstacles, kFar elsewhere) into d.
+void edt1d(const double* f, int n, double* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
+  auto cross = [&](int q, int p) { return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p)); };
+  for (int q = 1; q < n; ++q) {
+    double s = cross(q, v[k]);
+    while (s <= z[k]) s = cross(q, v[--k]);  // z[0] = -inf ends the loop
+    v[++k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    d[q] = double(q - v[k]) * (q - v[k]) + f[v[k]];
+  }
+}
+}  // namespace
+
+class OctomapClearance : public CollisionChecker {
+ public:
+  static ParamSchema declareParameters() {
+    ParamSchema s;
+    s.addDouble("clearance_m", -1.0, "minimum distance to any obstacle cell's centre; < 0: uav.radius_m").withUnit("m");
+    s.addBool("unknown_is_occupied", false, "treat never-observed cells as obstacles (conservative)");
+    s.addDouble("occupied_threshold", 0.5, "cells with P above this are obstacles").range(0.5, 1.0);
+    s.addDouble("segment_step_m", 0.0, "sampling of path segments; 0 = half the map resolution").atLeast(0).withUnit("m");
+    return s;
+  }
+
+  void configure(MissionContext& ctx, const ParamSet& p) override {
+    ctx_ = &ctx;
+    clearance_ = p.getDouble("clearance_m") < 0 ? ctx.uav.radius_m : p.getDouble("clearance_m");
+    unknown_blocks_ = p.getBool("unknown_is_occupied");
+    threshold_ = p.getDouble("occupied_threshold");
+    step_ = p.getDouble("segment_step_m") > 0 ? p.getDouble("segment_step_m") : 0.5 * ctx.map->resolution();
+    revision_ = std::numeric_limits<std::uint64_t>::max();
+  }
+
+  bool isFree(const Eigen::Vector3d& p) override {
+    if (!ctx_->workspace.contains(p)) return false;
+    refresh();
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+      c[a] = int(std::floor((p[a] - origin_[a]) / res_));
+      if (c[a] < 0 || c[a] >= n_[a]) return false;
+    }
+    const float d2 = dist2_[(std::size_t(c[2]) * n_[1] + c[1]) * n_[0] + c[0]];
+    return d2 * res_ * res_ > clearance_ * clearance_;
+  }
+
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) override {
+    const double len = (b - a).norm();
+    const int steps = std::max(1, int(std::ceil(len / step_)));
+    for (int i = 0; i <= steps; ++i)
+      if (!isFree(a + (b - a) * (double(i) / steps))) return false;
+    return true;
+  }
+
+ private:
+  // Rebuilds the distance field when the map changed. Squared distances in cells, between cell
+  // centres; the grid spans the workspace plus the clearance so walls outside still count.
+  void refresh() {
+    const WorldModel& map = *ctx_->map;
+    if (revision_ == map.revision()) return;
+    revision_ = map.revision();
+    res_ = map.resolution();
+    Box3d region = ctx_->workspace;
+    region.extend(region.min() - Eigen::Vector3d::Constant(clearance_ + res_));
+    region.extend(region.max() + Eigen::Vector3d::Constant(clearance_ + res_));
+    long lo[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = long(std::floor(region.min()[a] / res_));
+      n_[a] = int(std::ceil(region.max()[a] / res_) - lo[a]);
+      origin_[a] = lo[a] * res_;
+    }
+    const float inf = float(kFar);
+    const std::size_t total = std::size_t(n_[0]) * n_[1] * n_[2];
+    dist2_.assign(total, unknown_blocks_ ? 0.0f : inf);
+    const octomap::OcTree& tree = map.octree();
+    if (tree.size() > 0) {
+      const long offset = long(tree.coordToKey(0.0));
+      auto key = [&](long i) { return octomap::key_type(i + offset); };
+      const octomap::OcTreeKey kmin(key(lo[0]), key(lo[1]), key(lo[2]));
+      const octomap::OcTreeKey kmax(key(lo[0] + n_[0] - 1), key(lo[1] + n_[1] - 1), key(lo[2] + n_[2] - 1));
+      for (auto it = tree.begin_leafs_bbx(kmin, kmax), end = tree.end_leafs_bbx(); it != end; ++it) {
+        const bool obstacle = it->getOccupancy() > threshold_;
+        if (!obstacle && !unknown_blocks_) continue;
+        const float value = obstacle ? 0.0f : inf;  // a known free cell clears the "unknown" default
+        const octomap::OcTreeKey k = it.getIndexKey();
+        const long span = 1L << (tree.getTreeDepth() - it.getDepth());
+        long c0[3], c1[3];
+        for (int a = 0; a < 3; ++a) {
+          c0[a] = std::max(0L, long(k[a]) - offset - lo[a]);
+          c1[a] = std::min(long(n_[a]), long(k[a]) - offset - lo[a] + span);
+        }
+        for (long z = c0[2]; z < c1[2]; ++z)
+          for (long y = c0[1]; y < c1[1]; ++y)
+            for (long x = c0[0]; x < c1[0]; ++x) dist2_[(std::size_t(z) * n_[1] + y) * n_[0] + x] = value;
+      }
+    }
+    // Separable EDT along x, y, z.
+    const int nmax = std::max({n_[0], n_[1], n_[2]});
+    std::vector<double> f(nmax), d(nmax), z(nmax + 1);
+    std::vector<int> v(nmax);
+    const std::size_t sx = 1, sy = std::size_t(n_[0]), sz = std::size_t(n_[0]) * n_[1];
+    const std::size_t stride[3] = {sx, sy, sz};
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      for (int j = 0; j < n_[w]; ++j)
+        for (int i = 0; i < n_[u]; ++i) {
+          const std::size_t base = std::size_t(i) * stride[u] + std::size_t(j) * stride[w];
+          for (int q = 0; q < n_[axis]; ++q) f[q] = dist2_[base + q * stride[axis]];
+          edt1d(f.data(), n_[axis], d.data(), v.data(), z.data());
+          for (int q = 0; q < n_[axis]; ++q) dist2_[base + q * stride[axis]] = float(d[q]);
+        }
+    }
+  }
+
+  MissionContext* ctx_ = nullptr;
+  double clearance_ = 0.2, threshold_ = 0.5, step_ = 0.0125, res_ = 0.025;
+  bool unknown_blocks_ = false;
+  std::uint64_t revision_ = 0;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  int n_[3] = {0, 0, 0};
+  std::vector<float> dist2_;
+};
+
+}  // namespace vantage::collision_checker
+
+VANTAGE_EXPORT_COLLISION_CHECKER(octomap_clearance, vantage::collision_checker::OctomapClearance,
+                                 "clearance from occupied (optionally unknown) map cells inside the workspace")

@@ -1,0 +1,1 @@
+vantage_add_plugin(initializer circular SOURCES circular.cpp)

@@ -1,0 +1,1 @@
+vantage_add_plugin(optimizer exhaustive_grid SOURCES exhaustive_grid.cpp)

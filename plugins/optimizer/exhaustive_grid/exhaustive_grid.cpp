@@ -1,0 +1,93 @@
+// The thesis' validation set (§5.2.1): an N x N x N grid around every initial view, best of all.
+#include "vantage/context.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/progress.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/optimizer.hpp"
+#include "vantage/roles/scorer.hpp"
+
+namespace vantage::optimizer {
+
+class ExhaustiveGrid : public Optimizer {
+ public:
+  static ParamSchema declareParameters() {
+    ParamSchema s;
+    s.addInt("n", 14, "grid points per axis around each initial view (thesis: 14)").range(1, 200);
+    s.addDouble("step_m", 0.1, "grid spacing (thesis: 0.1)").range(1e-3, 10).withUnit("m");
+    s.addInt("batch", 4096, "views per scorer call (bounds memory; any size gives the same scores)").range(1, 1000000);
+    return s;
+  }
+
+  void configure(MissionContext& ctx, const ParamSet& p) override {
+    if (!ctx.scorer || !ctx.collision) throw PluginError("exhaustive_grid needs a scorer and a collision checker");
+    ctx_ = &ctx;
+    n_ = int(p.getInt("n"));
+    step_ = p.getDouble("step_m");
+    batch_ = std::size_t(p.getInt("batch"));
+  }
+
+  OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
+    OptimizerResult res;
+    std::vector<EvaluatedView> grid;
+    grid.reserve(initial.size() * n_ * n_ * n_);
+    const double c = 0.5 * (n_ - 1);  // centred on the initial view
+    for (std::size_t k = 0; k < initial.size(); ++k)
+      for (int iz = 0; iz < n_; ++iz)
+        for (int iy = 0; iy < n_; ++iy)
+          for (int ix = 0; ix < n_; ++ix) {
+            View v = initial[k];
+            v.position_m += step_ * Eigen::Vector3d(ix - c, iy - c, iz - c);
+            const bool ok = ctx_->collision->isFree(v.position_m);
+            grid.push_back({v, 0.0, ok ? ViewKind::Grid : ViewKind::Rejected, int(k)});
+          }
+    std::vector<View> batch;
+    std::vector<std::size_t> index;
+    std::vector<double> out;
+    Progress progress("exhaustive_grid: scoring", grid.size());
+    auto flush = [&] {
+      out.assign(batch.size(), 0.0);
+      ctx_->scorer->scoreBatch(batch, out);
+      for (std::size_t i = 0; i < batch.size(); ++i) grid[index[i]].score = out[i];
+      res.evaluations += batch.size();
+      progress.advance(batch.size());
+      batch.clear();
+      index.clear();
+    };
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      if (grid[i].kind == ViewKind::Rejected) continue;
+      batch.push_back(grid[i].view);
+      index.push_back(i);
+      if (batch.size() == batch_) flush();
+    }
+    if (!batch.empty()) flush();
+    const EvaluatedView* best = nullptr;
+    for (const auto& g : grid)
+      if (g.kind != ViewKind::Rejected && (!best || g.score > best->score)) best = &g;
+    if (!best) {
+      res.status = OptimizerResult::Status::NoValidView;
+      res.message = "every grid view collides";
+      int seed = 0;
+      for (std::size_t i = 1; i < scores.size(); ++i)
+        if (scores[i] > scores[seed]) seed = int(i);
+      res.best = initial[seed];
+      res.seed_index = seed;
+    } else {
+      res.best = best->view;
+      res.best_score = best->score;
+      res.seed_index = best->seed_index;
+    }
+    res.evaluated = std::move(grid);
+    return res;
+  }
+
+ private:
+  MissionContext* ctx_ = nullptr;
+  int n_ = 14;
+  double step_ = 0.1;
+  std::size_t batch_ = 4096;
+};
+
+}  // namespace vantage::optimizer
+
+VANTAGE_EXPORT_OPTIMIZER(exhaustive_grid, vantage::optimizer::ExhaustiveGrid,
+                         "thesis validation set: N^3 grid around every initial view, best of all")

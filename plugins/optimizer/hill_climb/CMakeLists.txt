@@ -1,0 +1,1 @@
+vantage_add_plugin(optimizer hill_climb SOURCES hill_climb.cpp)

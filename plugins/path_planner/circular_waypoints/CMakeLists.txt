@@ -1,0 +1,1 @@
+vantage_add_plugin(path_planner circular_waypoints SOURCES circular_waypoints.cpp)

@@ -1,0 +1,99 @@
+// Thesis §4.5, Fig. 4.6: the circular views are safe waypoints that keep the object in view. The
+// UAV travels along the circle, through the views between the one nearest to it and the one the
+// next best view grew from, then to the next best view.
+#include <chrono>
+#include <cmath>
+
+#include "vantage/context.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/path_planner.hpp"
+
+namespace vantage::path_planner {
+
+class CircularWaypoints : public PathPlanner {
+ public:
+  static ParamSchema declareParameters() {
+    ParamSchema s;
+    s.addString("on_collision", "skip", "a circle waypoint that collides is skipped, or the plan fails")
+        .oneOf({"skip", "fail"});
+    s.addBool("check_segments", true, "check every straight segment with the collision checker");
+    return s;
+  }
+
+  void configure(MissionContext& ctx, const ParamSet& p) override {
+    if (!ctx.collision) throw PluginError("circular_waypoints needs a collision checker");
+    ctx_ = &ctx;
+    skip_ = p.getString("on_collision") == "skip";
+    check_segments_ = p.getBool("check_segments");
+  }
+
+  PlanResult plan(const PlanRequest& req) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanResult res = planImpl(req);
+    res.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  }
+
+ private:
+  PlanResult planImpl(const PlanRequest& req) {
+    PlanResult res;
+    const auto& circle = ctx_->initial_views;
+    CollisionChecker& cc = *ctx_->collision;
+    if (!cc.isFree(req.goal.position_m)) {
+      res.status = PlanResult::Status::InvalidGoal;
+      res.message = "the goal view collides or lies outside the workspace";
+      return res;
+    }
+    const int n = int(circle.size());
+    auto nearest = [&](const Eigen::Vector3d& p) {
+      int best = 0;
+      for (int i = 1; i < n; ++i)
+        if ((circle[i].position_m - p).norm() < (circle[best].position_m - p).norm()) best = i;
+      return best;
+    };
+    std::vector<View> wps;
+    if (n > 0) {
+      const int from = nearest(req.start.position_m);
+      const int to = (req.goal_seed_index >= 0 && req.goal_seed_index < n) ? req.goal_seed_index : nearest(req.goal.position_m);
+      const int fwd = ((to - from) % n + n) % n;  // steps counter-clockwise
+      const int dir = fwd <= n - fwd ? 1 : -1;
+      const int steps = dir > 0 ? fwd : n - fwd;
+      for (int s = 0; s <= steps; ++s) {
+        const View& w = circle[((from + dir * s) % n + n) % n];
+        if ((w.position_m - req.start.position_m).norm() < 1e-3) continue;  // already there
+        if ((w.position_m - req.goal.position_m).norm() < 1e-3) continue;  // the goal itself comes last
+        if (!cc.isFree(w.position_m)) {
+          if (skip_) continue;
+          res.status = PlanResult::Status::Blocked;
+          res.message = "circle waypoint " + std::to_string(((from + dir * s) % n + n) % n) + " collides";
+          return res;
+        }
+        wps.push_back(w);
+      }
+    }
+    wps.push_back(req.goal);
+    if (check_segments_) {
+      Eigen::Vector3d prev = req.start.position_m;
+      for (std::size_t i = 0; i < wps.size(); ++i) {
+        if (!cc.isSegmentFree(prev, wps[i].position_m)) {
+          res.status = PlanResult::Status::Blocked;
+          res.message = "segment to waypoint " + std::to_string(i) + " of " + std::to_string(wps.size()) + " collides";
+          return res;
+        }
+        prev = wps[i].position_m;
+      }
+    }
+    res.length_m = pathLength(req.start, wps);
+    res.waypoints = std::move(wps);
+    return res;
+  }
+
+  MissionContext* ctx_ = nullptr;
+  bool skip_ = true, check_segments_ = true;
+};
+
+}  // namespace vantage::path_planner
+
+VANTAGE_EXPORT_PATH_PLANNER(circular_waypoints, vantage::path_planner::CircularWaypoints,
+                            "thesis Fig. 4.6: along the circle of initial views, then to the next best view")

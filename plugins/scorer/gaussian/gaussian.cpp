@@ -1,0 +1,49 @@
+// Thesis Eq. 4.4: every target cell a ray reaches adds a Gaussian of its occupancy probability.
+#include <cmath>
+
+#include "vantage/context.hpp"
+#include "vantage/roles/scorer.hpp"
+#include "vantage/view_ray_caster.hpp"
+#include "vantage/world_model.hpp"
+
+namespace vantage::scorer {
+
+class Gaussian : public Scorer {
+ public:
+  static ParamSchema declareParameters() {
+    ParamSchema s;
+    s.addDouble("mu", 0.5, "mean of the Gaussian: the occupancy that is worth most (unknown)").range(0, 1);
+    s.addDouble("sigma", 0.1, "standard deviation of the Gaussian (thesis sigma0)").range(1e-4, 10);
+    s.addDouble("k", 1.0, "scale of g(x); the printed constant is garbled, only relative scores matter").range(1e-9, 1e9);
+    s.addDouble("occupied_threshold", 0.8, "a ray stops at the first cell with P above this (thesis T)").range(0.5, 1.0);
+    s.addInt("ray_step_px", 0, "cast one ray per N x N pixels; 0 = camera.ray_step_px").range(0, 1000).withUnit("px");
+    return s;
+  }
+
+  void configure(MissionContext& ctx, const ParamSet& p) override {
+    ctx_ = &ctx;
+    mu_ = p.getDouble("mu");
+    const double sigma = p.getDouble("sigma");
+    scale_ = p.getDouble("k") / std::sqrt(2.0 * kPi * sigma * sigma);
+    inv_two_var_ = 1.0 / (2.0 * sigma * sigma);
+    caster_.configure(ctx.camera, int(p.getInt("ray_step_px")), p.getDouble("occupied_threshold"), ctx.target.box());
+  }
+
+  void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
+    const double mu = mu_, a = scale_, b = inv_two_var_;
+    caster_.scoreBatch(*ctx_->map, views, scores, ctx_->threads, [mu, a, b](std::size_t, float p) {
+      const double d = double(p) - mu;
+      return a * std::exp(-d * d * b);
+    });
+  }
+
+ private:
+  MissionContext* ctx_ = nullptr;
+  ViewRayCaster caster_;
+  double mu_ = 0.5, scale_ = 1.0, inv_two_var_ = 50.0;
+};
+
+}  // namespace vantage::scorer
+
+VANTAGE_EXPORT_SCORER(gaussian, vantage::scorer::Gaussian,
+                      "thesis Eq. 4.4: sum of a Gaussian of each reached target cell's occupancy")
