@@ -164,10 +164,12 @@ class RunLog {
     if (dir.empty()) return;
     auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(dir + "/log.txt", /*truncate=*/true);
     file->set_level(spdlog::level::debug);
+    // The console keeps the level the user chose; the file gets debug and above.
     std::vector<spdlog::sink_ptr> sinks = previous_->sinks();
+    for (auto& s : sinks) s->set_level(previous_->level());
     sinks.push_back(file);
     auto logger = std::make_shared<spdlog::logger>("vantage", sinks.begin(), sinks.end());
-    logger->set_level(std::min(previous_->level(), spdlog::level::debug));
+    logger->set_level(spdlog::level::debug);
     logger->flush_on(spdlog::level::info);
     spdlog::set_default_logger(logger);
   }

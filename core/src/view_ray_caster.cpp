@@ -9,6 +9,7 @@ void ViewRayCaster::configure(const CameraModel& camera, int ray_step_px, double
   CameraModel c = camera;
   if (ray_step_px > 0) c.ray_step_px = ray_step_px;
   rays_ = c.subsampledRays();
+  near_m_ = c.near_m;
   far_m_ = c.far_m;
   occupied_ = static_cast<float>(occupied_threshold);
   target_ = target_box;

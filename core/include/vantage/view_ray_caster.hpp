@@ -2,7 +2,7 @@
 // Shared machinery of ray-casting scorers: per batch a dense snapshot of the map (cached by map
 // revision), per view the camera's subsampled rays, per ray Amanatides-Woo traversal. A ray is
 // stopped by the first cell with P > occupied_threshold, also outside the target volume; only the
-// cells inside the target volume are passed to the scorer's kernel. Kernels are templates: no
+// cells inside the target volume and at depths in [near, far] are passed to the scorer's kernel. Kernels are templates: no
 // virtual call or allocation per ray or voxel.
 #include <mutex>
 #include <vector>
@@ -47,7 +47,7 @@ class ViewRayCaster {
 
  private:
   std::vector<Eigen::Vector3d> rays_;  // camera frame, z = 1
-  double far_m_ = 3.0;
+  double near_m_ = 0.35, far_m_ = 3.0;
   float occupied_ = 0.8f;
   Box3d target_;
   OccupancyGrid grid_;
@@ -65,7 +65,9 @@ double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Ker
     // The ray's z is 1 in the camera frame, so its parameter is the depth and far_m bounds it.
     const Eigen::Vector3d dir = R * ray_cam;
     double t0, t1;
-    if (!clipRayToBox(target_, o, dir, 0.0, far_m_, t0, t1)) continue;
+    // Only depths in [near, far] are observable (the frustum of METHOD.md); cells nearer than
+    // near_m can still occlude.
+    if (!clipRayToBox(target_, o, dir, near_m_, far_m_, t0, t1)) continue;
     bool blocked = false;
     if (t0 > 0.0)
       grid.traverse(o, dir, 0.0, t0, [&](std::size_t, float p, double t) {

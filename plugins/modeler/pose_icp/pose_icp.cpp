@@ -2,6 +2,8 @@
 // refine with ICP (or GICP) against the model built so far, fuse, voxel-filter, remove outliers.
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include <pcl/filters/crop_box.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -52,19 +54,44 @@ Cloud::Ptr crop(const Cloud::Ptr& in, const Box3d& box) {
 double rotationAngle(const Eigen::Matrix3d& R) {
   return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
 }
+
+// Rigid transform that best maps the refined camera positions onto the pose priors (Umeyama,
+// no scale); a translation only when the positions are too few or collinear.
+Eigen::Matrix4d alignToPriors(const std::vector<Pose>& refined, const std::vector<const Capture*>& captures) {
+  const int n = int(refined.size());
+  Eigen::Matrix3Xd src(3, n), dst(3, n);
+  for (int k = 0; k < n; ++k) {
+    src.col(k) = refined[k].translation();
+    dst.col(k) = captures[k]->T_world_camera_estimated.translation();
+  }
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  if (n == 0) return T;
+  const Eigen::Vector3d mean_src = src.rowwise().mean(), mean_dst = dst.rowwise().mean();
+  if (n >= 3) {
+    const Eigen::Matrix3Xd centred = src.colwise() - mean_src;
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(centred * centred.transpose());
+    if (svd.singularValues()(1) > 1e-6 * std::max(1.0, svd.singularValues()(0))) return Eigen::umeyama(src, dst, false);
+  }
+  T.block<3, 1>(0, 3) = mean_dst - mean_src;
+  return T;
+}
 }  // namespace
 
 class PoseIcp : public Modeler {
  public:
   static ParamSchema declareParameters() {
     ParamSchema s;
-    s.addString("method", "icp", "refinement: icp (point-to-point), gicp (generalized), none (pose prior only)")
+    s.addString("method", "gicp", "refinement: icp (point-to-point), gicp (generalized), none (pose prior only)")
         .oneOf({"icp", "gicp", "none"});
     s.addBool("use_help_clouds", true, "register and fuse the help clouds too (more overlap between views)");
     s.addDouble("crop_margin_m", 0.10, "clouds are cropped to the target volume grown by this").range(0, 10).withUnit("m");
     s.addDouble("registration_voxel_m", 0.005, "voxel size of the clouds ICP aligns").range(1e-4, 1).withUnit("m");
     s.addDouble("max_correspondence_m", 0.05, "ICP correspondence distance").range(1e-4, 10).withUnit("m");
     s.addInt("max_iterations", 60, "ICP iterations per cloud").range(1, 10000);
+    s.addDouble("max_correction_m", 0.15, "a correction moving the cloud further than this is rejected (prior kept)")
+        .range(0, 10).withUnit("m");
+    s.addDouble("max_correction_deg", 10.0, "a correction rotating the cloud more than this is rejected (prior kept)")
+        .range(0, 180).withUnit("deg");
     s.addDouble("model_voxel_m", 0.003, "voxel size of the fused model").range(1e-4, 1).withUnit("m");
     s.addInt("outlier_neighbours", 16, "statistical outlier removal: neighbours (0 disables)").range(0, 1000);
     s.addDouble("outlier_stddev", 2.0, "statistical outlier removal: std-dev multiplier").range(0.1, 100);
@@ -79,6 +106,8 @@ class PoseIcp : public Modeler {
     reg_voxel_ = float(p.getDouble("registration_voxel_m"));
     max_corr_ = p.getDouble("max_correspondence_m");
     max_iter_ = int(p.getInt("max_iterations"));
+    max_corr_m_ = p.getDouble("max_correction_m");
+    max_corr_rad_ = p.getDouble("max_correction_deg") * M_PI / 180.0;
     model_voxel_ = float(p.getDouble("model_voxel_m"));
     outlier_k_ = int(p.getInt("outlier_neighbours"));
     outlier_std_ = p.getDouble("outlier_stddev");
@@ -90,10 +119,13 @@ class PoseIcp : public Modeler {
     region.extend(region.min() - Eigen::Vector3d::Constant(margin_));
     region.extend(region.max() + Eigen::Vector3d::Constant(margin_));
     Cloud::Ptr model(new Cloud), model_ds(new Cloud);
-    // The first cloud anchors the model's frame; errors are measured in that frame, so that a
-    // model consistent up to the anchor's own pose error counts as registered.
+    // The first cloud starts the model; every later one is registered to the model so far. The
+    // model is then rigidly consistent, in the frame of the first cloud's pose; a final
+    // least-squares alignment of all refined poses to all pose priors puts it back into the
+    // world frame, with the priors' errors averaged out instead of the first one inherited.
     bool anchored = false;
-    Pose anchor_correction = Pose::Identity();  // true_0 * refined_0^-1
+    std::vector<Pose> refined_poses;
+    std::vector<const Capture*> used;
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
       if (c.kind == CaptureKind::Help && !use_help_) continue;
@@ -118,33 +150,50 @@ class PoseIcp : public Modeler {
           if (converged) correction = icp.getFinalTransformation();
         }
       }
-      Pose refined(Eigen::Matrix4d(correction.cast<double>() * c.T_world_camera_estimated.matrix()));
-      if (!anchored) {
-        anchor_correction = c.T_world_camera_true * refined.inverse();
-        anchored = true;
+      // ICP on near-symmetric objects can slide or spin into a wrong minimum: a correction larger
+      // than the pose prior can be wrong by is rejected and the prior kept.
+      if (converged && anchored) {
+        const Eigen::Matrix4d d = correction.cast<double>();
+        if (d.block<3, 1>(0, 3).norm() > max_corr_m_ || rotationAngle(d.block<3, 3>(0, 0)) > max_corr_rad_) {
+          correction.setIdentity();
+          converged = false;
+        }
       }
+      anchored = true;
+      refined_poses.emplace_back(Eigen::Matrix4d(correction.cast<double>() * c.T_world_camera_estimated.matrix()));
+      used.push_back(&c);
       CloudRegistration reg;
       reg.index = int(i);
       reg.kind = c.kind;
       reg.converged = converged;
-      const Pose prior_in_truth = anchor_correction * c.T_world_camera_estimated;
-      const Pose refined_in_truth = anchor_correction * refined;
-      reg.prior_error_m = (prior_in_truth.translation() - c.T_world_camera_true.translation()).norm();
-      reg.refined_error_m = (refined_in_truth.translation() - c.T_world_camera_true.translation()).norm();
-      reg.prior_error_rad = rotationAngle(prior_in_truth.linear().transpose() * c.T_world_camera_true.linear());
-      reg.refined_error_rad = rotationAngle(refined_in_truth.linear().transpose() * c.T_world_camera_true.linear());
       res.registrations.push_back(reg);
       Cloud moved;
       pcl::transformPointCloud(*cloud, moved, correction);
       *model += moved;
-      model_ds = voxel(model, reg_voxel_);
+      Cloud::Ptr moved_ds(new Cloud);
+      pcl::transformPointCloud(*ds, *moved_ds, correction);
+      *model_ds += *moved_ds;
+      model_ds = voxel(model_ds, reg_voxel_);
     }
     if (model->empty()) {
       res.status = ModelResult::Status::Failed;
       res.message = "no captured point lies near the target";
       return res;
     }
-    Cloud::Ptr fused = crop(voxel(model, model_voxel_), ctx_->target.box());
+    const Eigen::Matrix4d align = alignToPriors(refined_poses, used);
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      CloudRegistration& reg = res.registrations[k];
+      const Pose& truth = used[k]->T_world_camera_true;
+      const Pose& prior = used[k]->T_world_camera_estimated;
+      const Pose refined(Eigen::Matrix4d(align * refined_poses[k].matrix()));
+      reg.prior_error_m = (prior.translation() - truth.translation()).norm();
+      reg.refined_error_m = (refined.translation() - truth.translation()).norm();
+      reg.prior_error_rad = rotationAngle(prior.linear().transpose() * truth.linear());
+      reg.refined_error_rad = rotationAngle(refined.linear().transpose() * truth.linear());
+    }
+    Cloud::Ptr aligned_model(new Cloud);
+    pcl::transformPointCloud(*model, *aligned_model, Eigen::Matrix4f(align.cast<float>()));
+    Cloud::Ptr fused = crop(voxel(aligned_model, model_voxel_), ctx_->target.box());
     if (outlier_k_ > 0 && int(fused->size()) > outlier_k_) {
       Cloud::Ptr clean(new Cloud);
       pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
@@ -175,11 +224,12 @@ class PoseIcp : public Modeler {
   }
 
   MissionContext* ctx_ = nullptr;
-  std::string method_ = "icp";
+  std::string method_ = "gicp";
   bool use_help_ = true;
   double margin_ = 0.1, max_corr_ = 0.05, outlier_std_ = 2.0;
   float reg_voxel_ = 0.005f, model_voxel_ = 0.003f;
   int max_iter_ = 60, outlier_k_ = 16;
+  double max_corr_m_ = 0.15, max_corr_rad_ = 0.17;
 };
 
 }  // namespace vantage::modeler
