@@ -23,6 +23,7 @@ function(vantage_add_plugin role name)
   endif()
   set_target_properties(${target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  set_property(GLOBAL APPEND PROPERTY VANTAGE_PLUGIN_TARGETS ${target})
   if(NOT P_NO_INSTALL AND DEFINED VANTAGE_PLUGIN_SUBDIR)
     install(TARGETS ${target} LIBRARY DESTINATION ${VANTAGE_PLUGIN_SUBDIR})
   endif()

@@ -1,0 +1,50 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test plugins, each in a folder of its own so the registry can be pointed at one case.
+set(TEST_PLUGIN_ROOT ${PROJECT_BINARY_DIR}/tests/plugins)
+foreach(case good duplicate throws wrong_abi)
+  add_subdirectory(test_plugins/${case})
+endforeach()
+# A library in the plugin folder that exports no plugin.
+add_library(vantage_test_nosymbol MODULE test_plugins/nosymbol/nosymbol.cpp)
+set_target_properties(vantage_test_nosymbol PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_ROOT}/nosymbol)
+
+add_library(vantage_test_support STATIC support/test_support.cpp)
+target_link_libraries(vantage_test_support PUBLIC vantage_core GTest::gtest)
+target_include_directories(vantage_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(vantage_test_support PUBLIC
+  VANTAGE_TEST_PLUGIN_DIR="${VANTAGE_BUILD_PLUGIN_DIR}"
+  VANTAGE_TEST_PLUGIN_ROOT="${TEST_PLUGIN_ROOT}"
+  VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/core/data"
+  VANTAGE_CLI="$<TARGET_FILE:vantage>")
+target_compile_options(vantage_test_support PUBLIC ${VANTAGE_WARNINGS})
+
+# vantage_test(<name> LABEL <unit|integration|slow> SOURCES ...)
+function(vantage_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE vantage_test_support GTest::gtest_main)
+  # Plugins must be built before a test loads them.
+  add_dependencies(${name} vantage vantage_test_nosymbol)
+  get_property(plugins GLOBAL PROPERTY VANTAGE_PLUGIN_TARGETS)
+  if(plugins)
+    add_dependencies(${name} ${plugins})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vantage_test(test_core_unit LABEL unit SOURCES
+  core/test_parameters.cpp core/test_camera.cpp core/test_target.cpp core/test_world_model.cpp
+  core/test_occupancy_grid.cpp core/test_io.cpp core/test_scene.cpp)
+vantage_test(test_config LABEL unit SOURCES core/test_config.cpp)
+vantage_test(test_registry LABEL unit SOURCES core/test_registry.cpp)
+vantage_test(test_thesis_plugins LABEL unit SOURCES
+  plugins/initializer/test_circular.cpp plugins/scorer/test_gaussian.cpp plugins/optimizer/test_hill_climb.cpp
+  plugins/optimizer/test_exhaustive_grid.cpp plugins/collision_checker/test_octomap_clearance.cpp
+  plugins/path_planner/test_circular_waypoints.cpp plugins/executor/test_sim_uav.cpp)
+vantage_test(test_conformance LABEL unit SOURCES conformance/test_conformance.cpp)
+vantage_test(test_modeler LABEL integration SOURCES plugins/modeler/test_pose_icp.cpp)
+vantage_test(test_missions LABEL integration SOURCES integration/test_missions.cpp)
+vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)

@@ -64,17 +64,16 @@ sim::Scene buildScene(const MissionConfig& cfg) {
 
 // The "given map" of thesis §1: every surface of the scene but the target, as occupied cells.
 void insertEnvironmentPrior(WorldModel& map, const sim::Scene& scene, const Box3d& region) {
-  octomap::OcTree& tree = map.octree();
   const double res = map.resolution();
   for (const auto& o : scene.objects()) {
     if (o.is_target) continue;
     const std::size_t n = static_cast<std::size_t>(o.mesh.area() / (0.25 * res * res)) + 1;
     for (const auto& p : sampleSurface(o.mesh, std::min<std::size_t>(n, 4000000), 7)) {
       if (!region.contains(p.cast<double>())) continue;
-      tree.updateNode(octomap::point3d(p.x(), p.y(), p.z()), tree.getClampingThresMaxLog(), true);
+      map.setCell(p.cast<double>(), map.options().clamp_max);
     }
   }
-  tree.updateInnerOccupancy();
+  map.finishEdits();
 }
 
 nlohmann::json viewJson(const View& v) {

@@ -1,5 +1,6 @@
 #include "vantage/world_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -39,6 +40,16 @@ void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const E
   for (const auto& p : points) pc.push_back(p.x(), p.y(), p.z());
   tree_->insertPointCloud(pc, octomap::point3d(origin.x(), origin.y(), origin.z()), options_.max_range_m,
                           /*lazy_eval=*/false, /*discretize=*/false);
+  ++revision_;
+}
+
+void WorldModel::setCell(const Eigen::Vector3d& p, double probability) {
+  const double q = std::clamp(probability, options_.clamp_min, options_.clamp_max);
+  tree_->setNodeValue(octomap::point3d(p.x(), p.y(), p.z()), float(std::log(q / (1.0 - q))), /*lazy_eval=*/true);
+}
+
+void WorldModel::finishEdits() {
+  tree_->updateInnerOccupancy();
   ++revision_;
 }
 

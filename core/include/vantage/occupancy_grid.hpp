@@ -76,9 +76,9 @@ void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3
                              double t_end, Kernel&& kernel) const {
   double t0, t1;
   if (!clipRayToBox(bounds(), origin, dir, t_begin, t_end, t0, t1)) return;
-  // Start cell: the point a hair inside the clipped segment, so rounding cannot pick a cell
-  // outside the grid.
-  const Eigen::Vector3d start = origin + dir * t0;
+  // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly
+  // on a cell face (a box aligned with the map) starts in the cell behind the face.
+  const Eigen::Vector3d start = origin + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0)));
   int cell[3], step[3], limit[3] = {nx_, ny_, nz_};
   double t_next[3], t_delta[3];
   for (int a = 0; a < 3; ++a) {
@@ -101,7 +101,9 @@ void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3
     }
   }
   double t = t0;
-  while (t <= t1) {
+  // A cell entered at t1 (up to rounding of the boundary sums) has no length inside the segment.
+  const double t_stop = t1 - 1e-9;
+  while (t < t_stop) {
     const std::size_t idx = index(cell[0], cell[1], cell[2]);
     if (!kernel(idx, p_[idx], t)) return;
     // Advance along the axis whose boundary comes first.

@@ -35,6 +35,12 @@ class WorldModel {
   /// misses along the ray, a hit at its end point. L(n|z1:t) = L(n|z1:t-1) + L(n|zt), clamped.
   void insertCloud(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world);
 
+  /// Sets the leaf containing `p_world` to `probability` (clamped), e.g. for a prior map or a
+  /// hand-built test map. Call finishEdits() after a batch of edits.
+  void setCell(const Eigen::Vector3d& p_world, double probability);
+  /// Propagates edits to the inner nodes and bumps the revision.
+  void finishEdits();
+
   /// Occupancy probability of the leaf containing `p_world`; 0.5 when never observed.
   double occupancy(const Eigen::Vector3d& p_world) const;
   bool isObserved(const Eigen::Vector3d& p_world) const;
@@ -57,7 +63,6 @@ class WorldModel {
   static WorldModel loadBinary(const std::string& path, const MapOptions& options = {});
 
   const octomap::OcTree& octree() const { return *tree_; }
-  octomap::OcTree& octree() { return *tree_; }
 
  private:
   MapOptions options_;

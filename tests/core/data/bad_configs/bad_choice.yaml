@@ -1,0 +1,3 @@
+executor:
+  type: sim_uav
+  positioning: laser

@@ -1,0 +1,3 @@
+scorer:
+  type: gaussian
+  sigma: -0.1

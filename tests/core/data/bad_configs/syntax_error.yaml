@@ -1,0 +1,5 @@
+scene:
+  name: thesis_validation
+scorer:
+  type: gaussian
+  sigma: [0.1

@@ -1,0 +1,2 @@
+scorer:
+  type: gaussain

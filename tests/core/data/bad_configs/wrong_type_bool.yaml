@@ -1,0 +1,2 @@
+output:
+  save_map: perhaps

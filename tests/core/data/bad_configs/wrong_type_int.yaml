@@ -1,0 +1,3 @@
+initializer:
+  type: circular
+  n: 2.5

@@ -1,0 +1,3 @@
+optimizer:
+  type: hill_climb
+  step_m: fast

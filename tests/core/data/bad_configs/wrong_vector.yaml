@@ -1,0 +1,2 @@
+target:
+  center: [0, 0]

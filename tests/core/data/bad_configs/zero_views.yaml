@@ -1,0 +1,2 @@
+termination:
+  max_views: 0

@@ -1,0 +1,96 @@
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "vantage/occupancy_grid.hpp"
+#include "vantage/world_model.hpp"
+
+using namespace vantage;
+
+TEST(OccupancyGrid, SnapshotMatchesTheMap) {
+  WorldModel map;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<Eigen::Vector3d> cells;
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Vector3d p(u(rng), u(rng), 1.0 + u(rng));
+    map.setCell(p, i % 2 ? 0.9 : 0.2);
+    cells.push_back(p);
+  }
+  map.finishEdits();
+  const OccupancyGrid grid(map, Box3d(Eigen::Vector3d(-0.6, -0.6, 0.4), Eigen::Vector3d(0.6, 0.6, 1.6)));
+  EXPECT_EQ(grid.nx(), 48);
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d p = k < 200 ? cells[k] : Eigen::Vector3d(u(rng), u(rng), 1.0 + u(rng));
+    int c[3];
+    for (int a = 0; a < 3; ++a) c[a] = int(std::floor((p[a] - grid.origin()[a]) / grid.resolution()));
+    EXPECT_NEAR(grid.at(c[0], c[1], c[2]), map.occupancy(p), 1e-6);
+  }
+}
+
+TEST(OccupancyGrid, AxisRayVisitsCellsInOrder) {
+  WorldModel map;
+  const OccupancyGrid grid(map, Box3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.25, 0.1, 0.1)));
+  std::vector<std::size_t> seen;
+  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t idx, float p, double) {
+    EXPECT_FLOAT_EQ(p, 0.5f);
+    seen.push_back(idx);
+    return true;
+  });
+  ASSERT_EQ(seen.size(), 10u);  // the ray enters at x = 0 and crosses 10 cells of 2.5 cm
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(seen[i], grid.index(i, 0, 0));
+  // The kernel stops the ray.
+  int visited = 0;
+  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t, float, double) { return ++visited < 3; });
+  EXPECT_EQ(visited, 3);
+}
+
+// Amanatides-Woo against dense sampling: the traversal is 6-connected, starts and ends in the
+// cells of its end points, and contains every cell a fine sampling of the segment lands in.
+TEST(OccupancyGrid, TraversalAgreesWithDenseSampling) {
+  WorldModel map;
+  const Box3d region(Eigen::Vector3d(-0.5, -0.5, -0.5), Eigen::Vector3d(0.5, 0.5, 0.5));
+  const OccupancyGrid grid(map, region);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.45, 0.45);
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    int c[3];
+    for (int a = 0; a < 3; ++a) c[a] = int(std::floor((p[a] - grid.origin()[a]) / grid.resolution()));
+    return grid.index(c[0], c[1], c[2]);
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d d = b - a;
+    std::vector<std::size_t> cells;
+    grid.traverse(a, d, 0.0, 1.0, [&](std::size_t idx, float, double) {
+      cells.push_back(idx);
+      return true;
+    });
+    ASSERT_FALSE(cells.empty());
+    EXPECT_EQ(cells.front(), cellOf(a));
+    EXPECT_EQ(cells.back(), cellOf(b));
+    const std::set<std::size_t> set(cells.begin(), cells.end());
+    EXPECT_EQ(set.size(), cells.size()) << "a cell visited twice";
+    for (std::size_t i = 1; i < cells.size(); ++i) {
+      const std::size_t diff = cells[i] > cells[i - 1] ? cells[i] - cells[i - 1] : cells[i - 1] - cells[i];
+      const std::size_t nx = std::size_t(grid.nx()), nxy = nx * std::size_t(grid.ny());
+      EXPECT_TRUE(diff == 1 || diff == nx || diff == nxy) << "not 6-connected";
+    }
+    for (int s = 0; s <= 4000; ++s) {
+      const Eigen::Vector3d p = a + d * (s / 4000.0);
+      EXPECT_TRUE(set.count(cellOf(p))) << "sample " << s << " of trial " << trial;
+    }
+  }
+}
+
+TEST(OccupancyGrid, ClipRayToBox) {
+  const Box3d box(Eigen::Vector3d(1, -1, -1), Eigen::Vector3d(2, 1, 1));
+  double t0, t1;
+  ASSERT_TRUE(clipRayToBox(box, {0, 0, 0}, {1, 0, 0}, 0, 10, t0, t1));
+  EXPECT_DOUBLE_EQ(t0, 1.0);
+  EXPECT_DOUBLE_EQ(t1, 2.0);
+  EXPECT_FALSE(clipRayToBox(box, {0, 0, 0}, {-1, 0, 0}, 0, 10, t0, t1));
+  EXPECT_FALSE(clipRayToBox(box, {0, 0, 0}, {1, 0, 0}, 0, 0.5, t0, t1));  // too short
+  EXPECT_FALSE(clipRayToBox(box, {0, 2, 0}, {1, 0, 0}, 0, 10, t0, t1));   // parallel, outside
+}

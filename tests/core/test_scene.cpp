@@ -1,0 +1,128 @@
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/evaluation.hpp"
+#include "vantage/sim/depth_camera.hpp"
+#include "vantage/sim/scene.hpp"
+
+using namespace vantage;
+using namespace vantage::sim;
+
+TEST(Mesh, PrimitivesHaveTheirArea) {
+  EXPECT_NEAR(makeBox({1, 2, 3}).area(), 22.0, 1e-6);  // 2 (1*2 + 1*3 + 2*3)
+  // A 96-gon cylinder: lateral 2 pi r h and two caps, within the polygon's 0.1 % deficit.
+  const double r = 0.1, h = 0.2;
+  EXPECT_NEAR(makeCylinder(r, h, 96).area(), 2 * M_PI * r * h + 2 * M_PI * r * r, 2e-3 * (2 * M_PI * r * (r + h)));
+  const Box3d b = makeCylinder(r, h, 96).bounds();
+  EXPECT_NEAR(b.sizes().z(), 0.2, 1e-6);
+}
+
+TEST(Mesh, LoadsEveryFormatAndRejectsBadFiles) {
+  const std::string data = std::string(VANTAGE_TEST_DATA_DIR) + "/meshes/";
+  for (const char* f : {"tetra.obj", "tetra.off", "tetra.ply", "tetra.stl"}) {
+    const Mesh m = loadMesh(data + f);
+    EXPECT_EQ(m.triangles.size(), 4u) << f;
+    // The unit right tetrahedron: three right triangles of 1/2 and one of sqrt(3)/2.
+    EXPECT_NEAR(m.area(), 1.5 + std::sqrt(3.0) / 2, 1e-5) << f;
+  }
+  try {
+    loadMesh(data + "missing.ply");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.ply' does not exist"), std::string::npos);
+  }
+  try {
+    loadMesh(data + "broken.ply");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read mesh"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("broken.ply"), std::string::npos);
+  }
+  try {
+    loadMesh(data + "points_only.ply");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("points_only.ply' contains no triangles"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scene, BuiltinScenesPlaceTheTarget) {
+  const Scene s = makeBuiltinScene("thesis_validation");
+  EXPECT_TRUE(s.target.center_m.isApprox(Eigen::Vector3d(0, 0, 1.0)));
+  EXPECT_DOUBLE_EQ(s.target.radius_m, 0.1);
+  const Box3d b = s.targetMesh().bounds();
+  EXPECT_NEAR(b.min().z(), 0.9, 1e-6);
+  EXPECT_NEAR(b.max().z(), 1.1, 1e-6);
+  // A ray towards the axis hits the cylinder's side at x = r.
+  EXPECT_NEAR(s.intersect({2, 0, 1.0}, {-1, 0, 0}, 10), 1.9, 1e-5);
+  // Straight down next to the stand: the floor at z = 0.
+  EXPECT_NEAR(s.intersect({1, 1, 2}, {0, 0, -1}, 10), 2.0, 1e-5);
+  for (const auto& name : cageObjects()) {
+    const Scene c = makeBuiltinScene("cage", name);
+    const Box3d tb = c.targetMesh().bounds();
+    // Each procedural object fits its Table 5.4 bounding cylinder.
+    EXPECT_NEAR(tb.min().z(), c.target.center_m.z() - c.target.height_m / 2, 1e-5) << name;
+    EXPECT_LE(tb.max().z(), c.target.center_m.z() + c.target.height_m / 2 + 1e-5) << name;
+    EXPECT_LE((tb.max() - tb.min()).head<2>().maxCoeff(), 2 * c.target.radius_m + 1e-5) << name;
+  }
+  EXPECT_THROW(makeBuiltinScene("cage", "piano"), ConfigError);
+}
+
+TEST(Scene, ObjectMeshIsFittedToItsSize) {
+  const Scene s = makeBuiltinScene("thesis_validation", "", std::string(VANTAGE_TEST_DATA_DIR) + "/meshes/tetra.obj");
+  const Box3d b = s.targetMesh().bounds();
+  EXPECT_NEAR(b.min().z(), 0.9, 1e-5);
+  EXPECT_LE(b.sizes().z(), 0.2 + 1e-6);
+}
+
+TEST(DepthCamera, PlaneAtKnownDistance) {
+  Scene s;
+  Pose at = Pose::Identity();
+  at.translation() = Eigen::Vector3d(2.0 + 0.05, 0, 1);  // wall face at x = 2
+  s.add({"wall", transformed(makeBox({0.1, 20, 20}), at), false});
+  const CameraModel cam = CameraModel::primesense();
+  DepthNoise none;
+  none.enabled = false;
+  const View view({0, 0, 1}, 0.0, 0.0);  // looking along +x
+  std::mt19937_64 rng(1);
+  const auto exact = DepthCamera(s, cam, none, 4).capture(view.T_world_camera(), rng);
+  ASSERT_EQ(exact.size(), 160u * 120u);
+  for (const auto& p : exact) ASSERT_NEAR(p.z(), 2.0, 1e-5);
+  // With noise: sigma(2) = 0.0012 + 0.0019 * 1.6^2 = 0.006064 m.
+  const auto noisy = DepthCamera(s, cam, DepthNoise{}, 2).capture(view.T_world_camera(), rng);
+  double sum = 0, sq = 0;
+  for (const auto& p : noisy) sum += p.z(), sq += double(p.z()) * p.z();
+  const double mean = sum / noisy.size(), sd = std::sqrt(sq / noisy.size() - mean * mean);
+  EXPECT_NEAR(mean, 2.0, 3e-4);
+  EXPECT_NEAR(sd, 0.006064, 0.00025);
+  // Outside [near, far] nothing returns.
+  at.translation() = Eigen::Vector3d(0.3 + 0.05, 0, 1);
+  Scene close;
+  close.add({"wall", transformed(makeBox({0.1, 20, 20}), at), false});
+  EXPECT_TRUE(DepthCamera(close, cam, none, 8).capture(view.T_world_camera(), rng).empty());
+  at.translation() = Eigen::Vector3d(3.2 + 0.05, 0, 1);
+  Scene far;
+  far.add({"wall", transformed(makeBox({0.1, 20, 20}), at), false});
+  EXPECT_TRUE(DepthCamera(far, cam, none, 8).capture(view.T_world_camera(), rng).empty());
+}
+
+TEST(Evaluation, CoverageAndChamferOfKnownSets) {
+  const Mesh plane = makeBox({1, 1, 0.001});
+  const auto gt = sampleSurface(plane, 5000, 1);
+  // Downward faces are left out: only the top face (and thin sides) is sampled.
+  for (const auto& p : gt) ASSERT_GT(p.z(), -0.00051f);
+  std::vector<Eigen::Vector3f> half;
+  for (const auto& p : gt)
+    if (p.x() < 0) half.push_back(p);
+  EXPECT_NEAR(surfaceCoverage(gt, half, 0.001), 0.5, 0.03);
+  std::vector<Eigen::Vector3f> shifted = gt;
+  for (auto& p : shifted) p.z() += 0.01f;
+  const SurfaceMetrics m = compareToGroundTruth(gt, shifted, 0.02);
+  EXPECT_NEAR(m.accuracy_m, 0.01, 1e-3);
+  EXPECT_NEAR(m.completeness_m, 0.01, 1e-3);
+  EXPECT_NEAR(m.coverage, 1.0, 1e-9);
+}

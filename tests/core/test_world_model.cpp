@@ -1,0 +1,105 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/world_model.hpp"
+
+using namespace vantage;
+
+namespace {
+// One ray along +x through the centres of the cells of row (y, z) = (0, 0): from the centre of
+// cell x = 0 to the centre of cell x = 40 at 0.025 m.
+const Eigen::Vector3d kOrigin(0.0125, 0.0125, 0.0125);
+const Eigen::Vector3f kHit(1.0125f, 0.0125f, 0.0125f);
+const Eigen::Vector3d kFreeCell(0.5125, 0.0125, 0.0125);
+
+double prob(double logodds) { return 1.0 / (1.0 + std::exp(-logodds)); }
+double logit(double p) { return std::log(p / (1.0 - p)); }
+}  // namespace
+
+TEST(WorldModel, UnknownIsHalf) {
+  WorldModel map;
+  EXPECT_DOUBLE_EQ(map.occupancy({1, 2, 3}), 0.5);
+  EXPECT_FALSE(map.isObserved({1, 2, 3}));
+}
+
+TEST(WorldModel, LogOddsUpdateMatchesEquation31) {
+  WorldModel map;  // hit 0.7, miss 0.4, clamping [0.1192, 0.971]
+  // After k updates with the uniform prior, L = k * L(z) (Eq. 3.1 in log-odds form).
+  const double expected_hit[] = {0.7, prob(2 * logit(0.7)), prob(3 * logit(0.7)), prob(4 * logit(0.7)), 0.971};
+  const double expected_miss[] = {0.4, prob(2 * logit(0.4)), prob(3 * logit(0.4)), prob(4 * logit(0.4)), 0.1192};
+  // Hand values: 0.7, 0.84483, 0.92710, 0.96737, then 4 * 0.8473 + 0.8473 = 4.236 > logit(0.971): clamped.
+  EXPECT_NEAR(expected_hit[1], 0.844828, 1e-6);
+  EXPECT_NEAR(expected_miss[1], 0.307692, 1e-6);
+  for (int k = 0; k < 5; ++k) {
+    map.insertCloud({kHit}, kOrigin);
+    EXPECT_NEAR(map.occupancy(kHit.cast<double>()), expected_hit[k], 1e-4) << "update " << k + 1;
+    EXPECT_NEAR(map.occupancy(kFreeCell), expected_miss[k], 1e-4) << "update " << k + 1;
+  }
+  EXPECT_EQ(map.revision(), 5u);
+}
+
+TEST(WorldModel, SensorModelIsAParameter) {
+  MapOptions o;
+  o.prob_hit = 0.9;
+  o.prob_miss = 0.2;
+  WorldModel map(o);
+  map.insertCloud({kHit}, kOrigin);
+  EXPECT_NEAR(map.occupancy(kHit.cast<double>()), 0.9, 1e-5);
+  EXPECT_NEAR(map.occupancy(kFreeCell), 0.2, 1e-5);
+}
+
+TEST(WorldModel, CountsUnknownCellsInABox) {
+  WorldModel map;
+  const Box3d box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, 0.1, 0.1));  // 4 x 4 x 4 cells
+  EXPECT_EQ(map.countCells(box), 64u);
+  EXPECT_EQ(map.countUnknown(box), 64u);
+  map.insertCloud({kHit}, kOrigin);  // the ray crosses the 4 cells of row (0, 0) in the box
+  EXPECT_EQ(map.countUnknown(box), 60u);
+  // The thesis' 0.3 m target cube at 2.5 cm holds 12^3 cells.
+  EXPECT_EQ(map.countCells(Box3d(Eigen::Vector3d(-0.15, -0.15, 0.85), Eigen::Vector3d(0.15, 0.15, 1.15))), 1728u);
+}
+
+TEST(WorldModel, SetCellClampsAndBumpsRevision) {
+  WorldModel map;
+  map.setCell({0.3, 0.3, 0.3}, 0.99);
+  map.finishEdits();
+  EXPECT_NEAR(map.occupancy({0.3, 0.3, 0.3}), 0.971, 1e-4);
+  EXPECT_EQ(map.revision(), 1u);
+}
+
+TEST(WorldModel, SavesAndLoadsBinaryOctoMap) {
+  const std::string dir = test::tempDir("map");
+  WorldModel map;
+  map.insertCloud({kHit}, kOrigin);
+  map.saveBinary(dir + "/map.bt");
+  const WorldModel back = WorldModel::loadBinary(dir + "/map.bt");
+  EXPECT_DOUBLE_EQ(back.resolution(), 0.025);
+  // .bt keeps the maximum-likelihood state: occupied cells load at the upper clamp, free at the lower.
+  EXPECT_GT(back.occupancy(kHit.cast<double>()), 0.9);
+  EXPECT_LT(back.occupancy(kFreeCell), 0.2);
+  EXPECT_DOUBLE_EQ(back.occupancy({5, 5, 5}), 0.5);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/map.bt.tmp." + std::to_string(::getpid())));
+}
+
+TEST(WorldModel, LoadErrorsNameTheFile) {
+  const std::string dir = test::tempDir("badmap");
+  try {
+    WorldModel::loadBinary(dir + "/missing.bt");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.bt"), std::string::npos);
+  }
+  std::ofstream(dir + "/garbage.bt") << "not an octree";
+  try {
+    WorldModel::loadBinary(dir + "/garbage.bt");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("garbage.bt' is not an OctoMap"), std::string::npos);
+  }
+}

@@ -1,0 +1,80 @@
+// The `vantage` command as a user runs it.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+struct Result {
+  int code;
+  std::string out;
+};
+Result cli(const std::string& args) {
+  const std::string cmd = std::string(VANTAGE_CLI) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+}  // namespace
+
+TEST(Cli, HelpAndVersion) {
+  const Result r = cli("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* sub : {"run", "validate", "plugins", "describe"}) EXPECT_NE(r.out.find(sub), std::string::npos);
+  EXPECT_EQ(cli("run --help").code, 0);
+  EXPECT_NE(cli("--version").out.find("0.1.0"), std::string::npos);
+  EXPECT_NE(cli("").code, 0);  // a subcommand is required
+}
+
+TEST(Cli, ValidateReportsErrorsWithLocation) {
+  EXPECT_EQ(cli("validate " + vantage::test::sourcePath("configs/thesis.yaml")).code, 0);
+  const Result bad = cli("validate " + std::string(VANTAGE_TEST_DATA_DIR) + "/bad_configs/out_of_range.yaml");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("out_of_range.yaml:3:10: scorer.sigma = -0.1. Violated constraint"), std::string::npos) << bad.out;
+  const Result set = cli("validate " + vantage::test::sourcePath("configs/thesis.yaml") + " --set scorer.type=nope");
+  EXPECT_EQ(set.code, 2);
+  EXPECT_NE(set.out.find("unknown scorer 'nope'; available: "), std::string::npos) << set.out;
+  const Result printed = cli("validate " + vantage::test::sourcePath("configs/thesis.yaml") + " --print --set seed=4");
+  EXPECT_NE(printed.out.find("seed: 4"), std::string::npos);
+}
+
+TEST(Cli, PluginsAndDescribe) {
+  const Result list = cli("plugins --json");
+  ASSERT_EQ(list.code, 0) << list.out;
+  const auto j = nlohmann::json::parse(list.out);
+  bool found = false;
+  for (const auto& p : j["scorer"])
+    if (p["name"] == "gaussian") {
+      found = true;
+      EXPECT_EQ(p["parameters"][1]["name"], "sigma");
+      EXPECT_EQ(p["parameters"][1]["default"], "0.1");
+    }
+  EXPECT_TRUE(found);
+  const Result d = cli("describe hill_climb");
+  EXPECT_EQ(d.code, 0);
+  EXPECT_NE(d.out.find("step_m (double, m) = 0.1"), std::string::npos) << d.out;
+  EXPECT_NE(cli("describe map").out.find("resolution_m"), std::string::npos);
+  const Result none = cli("describe nothing_like_it");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.out.find("no plugin named 'nothing_like_it'; available:"), std::string::npos);
+}
+
+TEST(Cli, RunWritesTheRunDirectory) {
+  const std::string dir = vantage::test::tempDir("cli_run");
+  const Result r = cli("--log-level warn run " + vantage::test::sourcePath("configs/thesis.yaml") + " --out " + dir +
+                       " --seed 3 --set termination.max_views=1 --set output.save_clouds=false");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("unknown target cells"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+  EXPECT_EQ(r.out.find("[info]"), std::string::npos) << "--log-level warn hides info lines";
+  const Result missing = cli("run /no/such/config.yaml");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.out.find("/no/such/config.yaml: cannot open config file"), std::string::npos);
+}

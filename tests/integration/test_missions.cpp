@@ -1,0 +1,131 @@
+// End-to-end missions through the mission loop, with asserted, measured outcomes.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/mission.hpp"
+
+using namespace vantage;
+namespace fs = std::filesystem;
+
+namespace {
+MissionSummary run(const std::string& config, const std::string& dir, const std::vector<Override>& o = {}) {
+  const MissionConfig cfg = loadConfig(test::sourcePath(config), test::registry(), o);
+  RunOptions opt;
+  opt.out_dir = dir;
+  return runMission(cfg, test::registry(), opt);
+}
+
+std::size_t lines(const std::string& file) {
+  std::ifstream in(file);
+  std::size_t n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+}  // namespace
+
+// configs/thesis.yaml: measured on this scene (seed 1): 1728 -> 201 unknown cells in 5 views
+// (88 % observed; the cylinder's interior, about 400 cells, can never be seen), and 100 % of the
+// object's surface within one voxel of a captured point. Thresholds sit just below.
+TEST(Missions, ThesisConfigModelsTheObject) {
+  const std::string dir = test::tempDir("thesis");
+  const MissionSummary s = run("configs/thesis.yaml", dir);
+  EXPECT_EQ(s.status, "success");
+  EXPECT_EQ(s.termination, "max_views");
+  EXPECT_EQ(s.unknown_cells_initial, 1728u);
+  EXPECT_LT(s.unknown_cells_final, 0.2 * s.unknown_cells_initial);
+  ASSERT_GE(s.iterations.size(), 2u);
+  EXPECT_LT(s.iterations[0].unknown_after, 0.5 * s.iterations[0].unknown_before) << "most cells in the first view";
+  for (const auto& it : s.iterations) EXPECT_LE(it.unknown_after, it.unknown_before);
+  EXPECT_GT(s.surface_coverage, 0.95);
+  EXPECT_EQ(s.main_clouds, 5u);
+  EXPECT_GT(s.help_clouds, 0u);
+  EXPECT_GT(s.model_chamfer_m, 0.0);
+  EXPECT_LT(s.model_chamfer_m, 0.03);
+  for (const char* f : {"config.resolved.yaml", "summary.json", "iterations.csv", "views.csv", "log.txt",
+                        "map_final.bt", "model.ply", "clouds/000_help.pcd", "clouds/poses.csv"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  EXPECT_EQ(lines(dir + "/iterations.csv"), 1 + s.iterations.size());
+  // views.csv lists every evaluated view: the initial ones and the optimizer's (rejected too).
+  EXPECT_GE(lines(dir + "/views.csv"), 1 + s.views_evaluated);
+  std::ifstream js(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_EQ(j["seed"], 1);
+  EXPECT_EQ(j["unknown_cells_initial"], 1728);
+  EXPECT_TRUE(j["wall_time_s"].contains("score"));
+  EXPECT_EQ(j["registration"].size(), s.main_clouds + s.help_clouds);
+  // Nothing half-written is left behind.
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Missions, SameConfigAndSeedSameNumbers) {
+  const std::vector<Override> shorter = {{"termination.max_views", "2"}, {"output.save_clouds", "false"}};
+  const MissionSummary a = run("configs/thesis.yaml", test::tempDir("det_a"), shorter);
+  const MissionSummary b = run("configs/thesis.yaml", test::tempDir("det_b"), shorter);
+  ASSERT_EQ(a.iterations.size(), b.iterations.size());
+  for (std::size_t i = 0; i < a.iterations.size(); ++i) {
+    EXPECT_EQ(a.iterations[i].max_score, b.iterations[i].max_score);
+    EXPECT_EQ(a.iterations[i].unknown_after, b.iterations[i].unknown_after);
+    EXPECT_TRUE(a.iterations[i].chosen.position_m == b.iterations[i].chosen.position_m);
+  }
+  EXPECT_EQ(a.surface_coverage, b.surface_coverage);
+  EXPECT_EQ(a.model_chamfer_m, b.model_chamfer_m);
+  auto other = shorter;
+  other.push_back({"seed", "2"});
+  const MissionSummary c = run("configs/thesis.yaml", test::tempDir("det_c"), other);
+  EXPECT_NE(a.model_chamfer_m, c.model_chamfer_m) << "the seed drives the positioning noise";
+}
+
+// Every config shipped in configs/ runs to completion with a model (two views keep it short).
+TEST(Missions, EveryShippedConfigCompletesWithAModel) {
+  std::vector<std::string> configs;
+  for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("configs")))
+    if (e.path().extension() == ".yaml" && e.path().string().find("/sweeps/") == std::string::npos)
+      configs.push_back(fs::relative(e.path(), test::sourcePath("")).string());
+  std::sort(configs.begin(), configs.end());
+  ASSERT_GE(configs.size(), 6u);
+  for (const auto& c : configs) {
+    SCOPED_TRACE(c);
+    const std::string dir = test::tempDir("config_" + fs::path(c).stem().string());
+    const MissionSummary s =
+        run(c, dir, {{"termination.max_views", "2"}, {"output.save_clouds", "false"}, {"output.save_views", "false"}});
+    EXPECT_EQ(s.status, "success") << s.reason;
+    EXPECT_GE(s.main_clouds, 1u);
+    EXPECT_LT(s.unknown_cells_final, s.unknown_cells_initial);
+    EXPECT_TRUE(fs::exists(dir + "/model.ply"));
+    EXPECT_GT(s.surface_coverage, 0.3);
+  }
+}
+
+TEST(Missions, AFailingPluginIsRecordedAndRethrown) {
+  const std::string dir = test::tempDir("fail");
+  // A scene mesh that does not exist: the run fails with the file named, and says so on disk.
+  EXPECT_THROW(run("configs/thesis.yaml", dir, {{"scene.object_mesh", "no/such/mesh.ply"}}), IoError);
+  std::ifstream js(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_NE(j["reason"].get<std::string>().find("no/such/mesh.ply"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir + "/config.resolved.yaml"));
+  EXPECT_FALSE(fs::exists(dir + "/model.ply"));
+}
+
+TEST(Missions, ExhaustiveGridRunsOnline) {
+  const std::string dir = test::tempDir("grid");
+  // A reduced validation set (24 x 6^3 views) for one step: the exhaustive optimum is at least as
+  // good as hill climbing's on the same map.
+  const MissionSummary g = run("configs/thesis.yaml", dir,
+                               {{"termination.max_views", "1"}, {"optimizer", "exhaustive_grid"},
+                                {"optimizer.n", "6"}, {"output.save_clouds", "false"}});
+  const MissionSummary h = run("configs/thesis.yaml", test::tempDir("hill"),
+                               {{"termination.max_views", "1"}, {"output.save_clouds", "false"}});
+  ASSERT_EQ(g.iterations.size(), 1u);
+  EXPECT_EQ(g.iterations[0].views_evaluated, 24u + 24u * 216u - 0u) << "initial + grid views, none rejected";
+  EXPECT_GE(g.iterations[0].max_score, 0.9 * h.iterations[0].max_score);
+  EXPECT_GT(h.iterations[0].views_evaluated * 20, 0u);
+}

@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/optimizer.hpp"
+#include "vantage/roles/scorer.hpp"
+
+using namespace vantage;
+
+namespace {
+class Peak : public Scorer {
+ public:
+  void configure(MissionContext&, const ParamSet&) override {}
+  void scoreBatch(const std::vector<View>& v, std::vector<double>& s) override {
+    for (std::size_t i = 0; i < v.size(); ++i) s[i] = std::max(0.0, 1.0 - (v[i].position_m - peak).norm());
+    calls += v.size();
+  }
+  Eigen::Vector3d peak{0.25, 0.05, 1.15};
+  std::size_t calls = 0;
+};
+class HalfSpace : public CollisionChecker {
+ public:
+  void configure(MissionContext&, const ParamSet&) override {}
+  bool isFree(const Eigen::Vector3d& p) override { return p.z() < 1.2; }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) override { return isFree(a) && isFree(b); }
+};
+}  // namespace
+
+TEST(ExhaustiveGrid, ScoresTheWholeGridAndKeepsTheBest) {
+  WorldModel map;
+  MissionContext ctx = test::makeContext(map);
+  Peak peak;
+  HalfSpace below;
+  ctx.scorer = &peak;
+  ctx.collision = &below;
+  auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "exhaustive_grid", ctx, "{n: 4, step_m: 0.1, batch: 7}");
+  const std::vector<View> initial = {View({0, 0, 1}, 0.5, 0.1), View({1, 1, 1}, 2.0, 0.1)};
+  const auto r = opt->optimize(initial, {0, 0});
+  // 2 x 4^3 = 128 grid views at offsets {-0.15, -0.05, 0.05, 0.15}; the highest is z = 1.15 < 1.2,
+  // so none collides and all are scored. The best is the grid point nearest the peak.
+  ASSERT_EQ(r.evaluated.size(), 128u);
+  std::size_t rejected = 0;
+  for (const auto& e : r.evaluated) rejected += e.kind == ViewKind::Rejected;
+  EXPECT_EQ(rejected, 0u);
+  EXPECT_EQ(peak.calls, 128u);
+  EXPECT_TRUE(r.best.position_m.isApprox(Eigen::Vector3d(0.15, 0.05, 1.15), 1e-9));
+  EXPECT_EQ(r.seed_index, 0);
+  EXPECT_DOUBLE_EQ(r.best.yaw_rad, 0.5);
+}
+
+TEST(ExhaustiveGrid, RejectedViewsAreNotScored) {
+  WorldModel map;
+  MissionContext ctx = test::makeContext(map);
+  Peak peak;
+  HalfSpace below;
+  ctx.scorer = &peak;
+  ctx.collision = &below;
+  auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "exhaustive_grid", ctx, "{n: 3, step_m: 0.1}");
+  const auto r = opt->optimize({View({0, 0, 1.1}, 0, 0)}, {0});
+  // Offsets {-0.1, 0, 0.1}: the layer at z = 1.2 collides (9 views).
+  std::size_t rejected = 0;
+  for (const auto& e : r.evaluated) rejected += e.kind == ViewKind::Rejected;
+  EXPECT_EQ(rejected, 9u);
+  EXPECT_EQ(peak.calls, 18u);
+  EXPECT_EQ(r.evaluations, 18u);
+}

@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer test_throws SOURCES throws.cpp OUTPUT_DIR ${TEST_PLUGIN_ROOT}/throws NO_INSTALL)
