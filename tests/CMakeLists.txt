@@ -48,3 +48,8 @@ vantage_test(test_conformance LABEL unit SOURCES conformance/test_conformance.cp
 vantage_test(test_modeler LABEL integration SOURCES plugins/modeler/test_pose_icp.cpp)
 vantage_test(test_missions LABEL integration SOURCES integration/test_missions.cpp)
 vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
+
+# Every README parameter table equals what the plugin declares.
+add_test(NAME docs.ParameterTablesMatchSchemas COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen-docs --check)
+set_tests_properties(docs.ParameterTablesMatchSchemas PROPERTIES LABELS unit
+  ENVIRONMENT "VANTAGE_CLI=$<TARGET_FILE:vantage>")

@@ -100,6 +100,8 @@ int main(int argc, char** argv) {
   std::string name;
   auto* describe = app.add_subcommand("describe", "show a plugin's parameters (or a core section's)");
   describe->add_option("name", name, "plugin name, or a core section (scene, camera, map, ...)")->required();
+  bool markdown = false;
+  describe->add_flag("--markdown", markdown, "print the parameter table in Markdown (as in the READMEs)");
 
   CLI11_PARSE(app, argc, argv);
   setupLogging(log_level);
@@ -129,6 +131,10 @@ int main(int argc, char** argv) {
     if (*describe) {
       const auto& sections = CoreSections::names();
       if (std::find(sections.begin(), sections.end(), name) != sections.end()) {
+        if (markdown) {
+          std::cout << markdownTable(CoreSections::schema(name));
+          return 0;
+        }
         std::cout << "core section '" << name << "'\n";
         printSchemaTable(CoreSections::schema(name));
         return 0;
@@ -140,6 +146,10 @@ int main(int argc, char** argv) {
         throw PluginError("no plugin named '" + name + "'; available: " + all);
       }
       for (const auto* p : found) {
+        if (markdown) {
+          std::cout << markdownTable(p->schema);
+          continue;
+        }
         std::cout << toString(p->role) << " '" << p->name << "': " << p->summary << "\n  library: " << p->library
                   << "\nparameters:\n";
         printSchemaTable(p->schema);

@@ -340,8 +340,33 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
         sum.reason = "best score " + std::to_string(res.best_score) + " <= termination.min_gain";
         break;
       }
+      // Plan to the best view; when no path reaches it, to the next candidates by score.
       t = Clock::now();
       PlanResult plan = planner->plan({executor->currentView(), res.best, res.seed_index});
+      if (plan.status != PlanResult::Status::Success) {
+        std::vector<EvaluatedView> candidates;
+        for (std::size_t k = 0; k < ctx.initial_views.size(); ++k)
+          if (scores[k] > 0 && collision->isFree(ctx.initial_views[k].position_m))
+            candidates.push_back({ctx.initial_views[k], scores[k], ViewKind::Initial, int(k)});
+        for (const auto& ev : res.evaluated)
+          if (ev.kind != ViewKind::Rejected && ev.score > 0) candidates.push_back(ev);
+        std::stable_sort(candidates.begin(), candidates.end(),
+                         [](const EvaluatedView& a, const EvaluatedView& b) { return a.score > b.score; });
+        const std::size_t attempts = std::size_t(term.getInt("plan_attempts"));
+        for (std::size_t c = 0; c < candidates.size() && c + 1 < attempts; ++c) {
+          if ((candidates[c].view.position_m - res.best.position_m).norm() < 1e-9) continue;
+          spdlog::info("view {}: no path to the best view ({}); trying the candidate scoring {:.1f}", i, plan.message,
+                       candidates[c].score);
+          PlanResult alt = planner->plan({executor->currentView(), candidates[c].view, candidates[c].seed_index});
+          if (alt.status == PlanResult::Status::Success) {
+            plan = std::move(alt);
+            row.chosen = candidates[c].view;
+            row.chosen_score = candidates[c].score;
+            row.seed_index = candidates[c].seed_index;
+            break;
+          }
+        }
+      }
       row.t_plan_s = seconds(t);
       stage("plan", row.t_plan_s);
       row.plan_status = toString(plan.status);

@@ -108,6 +108,17 @@ std::string ParamSchema::names() const {
   return s.empty() ? "(none)" : s;
 }
 
+std::string markdownTable(const ParamSchema& schema) {
+  std::string t = "| parameter | type | default | range | unit | description |\n|---|---|---|---|---|---|\n";
+  if (schema.specs().empty()) return t + "| (none) | | | | | |\n";
+  for (const auto& s : schema.specs()) {
+    const std::string def = s.default_value ? formatValue(*s.default_value) : "(unset)";
+    t += "| `" + s.name + "` | " + toString(s.type) + " | `" + def + "` | " + s.constraint() + " | " + s.unit + " | " +
+         s.doc + " |\n";
+  }
+  return t;
+}
+
 ParamSet::ParamSet(const ParamSchema& schema) {
   for (const auto& s : schema.specs())
     if (s.default_value) values_[s.name] = *s.default_value;

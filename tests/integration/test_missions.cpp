@@ -86,7 +86,8 @@ TEST(Missions, SameConfigAndSeedSameNumbers) {
 TEST(Missions, EveryShippedConfigCompletesWithAModel) {
   std::vector<std::string> configs;
   for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("configs")))
-    if (e.path().extension() == ".yaml" && e.path().string().find("/sweeps/") == std::string::npos)
+    if (e.path().extension() == ".yaml" && e.path().string().find("/sweeps/") == std::string::npos &&
+        e.path().string().find("/scenes/") == std::string::npos)
       configs.push_back(fs::relative(e.path(), test::sourcePath("")).string());
   std::sort(configs.begin(), configs.end());
   ASSERT_GE(configs.size(), 6u);

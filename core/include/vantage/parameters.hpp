@@ -67,6 +67,10 @@ class ParamSchema {
   std::vector<ParamSpec> specs_;
 };
 
+/// The parameter table of a schema in Markdown (name, type, default, range, unit, description):
+/// the table every plugin README and docs/config-reference.md carry, generated from the schema.
+std::string markdownTable(const ParamSchema& schema);
+
 /// Validated parameter values: every declared parameter with a default is present.
 class ParamSet {
  public:

@@ -63,27 +63,26 @@ class CircularWaypoints : public PathPlanner {
         const View& w = circle[((from + dir * s) % n + n) % n];
         if ((w.position_m - req.start.position_m).norm() < 1e-3) continue;  // already there
         if ((w.position_m - req.goal.position_m).norm() < 1e-3) continue;  // the goal itself comes last
-        if (!cc.isFree(w.position_m)) {
+        // A waypoint is usable when it is free and reachable in a straight line from the last one.
+        const bool ok = cc.isFree(w.position_m) &&
+                        (!check_segments_ || cc.isSegmentFree(wps.empty() ? req.start.position_m : wps.back().position_m,
+                                                              w.position_m));
+        if (!ok) {
           if (skip_) continue;
           res.status = PlanResult::Status::Blocked;
-          res.message = "circle waypoint " + std::to_string(((from + dir * s) % n + n) % n) + " collides";
+          res.message = "circle waypoint " + std::to_string(((from + dir * s) % n + n) % n) + " collides or is unreachable";
           return res;
         }
         wps.push_back(w);
       }
     }
-    wps.push_back(req.goal);
-    if (check_segments_) {
-      Eigen::Vector3d prev = req.start.position_m;
-      for (std::size_t i = 0; i < wps.size(); ++i) {
-        if (!cc.isSegmentFree(prev, wps[i].position_m)) {
-          res.status = PlanResult::Status::Blocked;
-          res.message = "segment to waypoint " + std::to_string(i) + " of " + std::to_string(wps.size()) + " collides";
-          return res;
-        }
-        prev = wps[i].position_m;
-      }
+    if (check_segments_ &&
+        !cc.isSegmentFree(wps.empty() ? req.start.position_m : wps.back().position_m, req.goal.position_m)) {
+      res.status = PlanResult::Status::Blocked;
+      res.message = "the last leg to the goal collides";
+      return res;
     }
+    wps.push_back(req.goal);
     res.length_m = pathLength(req.start, wps);
     res.waypoints = std::move(wps);
     return res;

@@ -68,7 +68,7 @@ TEST(CircularWaypoints, SkipsOrFailsOnCollidingWaypoints) {
   auto fail = test::makePlugin<PathPlanner>(Role::PathPlanner, "circular_waypoints", ctx, "{on_collision: fail}");
   const PlanResult b = fail->plan({ctx.initial_views[1], goal, 7});
   EXPECT_EQ(b.status, PlanResult::Status::Blocked);
-  EXPECT_NE(b.message.find("circle waypoint 0 collides"), std::string::npos);
+  EXPECT_NE(b.message.find("circle waypoint 0 collides"), std::string::npos) << b.message;
   blocker.blocked = Box3d(goal.position_m - Eigen::Vector3d::Constant(0.05), goal.position_m + Eigen::Vector3d::Constant(0.05));
   EXPECT_EQ(skip->plan({ctx.initial_views[1], goal, 7}).status, PlanResult::Status::InvalidGoal);
 }
