@@ -53,3 +53,8 @@ vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
 add_test(NAME docs.ParameterTablesMatchSchemas COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen-docs --check)
 set_tests_properties(docs.ParameterTablesMatchSchemas PROPERTIES LABELS unit
   ENVIRONMENT "VANTAGE_CLI=$<TARGET_FILE:vantage>")
+
+# find_package(vantage) works for out-of-tree plugins (tests/consumer, the tutorial's plugin).
+add_test(NAME install.ConsumerPluginBuildsAgainstInstalledVantage
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.ConsumerPluginBuildsAgainstInstalledVantage PROPERTIES LABELS integration TIMEOUT 600)

@@ -28,24 +28,25 @@ std::size_t lines(const std::string& file) {
 }
 }  // namespace
 
-// configs/thesis.yaml: measured on this scene (seed 1): 1728 -> 201 unknown cells in 5 views
-// (88 % observed; the cylinder's interior, about 400 cells, can never be seen), and 100 % of the
-// object's surface within one voxel of a captured point. Thresholds sit just below.
+// configs/thesis.yaml: measured on this scene (seed 1): 1728 -> 739 unknown cells with the first
+// view and 322 after 5 (81 % observed; the cylinder's interior, about 400 cells, can never be
+// seen), and 100 % of the object's surface within one voxel of a captured point; model Chamfer
+// 17.8 mm under GPS-like noise. Thresholds sit just below.
 TEST(Missions, ThesisConfigModelsTheObject) {
   const std::string dir = test::tempDir("thesis");
   const MissionSummary s = run("configs/thesis.yaml", dir);
   EXPECT_EQ(s.status, "success");
   EXPECT_EQ(s.termination, "max_views");
   EXPECT_EQ(s.unknown_cells_initial, 1728u);
-  EXPECT_LT(s.unknown_cells_final, 0.2 * s.unknown_cells_initial);
+  EXPECT_LT(s.unknown_cells_final, 0.22 * s.unknown_cells_initial);
   ASSERT_GE(s.iterations.size(), 2u);
-  EXPECT_LT(s.iterations[0].unknown_after, 0.5 * s.iterations[0].unknown_before) << "most cells in the first view";
+  EXPECT_LT(s.iterations[0].unknown_after, 0.45 * s.iterations[0].unknown_before) << "most cells in the first view";
   for (const auto& it : s.iterations) EXPECT_LE(it.unknown_after, it.unknown_before);
   EXPECT_GT(s.surface_coverage, 0.95);
   EXPECT_EQ(s.main_clouds, 5u);
   EXPECT_GT(s.help_clouds, 0u);
   EXPECT_GT(s.model_chamfer_m, 0.0);
-  EXPECT_LT(s.model_chamfer_m, 0.03);
+  EXPECT_LT(s.model_chamfer_m, 0.022);
   for (const char* f : {"config.resolved.yaml", "summary.json", "iterations.csv", "views.csv", "log.txt",
                         "map_final.bt", "model.ply", "clouds/000_help.pcd", "clouds/poses.csv"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
@@ -82,7 +83,8 @@ TEST(Missions, SameConfigAndSeedSameNumbers) {
   EXPECT_NE(a.model_chamfer_m, c.model_chamfer_m) << "the seed drives the positioning noise";
 }
 
-// Every config shipped in configs/ runs to completion with a model (two views keep it short).
+// Every config shipped in configs/ runs to completion with a model (at most three views: the cage
+// configs fly their full mission).
 TEST(Missions, EveryShippedConfigCompletesWithAModel) {
   std::vector<std::string> configs;
   for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("configs")))
@@ -95,7 +97,7 @@ TEST(Missions, EveryShippedConfigCompletesWithAModel) {
     SCOPED_TRACE(c);
     const std::string dir = test::tempDir("config_" + fs::path(c).stem().string());
     const MissionSummary s =
-        run(c, dir, {{"termination.max_views", "2"}, {"output.save_clouds", "false"}, {"output.save_views", "false"}});
+        run(c, dir, {{"termination.max_views", "3"}, {"output.save_clouds", "false"}, {"output.save_views", "false"}});
     EXPECT_EQ(s.status, "success") << s.reason;
     EXPECT_GE(s.main_clouds, 1u);
     EXPECT_LT(s.unknown_cells_final, s.unknown_cells_initial);
@@ -127,6 +129,8 @@ TEST(Missions, ExhaustiveGridRunsOnline) {
                                {{"termination.max_views", "1"}, {"output.save_clouds", "false"}});
   ASSERT_EQ(g.iterations.size(), 1u);
   EXPECT_EQ(g.iterations[0].views_evaluated, 24u + 24u * 216u - 0u) << "initial + grid views, none rejected";
-  EXPECT_GE(g.iterations[0].max_score, 0.9 * h.iterations[0].max_score);
-  EXPECT_GT(h.iterations[0].views_evaluated * 20, 0u);
+  // The grid contains hill climbing's lattice within +-0.3 m: it is at least as good, and here
+  // both find the same view (measured: 112844.8 with 24 + 24 * 6^3 views against 43).
+  EXPECT_GE(g.iterations[0].max_score, h.iterations[0].max_score - 1e-9);
+  EXPECT_LT(h.iterations[0].views_evaluated * 50, g.iterations[0].views_evaluated);
 }

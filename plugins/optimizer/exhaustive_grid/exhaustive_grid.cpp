@@ -30,7 +30,9 @@ class ExhaustiveGrid : public Optimizer {
     OptimizerResult res;
     std::vector<EvaluatedView> grid;
     grid.reserve(initial.size() * n_ * n_ * n_);
-    const double c = 0.5 * (n_ - 1);  // centred on the initial view
+    // Offsets -floor(n/2) .. n-1-floor(n/2) steps (-7..6 for n = 14): the initial view and the
+    // hill-climbing lattice around it are grid points, so the grid bounds hill climbing's search.
+    const int c = n_ / 2;
     for (std::size_t k = 0; k < initial.size(); ++k)
       for (int iz = 0; iz < n_; ++iz)
         for (int iy = 0; iy < n_; ++iy)

@@ -15,7 +15,7 @@ class Peak : public Scorer {
     for (std::size_t i = 0; i < v.size(); ++i) s[i] = std::max(0.0, 1.0 - (v[i].position_m - peak).norm());
     calls += v.size();
   }
-  Eigen::Vector3d peak{0.25, 0.05, 1.15};
+  Eigen::Vector3d peak{0.25, 0.08, 1.15};
   std::size_t calls = 0;
 };
 class HalfSpace : public CollisionChecker {
@@ -36,14 +36,14 @@ TEST(ExhaustiveGrid, ScoresTheWholeGridAndKeepsTheBest) {
   auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "exhaustive_grid", ctx, "{n: 4, step_m: 0.1, batch: 7}");
   const std::vector<View> initial = {View({0, 0, 1}, 0.5, 0.1), View({1, 1, 1}, 2.0, 0.1)};
   const auto r = opt->optimize(initial, {0, 0});
-  // 2 x 4^3 = 128 grid views at offsets {-0.15, -0.05, 0.05, 0.15}; the highest is z = 1.15 < 1.2,
-  // so none collides and all are scored. The best is the grid point nearest the peak.
+  // 2 x 4^3 = 128 grid views at offsets {-0.2, -0.1, 0, 0.1}; the highest is z = 1.1 < 1.2, so
+  // none collides and all are scored. The best is the grid point nearest the peak.
   ASSERT_EQ(r.evaluated.size(), 128u);
   std::size_t rejected = 0;
   for (const auto& e : r.evaluated) rejected += e.kind == ViewKind::Rejected;
   EXPECT_EQ(rejected, 0u);
   EXPECT_EQ(peak.calls, 128u);
-  EXPECT_TRUE(r.best.position_m.isApprox(Eigen::Vector3d(0.15, 0.05, 1.15), 1e-9));
+  EXPECT_TRUE(r.best.position_m.isApprox(Eigen::Vector3d(0.1, 0.1, 1.1), 1e-9));
   EXPECT_EQ(r.seed_index, 0);
   EXPECT_DOUBLE_EQ(r.best.yaw_rad, 0.5);
 }

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the build into a temporary prefix, builds this consumer against it with
+# find_package(vantage), and runs the installed `vantage` with the new plugin.
+set -euo pipefail
+build_dir="$1"; source_dir="$2"
+work="$(mktemp -d /tmp/vantage-consumer.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build_dir" --prefix "$work/prefix" >/dev/null
+cmake -S "$source_dir/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$work/build" -j 2 >/dev/null
+export VANTAGE_PLUGIN_PATH="$work/build/plugins"
+"$work/prefix/bin/vantage" plugins | grep -q "unknown_count" || { echo "installed vantage does not list unknown_count"; exit 1; }
+"$work/prefix/bin/vantage" plugins | grep -q "gaussian" || { echo "installed vantage lost its own plugins"; exit 1; }
+"$work/prefix/bin/vantage" --log-level warn run "$source_dir/configs/thesis.yaml" --out "$work/run" \
+  --set "scorer={type: unknown_count}" --set termination.max_views=1 --set output.save_clouds=false
+python3 - "$work/run/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["status"] == "success", s
+assert s["plugins"]["scorer"] == "unknown_count", s["plugins"]
+assert s["unknown_cells_final"] < s["unknown_cells_initial"], s
+print("consumer plugin ran: unknown cells", s["unknown_cells_initial"], "->", s["unknown_cells_final"])
+PY
