@@ -46,6 +46,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(core)
 include(VantagePlugin)
 add_subdirectory(plugins)
+add_subdirectory(experiments/benchmarks)
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()

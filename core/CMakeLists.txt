@@ -7,6 +7,7 @@ set(VANTAGE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_PREFIX}/${VANTAGE_PLUGIN_SUBDIR})
 configure_file(include/vantage/version.hpp.in ${PROJECT_BINARY_DIR}/generated/vantage/version.hpp @ONLY)
 
 add_library(vantage_core SHARED
+  src/bench.cpp
   src/camera_model.cpp
   src/config.cpp
   src/evaluation.cpp

@@ -37,7 +37,7 @@ endfunction()
 
 vantage_test(test_core_unit LABEL unit SOURCES
   core/test_parameters.cpp core/test_camera.cpp core/test_target.cpp core/test_world_model.cpp
-  core/test_occupancy_grid.cpp core/test_io.cpp core/test_scene.cpp)
+  core/test_occupancy_grid.cpp core/test_io.cpp core/test_scene.cpp core/test_view_ray_caster.cpp)
 vantage_test(test_config LABEL unit SOURCES core/test_config.cpp)
 vantage_test(test_registry LABEL unit SOURCES core/test_registry.cpp)
 vantage_test(test_thesis_plugins LABEL unit SOURCES
@@ -48,6 +48,7 @@ vantage_test(test_conformance LABEL unit SOURCES conformance/test_conformance.cp
 vantage_test(test_modeler LABEL integration SOURCES plugins/modeler/test_pose_icp.cpp)
 vantage_test(test_missions LABEL integration SOURCES integration/test_missions.cpp)
 vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
+vantage_test(test_bench LABEL integration SOURCES integration/test_bench.cpp)
 
 # Every README parameter table equals what the plugin declares.
 add_test(NAME docs.ParameterTablesMatchSchemas COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen-docs --check)

@@ -8,6 +8,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "vantage/bench.hpp"
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/mission.hpp"
@@ -103,10 +104,26 @@ int main(int argc, char** argv) {
   bool markdown = false;
   describe->add_flag("--markdown", markdown, "print the parameter table in Markdown (as in the READMEs)");
 
+  auto* bench = app.add_subcommand("bench", "benchmarks (see docs/performance.md)");
+  bench->require_subcommand(1);
+  auto* bench_eval = bench->add_subcommand("eval", "view evaluation: reference vs fast engine, full 65,856-view sweep");
+  BenchEvalOptions bench_opt;
+  bool bench_json = false;
+  bench_eval->add_flag("--json", bench_json, "machine-readable output");
+  bench_eval->add_option("--threads", bench_opt.threads, "worker threads for both engines (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  bench_eval->add_option("--reference-views", bench_opt.reference_subset, "views of the sweep the reference scores")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   setupLogging(log_level);
 
   try {
+    if (*bench_eval) {
+      const BenchEvalResult r = benchEval(bench_opt);
+      std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
+      return 0;
+    }
     PluginRegistry registry(searchPath(plugin_dirs));
     if (*plugins) {
       if (json) {

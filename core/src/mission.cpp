@@ -394,7 +394,8 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
           continue;
         }
         // The map is updated with the main cloud at the pose the UAV believes, as a real UAV would.
-        map.insertCloud(toWorld(c.points_camera, c.T_world_camera_estimated), c.T_world_camera_estimated.translation());
+        map.insertCloud(toWorld(c.points_camera, c.T_world_camera_estimated), c.T_world_camera_estimated.translation(),
+                        ctx.threads);
         ++sum.main_clouds;
       }
       captures.insert(captures.end(), std::make_move_iterator(ex.captures.begin()),

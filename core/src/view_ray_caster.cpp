@@ -1,22 +1,84 @@
 #include "vantage/view_ray_caster.hpp"
 
+#include <cmath>
+
+#include "vantage/errors.hpp"
 #include "vantage/world_model.hpp"
 
 namespace vantage {
 
+void ViewRayCaster::declareParameters(ParamSchema& s) {
+  s.addDouble("occupied_threshold", 0.8, "a ray stops at the first cell with P above this (thesis T)").range(0.5, 1.0);
+  s.addInt("ray_step_px", 0, "cast one ray per N x N pixels; 0 = camera.ray_step_px").range(0, 1000).withUnit("px");
+  s.addString("engine", "fast", "fast: dense snapshot + culling; reference: OctoMap key rays (for checking)")
+      .oneOf({"fast", "reference"});
+}
+
+void ViewRayCaster::configure(const CameraModel& camera, const ParamSet& p, const Box3d& target_box) {
+  configure(camera, int(p.getInt("ray_step_px")), p.getDouble("occupied_threshold"), target_box,
+            p.getString("engine") == "reference" ? Engine::Reference : Engine::Fast);
+}
+
 void ViewRayCaster::configure(const CameraModel& camera, int ray_step_px, double occupied_threshold,
-                              const Box3d& target_box) {
-  CameraModel c = camera;
-  if (ray_step_px > 0) c.ray_step_px = ray_step_px;
-  rays_ = c.subsampledRays();
-  near_m_ = c.near_m;
-  far_m_ = c.far_m;
+                              const Box3d& target_box, Engine engine) {
+  camera_ = camera;
+  if (ray_step_px > 0) camera_.ray_step_px = ray_step_px;
+  const std::string bad = camera_.validate();
+  if (!bad.empty()) throw ConfigError("ray caster: " + bad);
+  rays_ = camera_.subsampledRays();
+  cols_ = camera_.raysPerRow();
+  rows_ = camera_.raysPerColumn();
+  step_ = camera_.ray_step_px;
+  near_m_ = camera_.near_m;
+  far_m_ = camera_.far_m;
   occupied_ = static_cast<float>(occupied_threshold);
+  raw_target_ = target_box;
   target_ = target_box;
+  snapped_res_ = 0.0;
+  engine_ = engine;
   have_grid_ = false;
+  resetStats();
+}
+
+void ViewRayCaster::snapTarget(double res) {
+  if (snapped_res_ == res) return;
+  // The cells whose centres lie in the target box (as WorldModel::countCells counts them): both
+  // engines then agree on which cells are "inside", whether or not the box is cell-aligned.
+  Eigen::Vector3d lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::ceil(raw_target_.min()[a] / res - 0.5) * res;
+    hi[a] = (std::floor(raw_target_.max()[a] / res - 0.5) + 1.0) * res;
+  }
+  target_ = Box3d(lo, hi);
+  snapped_res_ = res;
+}
+
+bool ViewRayCaster::visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const {
+  const Eigen::Matrix3d Rt = T.linear().transpose();
+  const Eigen::Vector3d o = T.translation();
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner((i & 1) ? target_.max().x() : target_.min().x(),
+                                 (i & 2) ? target_.max().y() : target_.min().y(),
+                                 (i & 4) ? target_.max().z() : target_.min().z());
+    const Eigen::Vector3d pc = Rt * (corner - o);
+    if (pc.z() <= 1e-9) {  // a corner behind the camera: no finite rectangle; cast every ray
+      c0 = 0, c1 = cols_ - 1, r0 = 0, r1 = rows_ - 1;
+      return true;
+    }
+    const double u = camera_.fx * pc.x() / pc.z() + camera_.cx, v = camera_.fy * pc.y() / pc.z() + camera_.cy;
+    umin = std::min(umin, u), umax = std::max(umax, u), vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+  }
+  // Ray (c, r) passes through pixel ((c + 0.5) step, (r + 0.5) step).
+  c0 = std::max(0, int(std::ceil(umin / step_ - 0.5)));
+  c1 = std::min(cols_ - 1, int(std::floor(umax / step_ - 0.5)));
+  r0 = std::max(0, int(std::ceil(vmin / step_ - 0.5)));
+  r1 = std::min(rows_ - 1, int(std::floor(vmax / step_ - 0.5)));
+  return c0 <= c1 && r0 <= r1;
 }
 
 const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views) {
+  snapTarget(map.resolution());
   Box3d need = target_;
   for (const auto& v : views) need.extend(v.position_m);
   const bool fresh = have_grid_ && grid_.revision() == map.revision() && grid_.bounds().contains(need);

@@ -9,6 +9,7 @@
 #include "vantage/errors.hpp"
 #include "vantage/io.hpp"
 #include "vantage/occupancy_grid.hpp"
+#include "vantage/parallel.hpp"
 
 namespace vantage {
 
@@ -34,7 +35,47 @@ WorldModel::~WorldModel() = default;
 WorldModel::WorldModel(WorldModel&&) noexcept = default;
 WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
 
-void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin) {
+void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin, int threads) {
+  // OctoMap's computeUpdate, with the rays split over threads: each worker collects the keys of
+  // its rays; the union is the same whatever the split.
+  const octomap::point3d o(float(origin.x()), float(origin.y()), float(origin.z()));
+  const double maxrange = options_.max_range_m;
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(threads, points.size() / 4096 + 1));
+  std::vector<octomap::KeySet> free_sets(workers), occupied_sets(workers);
+  const std::size_t chunk = (points.size() + workers - 1) / workers;
+  parallelFor(workers, int(workers), [&](std::size_t w0, std::size_t w1) {
+   for (std::size_t w = w0; w < w1; ++w) {
+    octomap::KeySet& free_cells = free_sets[w];
+    octomap::KeySet& occupied_cells = occupied_sets[w];
+    octomap::KeyRay ray;
+    for (std::size_t i = w * chunk; i < std::min(points.size(), (w + 1) * chunk); ++i) {
+      const octomap::point3d p(points[i].x(), points[i].y(), points[i].z());
+      if (maxrange < 0.0 || (p - o).norm() <= maxrange) {
+        if (tree_->computeRayKeys(o, p, ray)) free_cells.insert(ray.begin(), ray.end());
+        octomap::OcTreeKey key;
+        if (tree_->coordToKeyChecked(p, key)) occupied_cells.insert(key);
+      } else {
+        const octomap::point3d end = o + (p - o).normalized() * float(maxrange);
+        if (tree_->computeRayKeys(o, end, ray)) free_cells.insert(ray.begin(), ray.end());
+      }
+    }
+   }
+  });
+  octomap::KeySet& free_cells = free_sets[0];
+  octomap::KeySet& occupied_cells = occupied_sets[0];
+  for (std::size_t w = 1; w < workers; ++w) {
+    free_cells.insert(free_sets[w].begin(), free_sets[w].end());
+    occupied_cells.insert(occupied_sets[w].begin(), occupied_sets[w].end());
+  }
+  for (const auto& k : occupied_cells) free_cells.erase(k);  // occupied wins, as in OctoMap
+  for (const auto& k : free_cells) tree_->updateNode(k, false, /*lazy_eval=*/true);
+  for (const auto& k : occupied_cells) tree_->updateNode(k, true, /*lazy_eval=*/true);
+  tree_->updateInnerOccupancy();
+  tree_->prune();
+  ++revision_;
+}
+
+void WorldModel::insertCloudReference(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin) {
   octomap::Pointcloud pc;
   pc.reserve(points.size());
   for (const auto& p : points) pc.push_back(p.x(), p.y(), p.z());

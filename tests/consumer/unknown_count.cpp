@@ -12,20 +12,20 @@ class UnknownCount : public Scorer {
   static ParamSchema declareParameters() {
     ParamSchema s;
     s.addDouble("unknown_band", 0.02, "|P - 0.5| below this counts as unknown").range(0, 0.5);
-    s.addDouble("occupied_threshold", 0.8, "rays stop at cells above this").range(0.5, 1.0);
+    ViewRayCaster::declareParameters(s);  // occupied_threshold, ray_step_px, engine: the shared ray rules
     return s;
   }
 
   void configure(MissionContext& ctx, const ParamSet& p) override {
     ctx_ = &ctx;
     band_ = p.getDouble("unknown_band");
-    caster_.configure(ctx.camera, 0, p.getDouble("occupied_threshold"), ctx.target.box());
+    caster_.configure(ctx.camera, p, ctx.target.box());
   }
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
     const float band = float(band_);
     caster_.scoreBatch(*ctx_->map, views, scores, ctx_->threads,
-                       [band](std::size_t, float p) { return std::abs(p - 0.5f) < band ? 1.0 : 0.0; });
+                       voxelKernel([band](float p) { return std::abs(p - 0.5f) < band ? 1.0 : 0.0; }));
   }
 
  private:

@@ -33,7 +33,7 @@ TEST(OccupancyGrid, AxisRayVisitsCellsInOrder) {
   WorldModel map;
   const OccupancyGrid grid(map, Box3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.25, 0.1, 0.1)));
   std::vector<std::size_t> seen;
-  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t idx, float p, double) {
+  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t idx, float p, double, double) {
     EXPECT_FLOAT_EQ(p, 0.5f);
     seen.push_back(idx);
     return true;
@@ -42,7 +42,7 @@ TEST(OccupancyGrid, AxisRayVisitsCellsInOrder) {
   for (int i = 0; i < 10; ++i) EXPECT_EQ(seen[i], grid.index(i, 0, 0));
   // The kernel stops the ray.
   int visited = 0;
-  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t, float, double) { return ++visited < 3; });
+  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t, float, double, double) { return ++visited < 3; });
   EXPECT_EQ(visited, 3);
 }
 
@@ -63,7 +63,7 @@ TEST(OccupancyGrid, TraversalAgreesWithDenseSampling) {
     const Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
     const Eigen::Vector3d d = b - a;
     std::vector<std::size_t> cells;
-    grid.traverse(a, d, 0.0, 1.0, [&](std::size_t idx, float, double) {
+    grid.traverse(a, d, 0.0, 1.0, [&](std::size_t idx, float, double, double) {
       cells.push_back(idx);
       return true;
     });

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -102,4 +103,41 @@ TEST(WorldModel, LoadErrorsNameTheFile) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("garbage.bt' is not an OctoMap"), std::string::npos);
   }
+}
+
+#include <octomap/OcTree.h>
+
+#include "vantage/capture.hpp"
+#include "vantage/sim/depth_camera.hpp"
+#include "vantage/sim/scene.hpp"
+
+// The parallel insertion builds the same map as OctoMap's insertPointCloud: a 640 x 480 cloud of
+// the validation scene, every leaf of either tree looked up in the other.
+TEST(WorldModel, ParallelInsertionEqualsOctoMap) {
+  const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
+  const View view({0.54, 0, 1.31}, kPi, deg2rad(30.5));
+  std::mt19937_64 rng(3);
+  const auto cloud = toWorld(sim::DepthCamera(scene, CameraModel::primesense(), {}, 1).capture(view.T_world_camera(), rng),
+                             view.T_world_camera());
+  ASSERT_GT(cloud.size(), 150000u);
+  MapOptions o;
+  o.max_range_m = 3.0;
+  WorldModel fast(o), reference(o);
+  for (int k = 0; k < 2; ++k) {  // twice: the second update meets observed cells
+    fast.insertCloud(cloud, view.position_m, 2);
+    reference.insertCloudReference(cloud, view.position_m);
+  }
+  std::size_t compared = 0;
+  auto compare = [&](const WorldModel& a, const WorldModel& b) {
+    for (auto it = a.octree().begin_leafs(), end = a.octree().end_leafs(); it != end; ++it) {
+      const octomap::point3d c = it.getCoordinate();
+      const octomap::OcTreeNode* n = b.octree().search(c);
+      ASSERT_NE(n, nullptr);
+      ASSERT_FLOAT_EQ(n->getLogOdds(), it->getLogOdds());
+      ++compared;
+    }
+  };
+  compare(fast, reference);
+  compare(reference, fast);
+  EXPECT_GT(compared, 10000u);
 }

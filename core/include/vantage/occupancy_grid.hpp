@@ -35,7 +35,7 @@ class OccupancyGrid {
   std::uint64_t revision() const { return revision_; }
 
   /// Walks the cells the segment origin + t*dir, t in [t_begin, t_end], passes through, in order,
-  /// calling `kernel(cell_index, p_occupied, t_enter)`; the kernel returns false to stop the ray.
+  /// calling `kernel(cell_index, p_occupied, t_enter, t_exit)`; it returns false to stop the ray.
   /// `dir` need not be unit length; t is in units of |dir|. Cells outside the grid are skipped.
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
@@ -100,17 +100,22 @@ void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3
       t_next[a] = std::numeric_limits<double>::infinity();
     }
   }
+  // The linear index moves by a fixed stride per axis step: no multiplication per voxel.
+  const std::ptrdiff_t stride[3] = {step[0], step[1] * std::ptrdiff_t(nx_), step[2] * std::ptrdiff_t(nx_) * ny_};
+  std::size_t idx = index(cell[0], cell[1], cell[2]);
+  const float* p = p_.data();
   double t = t0;
   // A cell entered at t1 (up to rounding of the boundary sums) has no length inside the segment.
   const double t_stop = t1 - 1e-9;
   while (t < t_stop) {
-    const std::size_t idx = index(cell[0], cell[1], cell[2]);
-    if (!kernel(idx, p_[idx], t)) return;
-    // Advance along the axis whose boundary comes first.
-    int a = (t_next[0] < t_next[1]) ? (t_next[0] < t_next[2] ? 0 : 2) : (t_next[1] < t_next[2] ? 1 : 2);
+    // The axis whose boundary comes first is where the ray leaves this cell.
+    const int a = (t_next[0] < t_next[1]) ? (t_next[0] < t_next[2] ? 0 : 2) : (t_next[1] < t_next[2] ? 1 : 2);
+    const double t_exit = t_next[a] < t1 ? t_next[a] : t1;
+    if (!kernel(idx, p[idx], t, t_exit)) return;
     t = t_next[a];
     cell[a] += step[a];
     if (cell[a] < 0 || cell[a] >= limit[a]) return;
+    idx += stride[a];
     t_next[a] += t_delta[a];
   }
 }

@@ -1,90 +1,162 @@
 #pragma once
-// Shared machinery of ray-casting scorers: per batch a dense snapshot of the map (cached by map
-// revision), per view the camera's subsampled rays, per ray Amanatides-Woo traversal. A ray is
-// stopped by the first cell with P > occupied_threshold, also outside the target volume; only the
-// cells inside the target volume and at depths in [near, far] are passed to the scorer's kernel. Kernels are templates: no
-// virtual call or allocation per ray or voxel.
-#include <mutex>
+// The traversal engine every ray-casting scorer uses.
+//
+// Per batch: a dense snapshot of the map over the region the rays can reach (the target volume
+// and the views; cached by map revision). Per view: only the rays whose pixels can see the target
+// volume — the image rectangle bounding the projection of its 8 corners, then an exact slab test
+// per ray. Per ray: Amanatides-Woo traversal from the camera to where the ray leaves the target
+// volume (or the far range), stopped by the first cell with P > occupied_threshold, also outside
+// the target. Scorers plug a per-ray kernel into it (a template: no virtual call and no
+// allocation per ray or voxel).
+//
+// Kernel protocol (copied per view, so it may keep per-ray state):
+//   void   beginRay();
+//   double cell(float p, bool counted);  // every cell the ray reaches, in order; counted: inside
+//                                        // the target volume at a depth in [near, far]
+//   double endRay(bool stopped);         // stopped: ended at a cell with P > threshold
+// The view's score is the sum of what cell() and endRay() return over its rays.
+//
+// The reference engine (Engine::Reference) is the straightforward implementation kept for
+// checking: OctoMap's own computeRayKeys and search per ray, over the full range, stopping at
+// occupied cells. Both give the same scores up to floating-point summation order and the choice
+// of neighbour where a ray runs exactly through a cell edge (tests/core/test_view_ray_caster.cpp).
+#include <atomic>
 #include <vector>
 
 #include "vantage/camera_model.hpp"
 #include "vantage/geometry.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/parallel.hpp"
-#include "vantage/target_volume.hpp"
+#include "vantage/parameters.hpp"
+#include "vantage/world_model.hpp"
 
 namespace vantage {
 
-class WorldModel;
+/// Adapts a per-voxel lambda `double(float p)` (called for counted cells only) to the kernel protocol.
+template <class F>
+struct VoxelKernel {
+  F f;
+  void beginRay() {}
+  double cell(float p, bool counted) { return counted ? f(p) : 0.0; }
+  double endRay(bool) { return 0.0; }
+};
+template <class F>
+VoxelKernel<F> voxelKernel(F f) {
+  return {f};
+}
+
+struct RayCastStats {
+  std::uint64_t views = 0, rays_cast = 0, voxel_steps = 0;
+};
 
 class ViewRayCaster {
  public:
+  enum class Engine { Fast, Reference };
+
+  /// Declares the parameters every ray-casting scorer shares (occupied_threshold, ray_step_px,
+  /// engine) into `schema`.
+  static void declareParameters(ParamSchema& schema);
+  /// Configures from those parameters.
+  void configure(const CameraModel& camera, const ParamSet& params, const Box3d& target_box);
   /// `ray_step_px` <= 0 uses the camera's own subsampling.
-  void configure(const CameraModel& camera, int ray_step_px, double occupied_threshold, const Box3d& target_box);
+  void configure(const CameraModel& camera, int ray_step_px, double occupied_threshold, const Box3d& target_box,
+                 Engine engine = Engine::Fast);
 
-  /// The snapshot for scoring `views` on `map`: rebuilt when the map changed or the views reach
-  /// outside it. Covers the target box and every view, so every cell a ray can cross before
-  /// leaving the target volume is inside it.
-  const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views);
-
-  /// Sum over rays of kernel(cell_index, p) for the cells inside the target volume a ray
-  /// reaches before it is stopped; kernel(...) returns the cell's contribution.
-  template <class Kernel>
-  double scoreView(const OccupancyGrid& grid, const View& view, Kernel&& kernel) const;
-
-  /// Scores every view on all `threads`; identical results for any thread count.
+  /// Scores every view on `threads` workers; identical results for any thread count.
   template <class Kernel>
   void scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores, int threads,
-                  Kernel&& kernel) {
-    const OccupancyGrid& grid = snapshot(map, views);
-    parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(grid, views[i], kernel);
-    });
-  }
+                  const Kernel& kernel);
 
-  const std::vector<Eigen::Vector3d>& rays() const { return rays_; }
+  template <class Kernel>
+  double scoreView(const OccupancyGrid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
+  template <class Kernel>
+  double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
+
+  /// The snapshot for `views` on `map`: rebuilt when the map changed or the views reach outside it.
+  const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views);
+
+  Engine engine() const { return engine_; }
   const Box3d& targetBox() const { return target_; }
+  /// Counters of everything scored so far (views, rays cast after culling, voxel steps).
+  RayCastStats stats() const { return {n_views_.load(), n_rays_.load(), n_steps_.load()}; }
+  void resetStats() { n_views_ = 0, n_rays_ = 0, n_steps_ = 0; }
 
  private:
-  std::vector<Eigen::Vector3d> rays_;  // camera frame, z = 1
+  void snapTarget(double resolution);
+  /// Ray-grid rectangle [c0, c1] x [r0, r1] that can see the target box from `T`; false when
+  /// nothing can (box behind or outside the image). Conservative: the slab test decides per ray.
+  bool visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const;
+
+  CameraModel camera_;
+  int cols_ = 0, rows_ = 0, step_ = 10;
+  std::vector<Eigen::Vector3d> rays_;  // camera frame, z = 1, row-major cols_ x rows_
   double near_m_ = 0.35, far_m_ = 3.0;
   float occupied_ = 0.8f;
-  Box3d target_;
+  Box3d raw_target_, target_;  // as given; snapped to the map's cells
+  double snapped_res_ = 0.0;
+  Engine engine_ = Engine::Fast;
   OccupancyGrid grid_;
   bool have_grid_ = false;
+  mutable std::atomic<std::uint64_t> n_views_{0}, n_rays_{0}, n_steps_{0};
 };
 
+// ---------------------------------------------------------------------------------------------
+
 template <class Kernel>
-double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Kernel&& kernel) const {
+void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores,
+                               int threads, const Kernel& kernel) {
+  if (engine_ == Engine::Reference) {
+    snapTarget(map.resolution());
+    parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
+      RayCastStats st;
+      for (std::size_t i = b; i < e; ++i) scores[i] = scoreViewReference(map, views[i], kernel, &st);
+      n_views_ += st.views, n_rays_ += st.rays_cast, n_steps_ += st.voxel_steps;
+    });
+    return;
+  }
+  const OccupancyGrid& grid = snapshot(map, views);
+  parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
+    RayCastStats st;
+    for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(grid, views[i], kernel, &st);
+    n_views_ += st.views, n_rays_ += st.rays_cast, n_steps_ += st.voxel_steps;
+  });
+}
+
+template <class Kernel>
+double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Kernel kernel, RayCastStats* stats) const {
   const Pose T = view.T_world_camera();
+  int c0, c1, r0, r1;
+  if (stats) ++stats->views;
+  if (!visibleRays(T, c0, c1, r0, r1)) return 0.0;
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d o = T.translation();
   const float occ = occupied_;
   double total = 0.0;
-  for (const Eigen::Vector3d& ray_cam : rays_) {
-    // The ray's z is 1 in the camera frame, so its parameter is the depth and far_m bounds it.
-    const Eigen::Vector3d dir = R * ray_cam;
-    double t0, t1;
-    // Only depths in [near, far] are observable (the frustum of METHOD.md); cells nearer than
-    // near_m can still occlude.
-    if (!clipRayToBox(target_, o, dir, near_m_, far_m_, t0, t1)) continue;
-    bool blocked = false;
-    if (t0 > 0.0)
-      grid.traverse(o, dir, 0.0, t0, [&](std::size_t, float p, double t) {
-        if (t >= t0) return false;  // reached the target box
+  std::uint64_t rays = 0, steps = 0;
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) {
+      // The ray's z is 1 in the camera frame, so its parameter is the depth: [near, far] bounds it.
+      const Eigen::Vector3d dir = R * rays_[std::size_t(r) * cols_ + c];
+      double t0, t1;
+      if (!clipRayToBox(target_, o, dir, near_m_, far_m_, t0, t1)) continue;
+      ++rays;
+      kernel.beginRay();
+      bool stopped = false;
+      grid.traverse(o, dir, 0.0, t1, [&](std::size_t, float p, double, double t_exit) {
+        ++steps;
+        total += kernel.cell(p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
         if (p > occ) {
-          blocked = true;
+          stopped = true;
           return false;
         }
         return true;
       });
-    if (blocked) continue;
-    grid.traverse(o, dir, t0, t1, [&](std::size_t idx, float p, double) {
-      total += kernel(idx, p);
-      return p <= occ;  // the occupied cell is observed, then the ray ends
-    });
-  }
+      total += kernel.endRay(stopped);
+    }
+  if (stats) stats->rays_cast += rays, stats->voxel_steps += steps;
   return total;
 }
 
 }  // namespace vantage
+
+#include "vantage/detail/view_ray_caster_reference.hpp"

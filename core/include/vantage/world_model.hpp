@@ -33,7 +33,12 @@ class WorldModel {
 
   /// Log-odds update along every ray from `sensor_origin_world` to each point (world frame):
   /// misses along the ray, a hit at its end point. L(n|z1:t) = L(n|z1:t-1) + L(n|zt), clamped.
-  void insertCloud(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world);
+  /// Same map as OctoMap's insertPointCloud (each touched cell updated once; a cell both passed
+  /// and hit counts as a hit), with the key rays computed on `threads` workers.
+  void insertCloud(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world,
+                   int threads = 1);
+  /// OctoMap's own insertPointCloud, single-threaded: the reference insertCloud is checked against.
+  void insertCloudReference(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world);
 
   /// Sets the leaf containing `p_world` to `probability` (clamped), e.g. for a prior map or a
   /// hand-built test map. Call finishEdits() after a batch of edits.

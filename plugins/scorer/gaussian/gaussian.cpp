@@ -15,8 +15,7 @@ class Gaussian : public Scorer {
     s.addDouble("mu", 0.5, "mean of the Gaussian: the occupancy that is worth most (unknown)").range(0, 1);
     s.addDouble("sigma", 0.1, "standard deviation of the Gaussian (thesis sigma0)").range(1e-4, 10);
     s.addDouble("k", 1.0, "scale of g(x); the printed constant is garbled, only relative scores matter").range(1e-9, 1e9);
-    s.addDouble("occupied_threshold", 0.8, "a ray stops at the first cell with P above this (thesis T)").range(0.5, 1.0);
-    s.addInt("ray_step_px", 0, "cast one ray per N x N pixels; 0 = camera.ray_step_px").range(0, 1000).withUnit("px");
+    ViewRayCaster::declareParameters(s);
     return s;
   }
 
@@ -26,18 +25,33 @@ class Gaussian : public Scorer {
     const double sigma = p.getDouble("sigma");
     scale_ = p.getDouble("k") / std::sqrt(2.0 * kPi * sigma * sigma);
     inv_two_var_ = 1.0 / (2.0 * sigma * sigma);
-    caster_.configure(ctx.camera, int(p.getInt("ray_step_px")), p.getDouble("occupied_threshold"), ctx.target.box());
+    caster_.configure(ctx.camera, p, ctx.target.box());
   }
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
-    const double mu = mu_, a = scale_, b = inv_two_var_;
-    caster_.scoreBatch(*ctx_->map, views, scores, ctx_->threads, [mu, a, b](std::size_t, float p) {
-      const double d = double(p) - mu;
-      return a * std::exp(-d * d * b);
-    });
+    caster_.scoreBatch(*ctx_->map, views, scores, ctx_->threads, Kernel{mu_, scale_, inv_two_var_});
   }
 
  private:
+  // g(p) with a one-entry memo: consecutive cells of a ray mostly share their probability (all
+  // unknown cells are 0.5), so most exp() calls are saved; exact, not an approximation.
+  struct Kernel {
+    double mu, a, b;
+    float last_p = -1.0f;
+    double last_g = 0.0;
+    void beginRay() {}
+    double cell(float p, bool counted) {
+      if (!counted) return 0.0;
+      if (p != last_p) {
+        const double d = double(p) - mu;
+        last_p = p;
+        last_g = a * std::exp(-d * d * b);
+      }
+      return last_g;
+    }
+    double endRay(bool) { return 0.0; }
+  };
+
   MissionContext* ctx_ = nullptr;
   ViewRayCaster caster_;
   double mu_ = 0.5, scale_ = 1.0, inv_two_var_ = 50.0;

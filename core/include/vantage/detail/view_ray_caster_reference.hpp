@@ -1,0 +1,56 @@
+#pragma once
+// The reference engine: OctoMap's own key ray and search per ray, full range. Deliberately
+// straightforward; it exists to check the fast engine.
+#include <octomap/OcTree.h>
+
+#include "vantage/world_model.hpp"
+
+namespace vantage {
+
+template <class Kernel>
+double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
+                                         RayCastStats* stats) const {
+  const octomap::OcTree& tree = map.octree();
+  const double res = tree.getResolution();
+  const Pose T = view.T_world_camera();
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Vector3d o = T.translation();
+  if (stats) ++stats->views;
+  double total = 0.0;
+  octomap::KeyRay keys;
+  for (const Eigen::Vector3d& ray : rays_) {
+    // Every ray of the camera, no culling; [t0, t1] is only used to decide which cells count.
+    const Eigen::Vector3d dir = R * ray;
+    double t0 = 0, t1 = -1;
+    const bool sees_target = clipRayToBox(target_, o, dir, near_m_, far_m_, t0, t1);
+    if (stats) ++stats->rays_cast;
+    // The whole ray, camera to far range.
+    const Eigen::Vector3d end = o + dir * far_m_;
+    keys.reset();
+    tree.computeRayKeys(octomap::point3d(float(o.x()), float(o.y()), float(o.z())),
+                        octomap::point3d(float(end.x()), float(end.y()), float(end.z())), keys);
+    if (sees_target) kernel.beginRay();
+    bool stopped = false;
+    for (const octomap::OcTreeKey& k : keys) {
+      const octomap::point3d c = tree.keyToCoord(k);
+      const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+      const octomap::OcTreeNode* n = tree.search(k);
+      const float p = n ? float(n->getOccupancy()) : 0.5f;
+      if (stats) ++stats->voxel_steps;
+      if (sees_target) {
+        // Where the ray is inside this cell: it counts when that overlaps the box part in range.
+        double te, tx;
+        const Box3d cell(centre - Eigen::Vector3d::Constant(res / 2), centre + Eigen::Vector3d::Constant(res / 2));
+        if (clipRayToBox(cell, o, dir, 0.0, far_m_, te, tx) && te < t1 - 1e-9) {
+          total += kernel.cell(p, tx > t0 + 1e-9 && target_.contains(centre));
+          if (p > occupied_) stopped = true;  // ended inside the scored part of the ray
+        }
+      }
+      if (p > occupied_) break;
+    }
+    if (sees_target) total += kernel.endRay(stopped);
+  }
+  return total;
+}
+
+}  // namespace vantage

@@ -1,0 +1,192 @@
+#include "vantage/bench.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
+
+#include "vantage/capture.hpp"
+#include "vantage/parallel.hpp"
+#include "vantage/sim/depth_camera.hpp"
+#include "vantage/sim/scene.hpp"
+#include "vantage/target_volume.hpp"
+#include "vantage/view_ray_caster.hpp"
+#include "vantage/world_model.hpp"
+
+namespace vantage {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The thesis' circle (Eq. 4.1-4.2 for r 0.1, h 0.2, alpha 45, beta 10, tau 30.5): R, Z above base.
+std::vector<View> initialViews() {
+  const double tm = std::tan(deg2rad(30.5 - 12.5)), tp = std::tan(deg2rad(30.5 + 12.5));
+  const double Z = tp * (2 * 0.1 * tm + 0.2) / (tp - tm), R = Z / tp + 0.1;
+  std::vector<View> v;
+  for (int i = 0; i < 24; ++i) {
+    const double a = 2 * kPi * i / 24;
+    v.emplace_back(Eigen::Vector3d(R * std::cos(a), R * std::sin(a), 0.9 + Z), wrapAngle(a + kPi), deg2rad(30.5));
+  }
+  return v;
+}
+
+// The Gaussian kernel of the thesis scorer (mu 0.5, sigma 0.1, k 1), with the plugin's memo.
+struct Gaussian {
+  float last_p = -1.0f;
+  double last_g = 0.0;
+  void beginRay() {}
+  double cell(float p, bool counted) {
+    if (!counted) return 0.0;
+    if (p != last_p) {
+      const double d = double(p) - 0.5;
+      last_p = p;
+      last_g = 3.989422804014327 * std::exp(-d * d * 50.0);
+    }
+    return last_g;
+  }
+  double endRay(bool) { return 0.0; }
+};
+Gaussian gaussian() { return {}; }
+
+bool sameMap(const WorldModel& a, const WorldModel& b) {
+  for (auto it = a.octree().begin_leafs(), end = a.octree().end_leafs(); it != end; ++it) {
+    const octomap::OcTreeNode* n = b.octree().search(it.getCoordinate());
+    if (!n || n->getLogOdds() != it->getLogOdds()) return false;
+  }
+  return true;
+}
+}  // namespace
+
+BenchEvalResult benchEval(const BenchEvalOptions& opt) {
+  BenchEvalResult r;
+  r.threads = opt.threads > 0 ? opt.threads : hardwareThreads();
+  const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
+  const CameraModel camera = CameraModel::primesense();  // 64 x 48 rays at ray_step_px 10
+  const TargetVolume target(scene.target, 1.5, TargetVolume::Shape::Cube);
+  const std::vector<View> initial = initialViews();
+
+  // The map after the first main cloud (640 x 480, from the first initial view), inserted both ways.
+  MapOptions mo;
+  mo.max_range_m = camera.far_m;
+  WorldModel map(mo), reference_map(mo);
+  std::mt19937_64 rng(opt.seed);
+  const auto cloud = toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(initial[0].T_world_camera(), rng),
+                             initial[0].T_world_camera());
+  r.cloud_points = cloud.size();
+  auto t = Clock::now();
+  reference_map.insertCloudReference(cloud, initial[0].position_m);
+  r.map_update_octomap_s = since(t);
+  t = Clock::now();
+  map.insertCloud(cloud, initial[0].position_m, r.threads);
+  r.map_update_s = since(t);
+  r.map_update_same = sameMap(map, reference_map) && sameMap(reference_map, map);
+
+  ViewRayCaster fast, reference;
+  fast.configure(camera, 10, 0.8, target.box());
+  reference.configure(camera, 10, 0.8, target.box(), ViewRayCaster::Engine::Reference);
+
+  // (a) one view at a time: the 24 initial views, repeated.
+  std::vector<double> s_fast(initial.size()), s_ref(initial.size());
+  std::vector<View> one(1);
+  std::vector<double> out(1);
+  t = Clock::now();
+  for (int k = 0; k < opt.single_view_repeats; ++k)
+    for (const View& v : initial) {
+      one[0] = v;
+      fast.scoreBatch(map, one, out, 1, gaussian());
+    }
+  r.one_view_fast_s = since(t) / double(opt.single_view_repeats * initial.size());
+  t = Clock::now();
+  for (int k = 0; k < opt.single_view_repeats; ++k)
+    for (const View& v : initial) {
+      one[0] = v;
+      reference.scoreBatch(map, one, out, 1, gaussian());
+    }
+  r.one_view_reference_s = since(t) / double(opt.single_view_repeats * initial.size());
+  r.one_view_ratio = r.one_view_reference_s / r.one_view_fast_s;
+
+  // (b) the validation set: 24 x n^3 views (offsets as in exhaustive_grid).
+  std::vector<View> sweep;
+  const int n = opt.grid_n, c = n / 2;
+  for (const View& v0 : initial)
+    for (int iz = 0; iz < n; ++iz)
+      for (int iy = 0; iy < n; ++iy)
+        for (int ix = 0; ix < n; ++ix) {
+          View v = v0;
+          v.position_m += 0.1 * Eigen::Vector3d(ix - c, iy - c, iz - c);
+          sweep.push_back(v);
+        }
+  r.sweep_views = sweep.size();
+  std::vector<double> sweep_scores(sweep.size());
+  fast.resetStats();
+  t = Clock::now();
+  fast.scoreBatch(map, sweep, sweep_scores, r.threads, gaussian());
+  r.sweep_s = since(t);
+  const RayCastStats st = fast.stats();
+  r.rays_per_s = double(st.rays_cast) / r.sweep_s;
+  r.voxel_steps_per_s = double(st.voxel_steps) / r.sweep_s;
+
+  // The reference on a fixed random subset of the sweep, same threads, scaled up.
+  std::mt19937_64 pick(opt.seed + 1);
+  std::vector<View> subset;
+  std::vector<double> subset_fast;
+  std::uniform_int_distribution<std::size_t> any(0, sweep.size() - 1);
+  for (int i = 0; i < opt.reference_subset; ++i) {
+    const std::size_t k = any(pick);
+    subset.push_back(sweep[k]);
+    subset_fast.push_back(sweep_scores[k]);
+  }
+  std::vector<double> subset_ref(subset.size());
+  t = Clock::now();
+  reference.scoreBatch(map, subset, subset_ref, r.threads, gaussian());
+  r.reference_s_per_view = since(t) / double(subset.size());
+  r.fast_s_per_view = r.sweep_s / double(sweep.size());
+  r.reference_sweep_s = r.reference_s_per_view * double(sweep.size());
+  r.ratio = r.reference_s_per_view / r.fast_s_per_view;
+  for (std::size_t i = 0; i < subset.size(); ++i) {
+    const double m = std::max(std::abs(subset_fast[i]), std::abs(subset_ref[i]));
+    if (m > 0) r.max_rel_diff = std::max(r.max_rel_diff, std::abs(subset_fast[i] - subset_ref[i]) / m);
+  }
+  return r;
+}
+
+std::string toJson(const BenchEvalResult& r) {
+  nlohmann::json j{{"reference_s_per_view", r.reference_s_per_view},
+                   {"fast_s_per_view", r.fast_s_per_view},
+                   {"ratio", r.ratio},
+                   {"sweep_s", r.sweep_s},
+                   {"sweep_views", r.sweep_views},
+                   {"reference_sweep_s", r.reference_sweep_s},
+                   {"one_view", {{"reference_s", r.one_view_reference_s}, {"fast_s", r.one_view_fast_s},
+                                 {"ratio", r.one_view_ratio}}},
+                   {"threads", r.threads},
+                   {"rays_per_s", r.rays_per_s},
+                   {"voxel_steps_per_s", r.voxel_steps_per_s},
+                   {"max_rel_diff", r.max_rel_diff},
+                   {"map_update", {{"points", r.cloud_points}, {"octomap_s", r.map_update_octomap_s},
+                                   {"vantage_s", r.map_update_s}, {"same_map", r.map_update_same}}}};
+  return j.dump(2);
+}
+
+std::string toText(const BenchEvalResult& r) {
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "view evaluation, thesis_validation at 0.025 m after the first main cloud, 64 x 48 rays, %d thread(s)\n"
+                "  (a) one view  : reference %.3f ms, fast %.3f ms -> %.1fx (single thread, the 24 initial views)\n"
+                "  (b) sweep     : %zu views in %.2f s (fast); reference ~%.1f s (from a subset) -> %.1fx\n"
+                "                  per view: reference %.3f ms, fast %.4f ms\n"
+                "  throughput    : %.1f M rays/s, %.1f M voxel steps/s\n"
+                "  largest score difference fast vs reference: %.2e (relative)\n"
+                "  map update    : %zu points, OctoMap insertPointCloud %.3f s, Vantage %.3f s (%.1fx), same map: %s\n",
+                r.threads, 1e3 * r.one_view_reference_s, 1e3 * r.one_view_fast_s, r.one_view_ratio, r.sweep_views,
+                r.sweep_s, r.reference_sweep_s, r.ratio, 1e3 * r.reference_s_per_view, 1e3 * r.fast_s_per_view, r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff,
+                r.cloud_points, r.map_update_octomap_s, r.map_update_s, r.map_update_octomap_s / r.map_update_s,
+                r.map_update_same ? "yes" : "NO");
+  return buf;
+}
+
+}  // namespace vantage

@@ -1,0 +1,8 @@
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(vantage_bench_pieces bench_pieces.cpp)
+  target_link_libraries(vantage_bench_pieces PRIVATE vantage_core benchmark::benchmark)
+  target_compile_options(vantage_bench_pieces PRIVATE ${VANTAGE_WARNINGS})
+else()
+  message(STATUS "Google Benchmark not found: experiments/benchmarks skipped")
+endif()

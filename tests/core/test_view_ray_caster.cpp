@@ -1,0 +1,110 @@
+// The fast traversal engine against the reference (OctoMap key rays, full range) on random maps
+// and views, for every ray-casting scorer (every scorer declaring the shared `engine` parameter).
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "vantage/roles/scorer.hpp"
+#include "vantage/view_ray_caster.hpp"
+
+using namespace vantage;
+
+namespace {
+std::vector<std::string> rayCastingScorers() {
+  std::vector<std::string> out;
+  for (const auto* p : test::registry().plugins(Role::Scorer))
+    if (p->schema.find("engine")) out.push_back(p->name);
+  return out;
+}
+
+// A random map around the 0.3 m target cube at (0, 0, 1): occupied blobs inside and around it,
+// free and unknown cells in between, and a few off-grid target boxes.
+void randomMap(WorldModel& map, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.45, 0.45);
+  std::uniform_real_distribution<double> pr(0.0, 1.0);
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 1.0 + u(rng));
+    const double roll = pr(rng);
+    map.setCell(p, roll < 0.12 ? 0.9 + 0.05 * pr(rng) : roll < 0.6 ? 0.2 + 0.2 * pr(rng) : 0.55 + 0.2 * pr(rng));
+  }
+  map.finishEdits();
+}
+
+std::vector<View> randomViews(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> az(-kPi, kPi), rad(0.45, 1.3), hz(0.7, 1.6), jitter(-0.3, 0.3);
+  std::vector<View> views;
+  for (int i = 0; i < n; ++i) {
+    const double a = az(rng), r = rad(rng);
+    const Eigen::Vector3d p(r * std::cos(a), r * std::sin(a), hz(rng));
+    const Eigen::Vector3d to = Eigen::Vector3d(0, 0, 1) - p;
+    views.emplace_back(p, std::atan2(to.y(), to.x()) + jitter(rng), std::atan2(-to.z(), to.head<2>().norm()) + jitter(rng));
+  }
+  return views;
+}
+}  // namespace
+
+class EngineEquality : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EngineEquality, FastEqualsReference) {
+  std::mt19937 rng(2024);
+  double worst = 0.0;
+  int edge_cases = 0, compared = 0;
+  for (int m = 0; m < 4; ++m) {
+    WorldModel map;
+    randomMap(map, rng);
+    MissionContext ctx = test::makeContext(map);
+    if (m % 2) ctx.target = TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
+    auto fast = test::makePlugin<Scorer>(Role::Scorer, GetParam(), ctx, "{engine: fast}");
+    auto ref = test::makePlugin<Scorer>(Role::Scorer, GetParam(), ctx, "{engine: reference}");
+    const auto views = randomViews(rng, 40);
+    std::vector<double> a(views.size()), b(views.size());
+    fast->scoreBatch(views, a);
+    ref->scoreBatch(views, b);
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      const double rel = std::abs(a[i] - b[i]) / std::max(1e-9, std::max(std::abs(a[i]), std::abs(b[i])));
+      worst = std::max(worst, rel);
+      edge_cases += rel > 1e-9;
+      ++compared;
+    }
+  }
+  // Measured: most views agree to 1e-12; where a ray runs through a cell edge or corner the two
+  // traversals may step into different neighbours, which moves single cells of single rays.
+  std::cout << "[ measured ] " << GetParam() << ": largest relative difference " << worst << " (" << edge_cases << " of "
+            << compared << " views above 1e-9)\n";
+  EXPECT_LT(worst, 0.005);
+  EXPECT_LT(edge_cases, compared / 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllRayCastingScorers, EngineEquality, ::testing::ValuesIn(rayCastingScorers()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
+  // Counting kernel: rays cast with culling equal rays whose slab test passes over all pixels.
+  WorldModel map;
+  MissionContext ctx = test::makeContext(map);
+  ViewRayCaster caster;
+  caster.configure(ctx.camera, 10, 0.8, ctx.target.box());
+  ViewRayCaster reference;
+  reference.configure(ctx.camera, 10, 0.8, ctx.target.box(), ViewRayCaster::Engine::Reference);
+  std::mt19937 rng(9);
+  const auto views = randomViews(rng, 200);
+  std::vector<double> a(views.size()), b(views.size());
+  struct CountRays {
+    bool any = false;
+    void beginRay() { any = false; }
+    double cell(float, bool counted) {
+      const double first = counted && !any ? 1.0 : 0.0;
+      any |= counted;
+      return first;
+    }
+    double endRay(bool) { return 0.0; }
+  };
+  caster.scoreBatch(map, views, a, 2, CountRays{});
+  reference.scoreBatch(map, views, b, 1, CountRays{});
+  EXPECT_EQ(a, b);
+  // The culling pays: far fewer rays cast than the 3072 per view.
+  EXPECT_LT(caster.stats().rays_cast, 3072u * views.size() / 3);
+  EXPECT_EQ(caster.stats().views, views.size());
+}
