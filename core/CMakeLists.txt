@@ -10,6 +10,7 @@ add_library(vantage_core SHARED
   src/bench.cpp
   src/camera_model.cpp
   src/config.cpp
+  src/distance_transform.cpp
   src/evaluation.cpp
   src/geometry.cpp
   src/io.cpp

@@ -29,7 +29,10 @@ nlohmann::json schemaJson(const ParamSchema& schema) {
   nlohmann::json params = nlohmann::json::array();
   for (const auto& s : schema.specs()) {
     nlohmann::json p{{"name", s.name}, {"type", toString(s.type)}, {"unit", s.unit}, {"doc", s.doc}};
-    p["default"] = s.default_value ? formatValue(*s.default_value) : std::string("(unset)");
+    p["default"] = s.type == ParamType::Plugin ? s.plugin_default
+                   : s.default_value            ? formatValue(*s.default_value)
+                                                : std::string("(unset)");
+    if (s.type == ParamType::Plugin) p["role"] = toString(static_cast<Role>(s.plugin_role));
     if (s.min) p["min"] = *s.min;
     if (s.max) p["max"] = *s.max;
     if (!s.choices.empty()) p["choices"] = s.choices;
@@ -44,7 +47,9 @@ void printSchemaTable(const ParamSchema& schema) {
     return;
   }
   for (const auto& s : schema.specs()) {
-    std::string def = s.default_value ? formatValue(*s.default_value) : "(unset)";
+    std::string def = s.type == ParamType::Plugin ? "{type: " + s.plugin_default + "}"
+                      : s.default_value            ? formatValue(*s.default_value)
+                                                   : "(unset)";
     std::cout << "  " << s.name << " (" << toString(s.type) << (s.unit.empty() ? "" : ", " + s.unit) << ") = " << def;
     const std::string c = s.constraint();
     if (!c.empty()) std::cout << "  [" << c << "]";

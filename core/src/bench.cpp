@@ -39,7 +39,7 @@ struct Gaussian {
   float last_p = -1.0f;
   double last_g = 0.0;
   void beginRay() {}
-  double cell(float p, bool counted) {
+  double cell(std::size_t, float p, bool counted) {
     if (!counted) return 0.0;
     if (p != last_p) {
       const double d = double(p) - 0.5;
@@ -49,6 +49,7 @@ struct Gaussian {
     return last_g;
   }
   double endRay(bool) { return 0.0; }
+  double finishView(double sum) { return sum; }
 };
 Gaussian gaussian() { return {}; }
 

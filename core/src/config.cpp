@@ -18,6 +18,7 @@ namespace {
 struct Source {
   std::string file;
   std::set<std::string> overridden;  // dotted keys set by --set
+  const PluginRegistry* registry = nullptr;  // for Plugin-typed parameters
 
   std::string where(const YAML::Node& node, const std::string& key) const {
     if (overridden.count(key)) return "--set " + key;
@@ -67,11 +68,48 @@ const char* expectedText(ParamType t) {
     case ParamType::Double: return "a number";
     case ParamType::String: return "a string";
     case ParamType::Vector3: return "a list of 3 numbers [x, y, z]";
+    case ParamType::Plugin: return "a plugin: a name or {type: NAME, ...parameters}";
   }
   return "?";
 }
 
+ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Source& src, const std::string& path,
+                  const std::vector<std::string>& skip, const std::string& owner);
+
+// A nested plugin: `NAME` or {type: NAME, ...}, validated against that plugin's schema.
+NestedPluginPtr nestedPlugin(const ParamSpec& spec, const YAML::Node& v, const Source& src, const std::string& key) {
+  const Role role = static_cast<Role>(spec.plugin_role);
+  if (!src.registry) fail(src, v, key, key + ": plugin parameters need the plugin registry");
+  std::string type = spec.plugin_default;
+  YAML::Node params;
+  if (v && v.IsScalar()) {
+    type = v.Scalar();
+  } else if (v && v.IsMap()) {
+    if (v["type"]) type = v["type"].as<std::string>();
+    params = v;
+  } else if (v && !v.IsNull()) {
+    fail(src, v, key, key + " = " + scalarText(v) + ": expected " + expectedText(ParamType::Plugin));
+  }
+  const PluginInfo* info = src.registry->tryFind(role, type);
+  if (!info) {
+    std::string avail;
+    std::vector<std::string> names;
+    for (const auto* p : src.registry->plugins(role)) {
+      avail += (avail.empty() ? "" : ", ") + p->name;
+      names.push_back(p->name);
+    }
+    fail(src, v ? v : YAML::Node(), key + ".type",
+         "unknown " + std::string(toString(role)) + " '" + type + "'" + suggestion(type, names) + "; available: " + avail);
+  }
+  auto np = std::make_shared<NestedPlugin>();
+  np->type = type;
+  np->schema = &info->schema;
+  np->params = validate(info->schema, params, src, key, {"type"}, type + " " + toString(role));
+  return np;
+}
+
 ParamValue convert(const ParamSpec& spec, const YAML::Node& v, const Source& src, const std::string& key) {
+  if (spec.type == ParamType::Plugin) return nestedPlugin(spec, v, src, key);
   const bool shape_ok = spec.type == ParamType::Vector3 ? (v.IsSequence() && v.size() == 3) : v.IsScalar();
   try {
     if (shape_ok) {
@@ -81,6 +119,7 @@ ParamValue convert(const ParamSpec& spec, const YAML::Node& v, const Source& src
         case ParamType::Double: return v.as<double>();
         case ParamType::String: return v.Scalar();
         case ParamType::Vector3: return Eigen::Vector3d(v[0].as<double>(), v[1].as<double>(), v[2].as<double>());
+        case ParamType::Plugin: break;
       }
     }
   } catch (const YAML::BadConversion&) {
@@ -91,6 +130,12 @@ ParamValue convert(const ParamSpec& spec, const YAML::Node& v, const Source& src
 ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Source& src, const std::string& path,
                   const std::vector<std::string>& skip, const std::string& owner) {
   ParamSet set(schema);
+  if ((!node || node.IsNull()) && src.registry) {
+    for (const auto& spec : schema.specs())
+      if (spec.type == ParamType::Plugin)
+        set.set(spec.name, nestedPlugin(spec, YAML::Node(), src, path.empty() ? spec.name : path + "." + spec.name));
+    return set;
+  }
   if (!node || node.IsNull()) return set;
   if (!node.IsMap()) fail(src, node, path, path + " = " + scalarText(node) + ": expected a mapping of parameters");
   std::vector<std::string> names;
@@ -109,6 +154,10 @@ ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Sourc
       fail(src, kv.second, key, key + " = " + formatValue(value) + ". Violated constraint: " + violated);
     set.set(k, std::move(value));
   }
+  // Plugin-typed parameters left out take their default plugin with its defaults.
+  for (const auto& spec : schema.specs())
+    if (spec.type == ParamType::Plugin && !set.has(spec.name) && src.registry)
+      set.set(spec.name, nestedPlugin(spec, YAML::Node(), src, path.empty() ? spec.name : path + "." + spec.name));
   return set;
 }
 
@@ -219,8 +268,8 @@ const char* defaultPluginType(Role role) {
 }
 
 ParamSet validateParams(const ParamSchema& schema, const YAML::Node& node, const std::string& source,
-                        const std::string& path, const std::vector<std::string>& skip) {
-  Source src{source, {}};
+                        const std::string& path, const std::vector<std::string>& skip, const PluginRegistry* registry) {
+  Source src{source, {}, registry};
   return validate(schema, node, src, path, skip, path);
 }
 
@@ -362,7 +411,7 @@ MissionConfig parseConfig(const std::string& text, const std::string& source_nam
     throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                       ": YAML syntax error: " + e.msg);
   }
-  Source src{source_name, {}};
+  Source src{source_name, {}, &registry};
   if (root.IsDefined() && !root.IsNull() && !root.IsMap())
     fail(src, root, "", "the config must be a mapping of sections (scene, scorer, ...)");
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);

@@ -127,7 +127,7 @@ void writeIterations(const std::string& dir, const std::vector<IterationRecord>&
   writeFileAtomically(dir + "/iterations.csv", [&](std::ostream& o) {
     o << "iteration,unknown_before,unknown_after,views_evaluated,cache_hits,A,B,C,D,E,max_score,chosen_score,"
          "x,y,z,yaw_deg,seed_index,plan_status,path_length_m,flight_time_s,help_clouds,"
-         "t_score_s,t_optimize_s,t_plan_s,t_execute_s,t_map_s\n";
+         "t_score_s,t_optimize_s,t_plan_s,t_execute_s,t_map_s,optimizer_status\n";
     o << std::setprecision(9);
     for (const auto& r : rows) {
       o << r.iteration << ',' << r.unknown_before << ',' << r.unknown_after << ',' << r.views_evaluated << ','
@@ -136,8 +136,8 @@ void writeIterations(const std::string& dir, const std::vector<IterationRecord>&
       o << ',' << r.max_score << ',' << r.chosen_score << ',' << r.chosen.position_m.x() << ',' << r.chosen.position_m.y()
         << ',' << r.chosen.position_m.z() << ',' << rad2deg(r.chosen.yaw_rad) << ',' << r.seed_index << ','
         << r.plan_status << ',' << r.path_length_m << ',' << r.flight_time_s << ',' << r.help_clouds << ','
-        << r.t_score_s << ',' << r.t_optimize_s << ',' << r.t_plan_s << ',' << r.t_execute_s << ',' << r.t_map_s
-        << '\n';
+        << r.t_score_s << ',' << r.t_optimize_s << ',' << r.t_plan_s << ',' << r.t_execute_s << ',' << r.t_map_s << ','
+        << '"' << r.optimizer_message << '"' << '\n';
     }
   });
 }
@@ -237,6 +237,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     ctx.seed = cfg.seed;
     ctx.threads = cfg.threads > 0 ? cfg.threads : hardwareThreads();
     ctx.run_dir = dir;
+    ctx.registry = &registry;
     const ParamSet& uav = cfg.section("uav");
     ctx.uav.radius_m = uav.getDouble("radius_m");
     ctx.uav.max_speed_mps = uav.getDouble("max_speed_mps");
@@ -268,9 +269,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     ctx.collision = collision.get();
     ctx.scorer = scorer.get();
     ctx.executor = executor.get();
+    // Dependency order: decorators such as `robust` read the executor's error model.
     configurePlugin(*collision, Role::CollisionChecker, ctx, cfg.role(Role::CollisionChecker).params);
-    configurePlugin(*scorer, Role::Scorer, ctx, cfg.role(Role::Scorer).params);
     configurePlugin(*executor, Role::Executor, ctx, cfg.role(Role::Executor).params);
+    configurePlugin(*scorer, Role::Scorer, ctx, cfg.role(Role::Scorer).params);
     configurePlugin(*initializer, Role::Initializer, ctx, cfg.role(Role::Initializer).params);
     configurePlugin(*optimizer, Role::Optimizer, ctx, cfg.role(Role::Optimizer).params);
     configurePlugin(*planner, Role::PathPlanner, ctx, cfg.role(Role::PathPlanner).params);
@@ -316,6 +318,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       for (double s : step_scores) row.max_score = std::max(row.max_score, s);
       row.chosen = res.best;
       row.chosen_score = res.best_score;
+      row.optimizer_message = res.message;
       row.seed_index = res.seed_index;
       sum.views_evaluated += row.views_evaluated;
       stage("score", row.t_score_s);

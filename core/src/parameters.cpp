@@ -15,6 +15,7 @@ const char* toString(ParamType type) {
     case ParamType::Double: return "double";
     case ParamType::String: return "string";
     case ParamType::Vector3: return "vector3";
+    case ParamType::Plugin: return "plugin";
   }
   return "?";
 }
@@ -37,6 +38,7 @@ std::string formatValue(const ParamValue& value) {
     std::string operator()(const Eigen::Vector3d& v) const {
       return "[" + formatNumber(v.x()) + ", " + formatNumber(v.y()) + ", " + formatNumber(v.z()) + "]";
     }
+    std::string operator()(const NestedPluginPtr& p) const { return p ? "{type: " + p->type + "}" : "(none)"; }
   };
   return std::visit(Visitor{}, value);
 }
@@ -70,6 +72,15 @@ std::string ParamSpec::check(const ParamValue& value) const {
   return "";
 }
 
+static ParamSpec makeSpec(const std::string& name, ParamType type, std::optional<ParamValue> def, const std::string& doc) {
+  ParamSpec s;
+  s.name = name;
+  s.type = type;
+  s.default_value = std::move(def);
+  s.doc = doc;
+  return s;
+}
+
 ParamSpec& ParamSchema::add(ParamSpec spec) {
   for (const auto& s : specs_)
     if (s.name == spec.name) throw std::logic_error("parameter '" + spec.name + "' declared twice");
@@ -78,22 +89,30 @@ ParamSpec& ParamSchema::add(ParamSpec spec) {
 }
 
 ParamSpec& ParamSchema::addBool(const std::string& name, bool def, const std::string& doc) {
-  return add({name, ParamType::Bool, ParamValue(def), {}, {}, {}, "", doc});
+  return add(makeSpec(name, ParamType::Bool, ParamValue(def), doc));
 }
 ParamSpec& ParamSchema::addInt(const std::string& name, long long def, const std::string& doc) {
-  return add({name, ParamType::Int, ParamValue(def), {}, {}, {}, "", doc});
+  return add(makeSpec(name, ParamType::Int, ParamValue(def), doc));
 }
 ParamSpec& ParamSchema::addDouble(const std::string& name, double def, const std::string& doc) {
-  return add({name, ParamType::Double, ParamValue(def), {}, {}, {}, "", doc});
+  return add(makeSpec(name, ParamType::Double, ParamValue(def), doc));
 }
 ParamSpec& ParamSchema::addString(const std::string& name, const std::string& def, const std::string& doc) {
-  return add({name, ParamType::String, ParamValue(def), {}, {}, {}, "", doc});
+  return add(makeSpec(name, ParamType::String, ParamValue(def), doc));
 }
 ParamSpec& ParamSchema::addVector3(const std::string& name, const Eigen::Vector3d& def, const std::string& doc) {
-  return add({name, ParamType::Vector3, ParamValue(def), {}, {}, {}, "", doc});
+  return add(makeSpec(name, ParamType::Vector3, ParamValue(def), doc));
 }
+ParamSpec& ParamSchema::addPlugin(const std::string& name, int role, const std::string& default_type,
+                                   const std::string& doc) {
+  ParamSpec& s = add(makeSpec(name, ParamType::Plugin, std::nullopt, doc));
+  s.plugin_role = role;
+  s.plugin_default = default_type;
+  return s;
+}
+
 ParamSpec& ParamSchema::addOptional(const std::string& name, ParamType type, const std::string& doc) {
-  return add({name, type, std::nullopt, {}, {}, {}, "", doc});
+  return add(makeSpec(name, type, std::nullopt, doc));
 }
 
 const ParamSpec* ParamSchema::find(const std::string& name) const {
@@ -112,7 +131,9 @@ std::string markdownTable(const ParamSchema& schema) {
   std::string t = "| parameter | type | default | range | unit | description |\n|---|---|---|---|---|---|\n";
   if (schema.specs().empty()) return t + "| (none) | | | | | |\n";
   for (const auto& s : schema.specs()) {
-    const std::string def = s.default_value ? formatValue(*s.default_value) : "(unset)";
+    const std::string def = s.type == ParamType::Plugin ? "{type: " + s.plugin_default + "}"
+                            : s.default_value                ? formatValue(*s.default_value)
+                                                             : "(unset)";
     t += "| `" + s.name + "` | " + toString(s.type) + " | `" + def + "` | " + s.constraint() + " | " + s.unit + " | " +
          s.doc + " |\n";
   }
@@ -149,6 +170,11 @@ const std::string& ParamSet::getString(const std::string& name) const {
 Eigen::Vector3d ParamSet::getVector3(const std::string& name) const {
   return typed<Eigen::Vector3d>(at(name), name, "vector3");
 }
+const NestedPlugin& ParamSet::getPlugin(const std::string& name) const {
+  const NestedPluginPtr& p = typed<NestedPluginPtr>(at(name), name, "plugin");
+  if (!p) throw std::logic_error("parameter '" + name + "' holds no plugin");
+  return *p;
+}
 
 YAML::Node ParamSet::toYaml(const ParamSchema& schema) const {
   YAML::Node node(YAML::NodeType::Map);
@@ -165,6 +191,12 @@ YAML::Node ParamSet::toYaml(const ParamSchema& schema) const {
       for (int k = 0; k < 3; ++k) seq.push_back((*e)[k]);
       seq.SetStyle(YAML::EmitterStyle::Flow);
       node[spec.name] = seq;
+    } else if (auto* np = std::get_if<NestedPluginPtr>(&v)) {
+      YAML::Node inner(YAML::NodeType::Map);
+      inner["type"] = (*np)->type;
+      if ((*np)->schema)
+        for (const auto& kv : (*np)->params.toYaml(*(*np)->schema)) inner[kv.first] = kv.second;
+      node[spec.name] = inner;
     }
   }
   return node;

@@ -89,6 +89,7 @@ const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::v
     region.extend(need.max() + Eigen::Vector3d::Constant(0.5));
     grid_ = OccupancyGrid(map, region);
     have_grid_ = true;
+    ++generation_;
   }
   return grid_;
 }

@@ -18,6 +18,7 @@ MissionContext makeContext(WorldModel& map) {
   ctx.uav.start = View({2, 0, 0.5}, kPi, 0);
   ctx.seed = 7;
   ctx.threads = 2;
+  ctx.registry = &registry();
   return ctx;
 }
 

@@ -24,7 +24,7 @@ MissionContext makeContext(WorldModel& map);
 template <class T>
 std::shared_ptr<T> makePlugin(Role role, const std::string& name, MissionContext& ctx, const std::string& yaml = "{}") {
   const PluginInfo& info = registry().find(role, name);
-  ParamSet params = validateParams(info.schema, YAML::Load(yaml), "<test>", toString(role), {"type"});
+  ParamSet params = validateParams(info.schema, YAML::Load(yaml), "<test>", toString(role), {"type"}, &registry());
   auto p = registry().create<T>(role, name);
   configurePlugin(*p, role, ctx, params);
   return p;

@@ -62,7 +62,9 @@ MissionConfig parseConfig(const std::string& yaml_text, const std::string& sourc
 
 /// Validates one YAML mapping against a schema; `path` is the dotted prefix of its keys and
 /// `skip` lists keys handled elsewhere (e.g. "type").
+/// `registry` is needed for Plugin-typed parameters (nested plugins).
 ParamSet validateParams(const ParamSchema& schema, const YAML::Node& node, const std::string& source,
-                        const std::string& path, const std::vector<std::string>& skip = {});
+                        const std::string& path, const std::vector<std::string>& skip = {},
+                        const PluginRegistry* registry = nullptr);
 
 }  // namespace vantage

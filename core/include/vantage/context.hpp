@@ -16,6 +16,7 @@ class WorldModel;
 class Scorer;
 class CollisionChecker;
 class Executor;
+class PluginRegistry;
 namespace sim {
 class Scene;
 }
@@ -43,6 +44,7 @@ struct MissionContext {
   std::uint64_t seed = 0;
   int threads = 1;                      ///< worker threads a plugin may use (>= 1)
   std::string run_dir;                  ///< output folder of the run ("" when none)
+  const PluginRegistry* registry = nullptr;  ///< for plugins that build others (decorators)
 
   /// An independent, reproducible random stream for `stream` (e.g. the plugin's role name):
   /// the same seed and name give the same numbers, whatever other plugins draw.

@@ -29,6 +29,7 @@ struct IterationRecord {
   double chosen_score = 0.0;
   int seed_index = -1;
   std::string plan_status;
+  std::string optimizer_message;  ///< e.g. NLopt's status
   double path_length_m = 0.0;
   double flight_time_s = 0.0;
   int help_clouds = 0;

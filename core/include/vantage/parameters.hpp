@@ -1,6 +1,7 @@
 #pragma once
 // Declared parameters. A plugin (or a core config section) declares each of its parameters once;
 // the declaration drives YAML validation, `vantage describe`, README tables and the resolved config.
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -15,10 +16,14 @@ class Node;
 
 namespace vantage {
 
-enum class ParamType { Bool, Int, Double, String, Vector3 };
+enum class ParamType { Bool, Int, Double, String, Vector3, Plugin };
 const char* toString(ParamType type);
 
-using ParamValue = std::variant<bool, long long, double, std::string, Eigen::Vector3d>;
+struct NestedPlugin;
+/// A Plugin-typed value: another plugin, with its own validated parameters (decorators such as
+/// `robust` wrap an inner scorer this way).
+using NestedPluginPtr = std::shared_ptr<const NestedPlugin>;
+using ParamValue = std::variant<bool, long long, double, std::string, Eigen::Vector3d, NestedPluginPtr>;
 
 /// Human-readable form of a value, as it would be written in YAML.
 std::string formatValue(const ParamValue& value);
@@ -34,6 +39,8 @@ struct ParamSpec {
   std::vector<std::string> choices;  ///< allowed values for String, empty = any
   std::string unit;                  ///< e.g. "m", "deg", "" when dimensionless
   std::string doc;                   ///< one line
+  int plugin_role = -1;              ///< Plugin type: the vantage::Role (as int) it must fill
+  std::string plugin_default;        ///< Plugin type: the default plugin name
 
   // Fluent setters so declarations read as one statement.
   ParamSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }
@@ -54,6 +61,8 @@ class ParamSchema {
   ParamSpec& addDouble(const std::string& name, double def, const std::string& doc);
   ParamSpec& addString(const std::string& name, const std::string& def, const std::string& doc);
   ParamSpec& addVector3(const std::string& name, const Eigen::Vector3d& def, const std::string& doc);
+  /// A nested plugin of role `role` (a vantage::Role), e.g. {type: gaussian, sigma: 0.2}.
+  ParamSpec& addPlugin(const std::string& name, int role, const std::string& default_type, const std::string& doc);
   /// A parameter without default: unset unless the config gives it.
   ParamSpec& addOptional(const std::string& name, ParamType type, const std::string& doc);
 
@@ -88,6 +97,7 @@ class ParamSet {
   double getDouble(const std::string& name) const;  ///< Int values convert
   const std::string& getString(const std::string& name) const;
   Eigen::Vector3d getVector3(const std::string& name) const;
+  const NestedPlugin& getPlugin(const std::string& name) const;
 
   /// Values in declaration order of `schema` (for writing the resolved config).
   YAML::Node toYaml(const ParamSchema& schema) const;
@@ -96,6 +106,12 @@ class ParamSet {
  private:
   const ParamValue& at(const std::string& name) const;
   std::unordered_map<std::string, ParamValue> values_;
+};
+
+struct NestedPlugin {
+  std::string type;
+  ParamSet params;
+  const ParamSchema* schema = nullptr;  ///< the plugin's declared schema (owned by the registry)
 };
 
 }  // namespace vantage

@@ -9,12 +9,15 @@
 // the target. Scorers plug a per-ray kernel into it (a template: no virtual call and no
 // allocation per ray or voxel).
 //
-// Kernel protocol (copied per view, so it may keep per-ray state):
+// Kernel protocol (copied per view, so it may keep per-view and per-ray state):
 //   void   beginRay();
-//   double cell(float p, bool counted);  // every cell the ray reaches, in order; counted: inside
-//                                        // the target volume at a depth in [near, far]
+//   double cell(std::size_t idx, float p, bool counted);
+//            every cell the ray reaches, in order from the camera; idx: the cell in the batch's
+//            snapshot grid (snapshot()), or kNoCell outside it; counted: inside the target
+//            volume at a depth in [near, far]
 //   double endRay(bool stopped);         // stopped: ended at a cell with P > threshold
-// The view's score is the sum of what cell() and endRay() return over its rays.
+//   double finishView(double sum);       // the view's score from the sum of the above
+// Most kernels sum (finishView returns its argument); ratio-type gains normalise there.
 //
 // The reference engine (Engine::Reference) is the straightforward implementation kept for
 // checking: OctoMap's own computeRayKeys and search per ray, over the full range, stopping at
@@ -32,13 +35,16 @@
 
 namespace vantage {
 
+constexpr std::size_t kNoCell = ~std::size_t(0);
+
 /// Adapts a per-voxel lambda `double(float p)` (called for counted cells only) to the kernel protocol.
 template <class F>
 struct VoxelKernel {
   F f;
   void beginRay() {}
-  double cell(float p, bool counted) { return counted ? f(p) : 0.0; }
+  double cell(std::size_t, float p, bool counted) { return counted ? f(p) : 0.0; }
   double endRay(bool) { return 0.0; }
+  double finishView(double sum) { return sum; }
 };
 template <class F>
 VoxelKernel<F> voxelKernel(F f) {
@@ -76,6 +82,9 @@ class ViewRayCaster {
   const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views);
 
   Engine engine() const { return engine_; }
+  /// Incremented whenever snapshot() rebuilds its grid: side data derived from it (a distance
+  /// field) can be cached on this.
+  std::uint64_t generation() const { return generation_; }
   const Box3d& targetBox() const { return target_; }
   /// Counters of everything scored so far (views, rays cast after culling, voxel steps).
   RayCastStats stats() const { return {n_views_.load(), n_rays_.load(), n_steps_.load()}; }
@@ -97,6 +106,7 @@ class ViewRayCaster {
   Engine engine_ = Engine::Fast;
   OccupancyGrid grid_;
   bool have_grid_ = false;
+  std::uint64_t generation_ = 0;
   mutable std::atomic<std::uint64_t> n_views_{0}, n_rays_{0}, n_steps_{0};
 };
 
@@ -106,7 +116,7 @@ template <class Kernel>
 void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores,
                                int threads, const Kernel& kernel) {
   if (engine_ == Engine::Reference) {
-    snapTarget(map.resolution());
+    snapshot(map, views);  // the reference reads OctoMap; the grid only names cells for kernels
     parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
       RayCastStats st;
       for (std::size_t i = b; i < e; ++i) scores[i] = scoreViewReference(map, views[i], kernel, &st);
@@ -127,7 +137,7 @@ double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Ker
   const Pose T = view.T_world_camera();
   int c0, c1, r0, r1;
   if (stats) ++stats->views;
-  if (!visibleRays(T, c0, c1, r0, r1)) return 0.0;
+  if (!visibleRays(T, c0, c1, r0, r1)) return kernel.finishView(0.0);
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d o = T.translation();
   const float occ = occupied_;
@@ -142,9 +152,9 @@ double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Ker
       ++rays;
       kernel.beginRay();
       bool stopped = false;
-      grid.traverse(o, dir, 0.0, t1, [&](std::size_t, float p, double, double t_exit) {
+      grid.traverse(o, dir, 0.0, t1, [&](std::size_t idx, float p, double, double t_exit) {
         ++steps;
-        total += kernel.cell(p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
+        total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
         if (p > occ) {
           stopped = true;
           return false;
@@ -154,7 +164,7 @@ double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Ker
       total += kernel.endRay(stopped);
     }
   if (stats) stats->rays_cast += rays, stats->voxel_steps += steps;
-  return total;
+  return kernel.finishView(total);
 }
 
 }  // namespace vantage

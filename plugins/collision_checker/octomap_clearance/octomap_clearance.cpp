@@ -10,36 +10,12 @@
 #include <octomap/OcTree.h>
 
 #include "vantage/context.hpp"
+#include "vantage/distance_transform.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/world_model.hpp"
 
 namespace vantage::collision_checker {
 
-namespace {
-// "No obstacle": large but finite, so that the parabola intersections below stay exact.
-constexpr double kFar = 1e12;
-
-// 1-D squared distance transform of f (0 at obstacles, kFar elsewhere) into d.
-void edt1d(const double* f, int n, double* d, int* v, double* z) {
-  int k = 0;
-  v[0] = 0;
-  z[0] = -std::numeric_limits<double>::infinity();
-  z[1] = std::numeric_limits<double>::infinity();
-  auto cross = [&](int q, int p) { return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p)); };
-  for (int q = 1; q < n; ++q) {
-    double s = cross(q, v[k]);
-    while (s <= z[k]) s = cross(q, v[--k]);  // z[0] = -inf ends the loop
-    v[++k] = q;
-    z[k] = s;
-    z[k + 1] = std::numeric_limits<double>::infinity();
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    d[q] = double(q - v[k]) * (q - v[k]) + f[v[k]];
-  }
-}
-}  // namespace
 
 class OctomapClearance : public CollisionChecker {
  public:
@@ -98,7 +74,7 @@ class OctomapClearance : public CollisionChecker {
       n_[a] = int(std::ceil(region.max()[a] / res_) - lo[a]);
       origin_[a] = lo[a] * res_;
     }
-    const float inf = float(kFar);
+    const float inf = kNoObstacle;
     const std::size_t total = std::size_t(n_[0]) * n_[1] * n_[2];
     dist2_.assign(total, unknown_blocks_ ? 0.0f : inf);
     const octomap::OcTree& tree = map.octree();
@@ -123,22 +99,7 @@ class OctomapClearance : public CollisionChecker {
             for (long x = c0[0]; x < c1[0]; ++x) dist2_[(std::size_t(z) * n_[1] + y) * n_[0] + x] = value;
       }
     }
-    // Separable EDT along x, y, z.
-    const int nmax = std::max({n_[0], n_[1], n_[2]});
-    std::vector<double> f(nmax), d(nmax), z(nmax + 1);
-    std::vector<int> v(nmax);
-    const std::size_t sx = 1, sy = std::size_t(n_[0]), sz = std::size_t(n_[0]) * n_[1];
-    const std::size_t stride[3] = {sx, sy, sz};
-    for (int axis = 0; axis < 3; ++axis) {
-      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-      for (int j = 0; j < n_[w]; ++j)
-        for (int i = 0; i < n_[u]; ++i) {
-          const std::size_t base = std::size_t(i) * stride[u] + std::size_t(j) * stride[w];
-          for (int q = 0; q < n_[axis]; ++q) f[q] = dist2_[base + q * stride[axis]];
-          edt1d(f.data(), n_[axis], d.data(), v.data(), z.data());
-          for (int q = 0; q < n_[axis]; ++q) dist2_[base + q * stride[axis]] = float(d[q]);
-        }
-    }
+    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2]);
   }
 
   MissionContext* ctx_ = nullptr;

@@ -49,6 +49,7 @@ class SimUav : public Executor {
   }
 
   View currentView() const override { return estimated_; }
+  PoseErrorModel poseErrorModel() const override { return {pos_sigma_, yaw_sigma_}; }
 
   ExecutionResult execute(const std::vector<View>& waypoints, int iteration) override {
     ExecutionResult res;

@@ -40,7 +40,7 @@ class Gaussian : public Scorer {
     float last_p = -1.0f;
     double last_g = 0.0;
     void beginRay() {}
-    double cell(float p, bool counted) {
+    double cell(std::size_t, float p, bool counted) {
       if (!counted) return 0.0;
       if (p != last_p) {
         const double d = double(p) - mu;
@@ -50,6 +50,7 @@ class Gaussian : public Scorer {
       return last_g;
     }
     double endRay(bool) { return 0.0; }
+    double finishView(double sum) { return sum; }
   };
 
   MissionContext* ctx_ = nullptr;

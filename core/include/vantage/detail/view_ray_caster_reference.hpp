@@ -30,6 +30,7 @@ double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view
     tree.computeRayKeys(octomap::point3d(float(o.x()), float(o.y()), float(o.z())),
                         octomap::point3d(float(end.x()), float(end.y()), float(end.z())), keys);
     if (sees_target) kernel.beginRay();
+    const OccupancyGrid& g = grid_;  // only to name cells by their snapshot index
     bool stopped = false;
     for (const octomap::OcTreeKey& k : keys) {
       const octomap::point3d c = tree.keyToCoord(k);
@@ -42,7 +43,11 @@ double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view
         double te, tx;
         const Box3d cell(centre - Eigen::Vector3d::Constant(res / 2), centre + Eigen::Vector3d::Constant(res / 2));
         if (clipRayToBox(cell, o, dir, 0.0, far_m_, te, tx) && te < t1 - 1e-9) {
-          total += kernel.cell(p, tx > t0 + 1e-9 && target_.contains(centre));
+          std::size_t idx = kNoCell;
+          const Eigen::Vector3d rel = (centre - g.origin()) / g.resolution();
+          const int ix = int(std::floor(rel.x())), iy = int(std::floor(rel.y())), iz = int(std::floor(rel.z()));
+          if (ix >= 0 && iy >= 0 && iz >= 0 && ix < g.nx() && iy < g.ny() && iz < g.nz()) idx = g.index(ix, iy, iz);
+          total += kernel.cell(idx, p, tx > t0 + 1e-9 && target_.contains(centre));
           if (p > occupied_) stopped = true;  // ended inside the scored part of the ray
         }
       }
@@ -50,7 +55,7 @@ double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view
     }
     if (sees_target) total += kernel.endRay(stopped);
   }
-  return total;
+  return kernel.finishView(total);
 }
 
 }  // namespace vantage

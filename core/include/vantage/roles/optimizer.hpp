@@ -30,6 +30,14 @@ struct OptimizerResult {
   std::size_t cache_hits = 0;            ///< evaluations saved by remembering scores
 };
 
+/// Index of the highest score (the first of equal ones); -1 when empty.
+inline int bestIndex(const std::vector<double>& scores) {
+  int best = scores.empty() ? -1 : 0;
+  for (std::size_t i = 1; i < scores.size(); ++i)
+    if (scores[i] > scores[best]) best = int(i);
+  return best;
+}
+
 /// Improves on the scored initial views (thesis §4.4). Uses MissionContext::scorer and ::collision.
 class Optimizer : public Plugin {
  public:

@@ -1,0 +1,16 @@
+#pragma once
+// Exact Euclidean distance transform of a dense 3-D grid (Felzenszwalb & Huttenlocher's separable
+// lower-envelope algorithm: three 1-D passes, linear in the number of cells).
+#include <vector>
+
+namespace vantage {
+
+/// "No obstacle": large but finite, so that the parabola intersections stay exact.
+constexpr float kNoObstacle = 1e12f;
+
+/// In place: `grid` (x fastest, then y, then z; nx * ny * nz cells) holds 0 at obstacle cells
+/// and kNoObstacle elsewhere; afterwards each cell holds its squared distance, in cells, to the
+/// nearest obstacle cell (centre to centre), or about kNoObstacle when there is none.
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz);
+
+}  // namespace vantage

@@ -1,0 +1,49 @@
+#include "vantage/distance_transform.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace vantage {
+
+namespace {
+// 1-D squared distance transform of f into d (v, z: work arrays of n and n + 1).
+void edt1d(const double* f, int n, double* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
+  auto cross = [&](int q, int p) { return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p)); };
+  for (int q = 1; q < n; ++q) {
+    double s = cross(q, v[k]);
+    while (s <= z[k]) s = cross(q, v[--k]);  // z[0] = -inf ends the loop
+    v[++k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    d[q] = double(q - v[k]) * (q - v[k]) + f[v[k]];
+  }
+}
+}  // namespace
+
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz) {
+  const int n[3] = {nx, ny, nz};
+  const int nmax = std::max({nx, ny, nz});
+  std::vector<double> f(nmax), d(nmax), z(nmax + 1);
+  std::vector<int> v(nmax);
+  const std::size_t stride[3] = {1, std::size_t(nx), std::size_t(nx) * std::size_t(ny)};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    for (int j = 0; j < n[w]; ++j)
+      for (int i = 0; i < n[u]; ++i) {
+        const std::size_t base = std::size_t(i) * stride[u] + std::size_t(j) * stride[w];
+        for (int q = 0; q < n[axis]; ++q) f[q] = grid[base + q * stride[axis]];
+        edt1d(f.data(), n[axis], d.data(), v.data(), z.data());
+        for (int q = 0; q < n[axis]; ++q) grid[base + q * stride[axis]] = float(d[q]);
+      }
+  }
+}
+
+}  // namespace vantage

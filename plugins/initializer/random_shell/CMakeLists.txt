@@ -1,0 +1,1 @@
+vantage_add_plugin(initializer random_shell SOURCES random_shell.cpp)

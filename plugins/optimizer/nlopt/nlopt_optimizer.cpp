@@ -1,0 +1,139 @@
+// NLopt's derivative-free local and global algorithms over the view position (and optionally its
+// yaw) inside a box around the best initial view. Collisions are a penalty: a colliding view
+// evaluates to -1, below every feasible score, so every algorithm (also those without constraint
+// support) avoids it; the best feasible view seen is returned.
+#include <cmath>
+#include <map>
+
+#include <nlopt.hpp>
+
+#include "vantage/context.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/optimizer.hpp"
+#include "vantage/roles/scorer.hpp"
+
+namespace vantage::optimizer {
+
+namespace {
+const std::map<std::string, nlopt::algorithm> kAlgorithms = {
+    {"cobyla", nlopt::LN_COBYLA},   {"bobyqa", nlopt::LN_BOBYQA},     {"neldermead", nlopt::LN_NELDERMEAD},
+    {"sbplx", nlopt::LN_SBPLX},     {"direct_l", nlopt::GN_DIRECT_L}, {"crs2", nlopt::GN_CRS2_LM}};
+
+const char* statusName(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
+    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
+    case nlopt::FAILURE: return "NLOPT_FAILURE";
+    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
+    default: return "NLOPT_UNKNOWN";
+  }
+}
+}  // namespace
+
+class Nlopt : public Optimizer {
+ public:
+  static ParamSchema declareParameters() {
+    ParamSchema s;
+    s.addString("algorithm", "cobyla", "NLopt algorithm: local cobyla, bobyqa, neldermead, sbplx; global direct_l, crs2")
+        .oneOf({"cobyla", "bobyqa", "neldermead", "sbplx", "direct_l", "crs2"});
+    s.addInt("max_evaluations", 150, "evaluation budget per step").range(1, 1000000);
+    s.addDouble("xtol_rel", 1e-3, "relative tolerance on the variables (0 disables)").range(0, 1);
+    s.addDouble("ftol_rel", 1e-5, "relative tolerance on the score (0 disables)").range(0, 1);
+    s.addDouble("half_extent_m", 0.6, "search box: +- this around the best initial view, per axis").range(1e-3, 100)
+        .withUnit("m");
+    s.addDouble("initial_step_m", 0.1, "first step of the local algorithms").range(1e-4, 10).withUnit("m");
+    s.addBool("optimize_yaw", false, "also optimise the yaw (4 variables)");
+    s.addDouble("yaw_range_deg", 45.0, "with optimize_yaw: +- this around the seed's yaw").range(0, 180).withUnit("deg");
+    return s;
+  }
+
+  void configure(MissionContext& ctx, const ParamSet& p) override {
+    if (!ctx.scorer || !ctx.collision) throw PluginError("nlopt needs a scorer and a collision checker");
+    ctx_ = &ctx;
+    algorithm_name_ = p.getString("algorithm");
+    algorithm_ = kAlgorithms.at(algorithm_name_);
+    max_eval_ = int(p.getInt("max_evaluations"));
+    xtol_ = p.getDouble("xtol_rel");
+    ftol_ = p.getDouble("ftol_rel");
+    half_ = p.getDouble("half_extent_m");
+    step_ = p.getDouble("initial_step_m");
+    yaw_ = p.getBool("optimize_yaw");
+    yaw_range_ = deg2rad(p.getDouble("yaw_range_deg"));
+  }
+
+  OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
+    OptimizerResult res;
+    res.seed_index = bestIndex(scores);
+    seed_ = initial[res.seed_index];
+    res.best = seed_;
+    res.best_score = scores[res.seed_index];
+    result_ = &res;
+    const unsigned dim = yaw_ ? 4 : 3;
+    nlopt::opt opt(algorithm_, dim);
+    // Variables are offsets from the seed view (metres, radians): bounds are symmetric.
+    std::vector<double> lb(dim, -half_), ub(dim, half_), x(dim, 0.0), dx(dim, step_);
+    if (yaw_) lb[3] = -yaw_range_, ub[3] = yaw_range_, dx[3] = std::min(yaw_range_, 0.2);
+    opt.set_lower_bounds(lb);
+    opt.set_upper_bounds(ub);
+    opt.set_max_objective(&Nlopt::objective, this);
+    opt.set_maxeval(max_eval_);
+    if (xtol_ > 0) opt.set_xtol_rel(xtol_);
+    if (ftol_ > 0) opt.set_ftol_rel(ftol_);
+    opt.set_initial_step(dx);
+    nlopt::srand(ctx_->seed);  // CRS2 draws random points: reproducible from the run's seed
+    double f = 0.0;
+    std::string status;
+    try {
+      status = statusName(opt.optimize(x, f));
+    } catch (const nlopt::roundoff_limited&) {
+      status = "NLOPT_ROUNDOFF_LIMITED";
+    } catch (const nlopt::forced_stop&) {
+      status = "NLOPT_FORCED_STOP";
+    } catch (const std::exception& e) {
+      status = std::string("NLOPT_FAILURE (") + e.what() + ")";
+    }
+    res.message = "nlopt " + algorithm_name_ + ": " + status + " after " + std::to_string(res.evaluations) + " evaluations";
+    result_ = nullptr;
+    return res;
+  }
+
+ private:
+  static double objective(const std::vector<double>& x, std::vector<double>&, void* data) {
+    auto* self = static_cast<Nlopt*>(data);
+    OptimizerResult& res = *self->result_;
+    View v = self->seed_;
+    v.position_m += Eigen::Vector3d(x[0], x[1], x[2]);
+    if (x.size() > 3) v.yaw_rad = wrapAngle(v.yaw_rad + x[3]);
+    if (!self->ctx_->collision->isFree(v.position_m)) {
+      res.evaluated.push_back({v, 0.0, ViewKind::Rejected, res.seed_index});
+      return -1.0;  // the penalty: below every feasible score
+    }
+    const double s = self->ctx_->scorer->score(v);
+    ++res.evaluations;
+    res.evaluated.push_back({v, s, ViewKind::Sample, res.seed_index});
+    if (s > res.best_score) res.best = v, res.best_score = s;
+    return s;
+  }
+
+  MissionContext* ctx_ = nullptr;
+  std::string algorithm_name_ = "cobyla";
+  nlopt::algorithm algorithm_ = nlopt::LN_COBYLA;
+  int max_eval_ = 150;
+  double xtol_ = 1e-3, ftol_ = 1e-5, half_ = 0.6, step_ = 0.1, yaw_range_ = 0.8;
+  bool yaw_ = false;
+  View seed_;
+  OptimizerResult* result_ = nullptr;
+};
+
+}  // namespace vantage::optimizer
+
+VANTAGE_EXPORT_OPTIMIZER(nlopt, vantage::optimizer::Nlopt,
+                         "NLopt (COBYLA, BOBYQA, Nelder-Mead, Sbplx, DIRECT-L, CRS2) around the best initial view")

@@ -1,0 +1,1 @@
+vantage_add_plugin(optimizer none SOURCES none.cpp)

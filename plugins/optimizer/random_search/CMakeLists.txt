@@ -1,0 +1,1 @@
+vantage_add_plugin(optimizer random_search SOURCES random_search.cpp)

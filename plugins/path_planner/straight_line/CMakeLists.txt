@@ -1,0 +1,1 @@
+vantage_add_plugin(path_planner straight_line SOURCES straight_line.cpp)

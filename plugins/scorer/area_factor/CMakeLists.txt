@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer area_factor SOURCES area_factor.cpp)

@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer average_entropy SOURCES average_entropy.cpp)

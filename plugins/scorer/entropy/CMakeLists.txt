@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer entropy SOURCES entropy.cpp)

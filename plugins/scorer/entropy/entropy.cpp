@@ -1,0 +1,19 @@
+// Shannon entropy of every reached target cell, with the ray rules of the thesis scorer.
+#include "vantage/information.hpp"
+
+namespace vantage::scorer {
+
+class Entropy : public RayCastingScorer<Entropy> {
+ public:
+  static ParamSchema declareParameters() {
+    ParamSchema s;
+    declareRayParameters(s);
+    return s;
+  }
+  void configureKernel(MissionContext&, const ParamSet&) {}
+  auto kernel() const { return voxelKernel([](float p) { return occupancyEntropy(p); }); }
+};
+
+}  // namespace vantage::scorer
+
+VANTAGE_EXPORT_SCORER(entropy, vantage::scorer::Entropy, "sum of the Shannon entropy of every reached target cell")

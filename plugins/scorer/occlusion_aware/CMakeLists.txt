@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer occlusion_aware SOURCES occlusion_aware.cpp)

@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer proximity_count SOURCES proximity_count.cpp)

@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer rear_side_entropy SOURCES rear_side_entropy.cpp)

@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer rear_side_voxel SOURCES rear_side_voxel.cpp)

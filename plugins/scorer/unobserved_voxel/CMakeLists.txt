@@ -1,0 +1,1 @@
+vantage_add_plugin(scorer unobserved_voxel SOURCES unobserved_voxel.cpp)

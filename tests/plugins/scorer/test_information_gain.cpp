@@ -1,0 +1,134 @@
+// Every information-gain scorer on a tiny hand-made map whose gain is computed by hand.
+//
+// One ray (a 1 x 1 camera looking along +x from (0.9, 0.0125, 1.0125), near 0.1 m) crosses four
+// known-free cells (P = 0.2) outside the target, then the target cells
+//   c1 = 0.2 (free, observed), c2 = 0.5 (never observed), c3 = 0.9 (occupied), c4 = 0.5 (hidden),
+// and stops at c3 (0.9 > T = 0.8). H(p) in bits: H(0.2) = 0.7219281, H(0.5) = 1, H(0.9) = 0.4689956.
+// Visibility (paper, 1 - P per cell before): at c1 V0 = 0.8^4 = 0.4096, at c2 V1 = 0.32768, at c3
+// V2 = 0.16384. Legacy (P per cell): 0.2^4 = 0.0016, 0.00032, 0.00016.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "vantage/roles/executor.hpp"
+#include "vantage/roles/scorer.hpp"
+
+using namespace vantage;
+
+namespace {
+struct OneRay {
+  WorldModel map;
+  MissionContext ctx;
+  const View view{Eigen::Vector3d(0.9, 0.0125, 1.0125), 0.0, 0.0};
+  OneRay() {
+    for (int i = 0; i < 4; ++i) map.setCell({0.9125 + 0.025 * i, 0.0125, 1.0125}, 0.2);
+    map.setCell({1.0125, 0.0125, 1.0125}, 0.2);
+    map.setCell({1.0625, 0.0125, 1.0125}, 0.9);
+    map.finishEdits();
+    ctx = test::makeContext(map);
+    ctx.camera = CameraModel::fromFov(10, 10, 1, 1, 0.1, 3.0);
+    ctx.camera.ray_step_px = 1;
+    ctx.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
+  }
+  double score(const std::string& name, const std::string& yaml = "{}") {
+    return test::makePlugin<Scorer>(Role::Scorer, name, ctx, yaml)->score(view);
+  }
+};
+const double H02 = 0.7219280949, H09 = 0.4689955936;
+}  // namespace
+
+TEST(InformationGain, Entropy) {
+  OneRay w;  // H(c1) + H(c2) + H(c3), no visibility: 0.7219281 + 1 + 0.4689956
+  EXPECT_NEAR(w.score("entropy"), 2.1909236885, 1e-5);
+}
+
+TEST(InformationGain, OcclusionAwareWithBothVisibilities) {
+  OneRay w;  // V0 H(c1) + V1 H(c2) + V2 H(c3) = 0.2957017 + 0.32768 + 0.0768402
+  EXPECT_NEAR(w.score("occlusion_aware"), 0.4096 * H02 + 0.32768 + 0.16384 * H09, 1e-5);
+  EXPECT_NEAR(w.score("occlusion_aware"), 0.7002219857, 1e-5);
+  // Legacy: 0.0016 H(c1) + 0.00032 + 0.00016 H(c3)
+  EXPECT_NEAR(w.score("occlusion_aware", "{visibility: legacy}"), 0.0015501242, 1e-7);
+}
+
+TEST(InformationGain, UnobservedVoxel) {
+  OneRay w;  // only c2 is unknown and reached: V1
+  EXPECT_NEAR(w.score("unobserved_voxel"), 0.32768, 1e-5);
+  EXPECT_NEAR(w.score("unobserved_voxel", "{visibility: legacy}"), 0.00032, 1e-7);
+}
+
+TEST(InformationGain, RearSideVoxelAndEntropy) {
+  OneRay w;  // c2 is unknown right in front of the surface c3: V1; its run's entropy: V1 * H(0.5)
+  EXPECT_NEAR(w.score("rear_side_voxel"), 0.32768, 1e-5);
+  EXPECT_NEAR(w.score("rear_side_entropy"), 0.32768, 1e-5);
+  // Observe c2 (free): no unknown cell precedes the surface any more.
+  w.map.setCell({1.0375, 0.0125, 1.0125}, 0.3);
+  w.map.finishEdits();
+  EXPECT_DOUBLE_EQ(w.score("rear_side_voxel"), 0.0);
+  EXPECT_DOUBLE_EQ(w.score("rear_side_entropy"), 0.0);
+}
+
+TEST(InformationGain, ProximityCount) {
+  OneRay w;  // c2 is unknown, 0.025 m from the occupied c3: V1 (1 - 0.025 / 0.1) = 0.32768 * 0.75
+  EXPECT_NEAR(w.score("proximity_count"), 0.24576, 1e-5);
+  EXPECT_NEAR(w.score("proximity_count", "{max_distance_m: 0.05}"), 0.32768 * 0.5, 1e-5);
+  EXPECT_DOUBLE_EQ(w.score("proximity_count", "{max_distance_m: 0.02}"), 0.0);  // too far
+}
+
+TEST(InformationGain, AverageEntropy) {
+  OneRay w;  // the ray ends on the surface c3: (H(c1) + H(c2) + H(c3)) / 3
+  EXPECT_NEAR(w.score("average_entropy"), 2.1909236885 / 3.0, 1e-5);
+}
+
+// Two rays one cell apart in z (a 1 x 2 camera at a cell boundary, rays 1e-4 rad apart): the
+// upper ray meets an unknown cell next to a surface (the occlusion plane), the lower one a
+// surface seen from free space. Shares 1/2 and 1/2; the area factor of x = 0.5 is 0.68359375
+// for both alpha = 0.2 (falling branch) and alpha = 0.8 (rising branch).
+TEST(InformationGain, AreaFactor) {
+  WorldModel map;
+  for (int i = 0; i < 4; ++i)
+    for (double z : {0.9875, 1.0125}) map.setCell({0.9125 + 0.025 * i, 0.0125, z}, 0.2);
+  map.setCell({1.0125, 0.0125, 1.0125}, 0.2);   // upper row: c1 free, c2 unknown, c3 surface
+  map.setCell({1.0625, 0.0125, 1.0125}, 0.9);
+  map.setCell({1.0125, 0.0125, 0.9875}, 0.9);   // lower row: c1 surface
+  map.finishEdits();
+  MissionContext ctx = test::makeContext(map);
+  ctx.camera = CameraModel::fromFov(10, 10, 1, 2, 0.1, 3.0);
+  ctx.camera.fy = 1e4;  // rays at v = 0.5 and 1.5: directions -1e-4 and +1e-4 in y (image down)
+  ctx.camera.ray_step_px = 1;
+  ctx.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
+  auto s = test::makePlugin<Scorer>(Role::Scorer, "area_factor", ctx);
+  const double f = 0.68359375;
+  EXPECT_NEAR(s->score(View({0.9, 0.0125, 1.0}, 0.0, 0.0)), 2 * f, 1e-9);
+}
+
+TEST(Robust, ZeroErrorEqualsTheInnerScorerAndQuantilesOrder) {
+  OneRay w;
+  const double inner = w.score("gaussian");
+  EXPECT_NEAR(w.score("robust", "{position_sigma_m: 0, yaw_sigma_deg: 0, samples: 4}"), inner, 1e-9);
+  // With an error, the quantile 0 (worst arrival) <= the mean <= the quantile 1 (best arrival).
+  const double lo = w.score("robust", "{position_sigma_m: 0.02, yaw_sigma_deg: 1, statistic: quantile, quantile: 0}");
+  const double mean = w.score("robust", "{position_sigma_m: 0.02, yaw_sigma_deg: 1}");
+  const double hi = w.score("robust", "{position_sigma_m: 0.02, yaw_sigma_deg: 1, statistic: quantile, quantile: 1}");
+  EXPECT_LE(lo, mean);
+  EXPECT_LE(mean, hi);
+  EXPECT_LT(lo, hi);
+  // Reproducible from the seed; the inner scorer's parameters pass through.
+  EXPECT_EQ(mean, w.score("robust", "{position_sigma_m: 0.02, yaw_sigma_deg: 1}"));
+  EXPECT_NEAR(w.score("robust", "{inner: {type: gaussian, k: 2}, position_sigma_m: 0, yaw_sigma_deg: 0}"), 2 * inner, 1e-9);
+  EXPECT_NEAR(w.score("robust", "{inner: entropy, position_sigma_m: 0, yaw_sigma_deg: 0}"), 2.1909236885, 1e-5);
+}
+
+TEST(TravelCost, DifferenceAndExponential) {
+  OneRay w;
+  class Still : public Executor {
+   public:
+    void configure(MissionContext&, const ParamSet&) override {}
+    View currentView() const override { return View({0.9, 2.0125, 1.0125}, 0, 0); }  // 2 m from the view
+    ExecutionResult execute(const std::vector<View>&, int) override { return {}; }
+  } still;
+  w.ctx.executor = &still;
+  const double gain = w.score("gaussian");
+  EXPECT_NEAR(w.score("travel_cost", "{form: difference, lambda: 0.5}"), gain - 0.5 * 2.0, 1e-9);
+  EXPECT_NEAR(w.score("travel_cost", "{form: exponential, lambda: 0.5}"), gain * std::exp(-1.0), 1e-9);
+}
