@@ -44,7 +44,7 @@ vantage_test(test_thesis_plugins LABEL unit SOURCES
   plugins/initializer/test_circular.cpp plugins/scorer/test_gaussian.cpp plugins/optimizer/test_hill_climb.cpp
   plugins/optimizer/test_exhaustive_grid.cpp plugins/collision_checker/test_octomap_clearance.cpp
   plugins/path_planner/test_circular_waypoints.cpp plugins/executor/test_sim_uav.cpp
-  plugins/scorer/test_information_gain.cpp)
+  plugins/scorer/test_information_gain.cpp plugins/test_alternatives.cpp)
 vantage_test(test_conformance LABEL unit SOURCES conformance/test_conformance.cpp)
 vantage_test(test_modeler LABEL integration SOURCES plugins/modeler/test_pose_icp.cpp)
 vantage_test(test_missions LABEL integration SOURCES integration/test_missions.cpp)

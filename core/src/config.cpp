@@ -232,7 +232,7 @@ ParamSchema outputSchema() {
 ParamSchema terminationSchema() {
   ParamSchema s;
   s.addInt("max_views", 5, "stop after this many main clouds (next best views)").range(1, 10000);
-  s.addDouble("min_gain", 0.0, "stop when the best score is at or below this").atLeast(0.0);
+  s.addDouble("min_gain", 0.0, "from the second view on, stop when the best score is at or below this").atLeast(0.0);
   s.addInt("min_unknown_change", 0, "stop when a view changes fewer unknown target cells than this").atLeast(0);
   s.addInt("plan_attempts", 5, "when no path reaches the best view, try this many candidates in score order")
       .range(1, 1000);

@@ -335,7 +335,9 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
         sum.reason = res.message;
         break;
       }
-      if (res.best_score <= term.getDouble("min_gain")) {
+      // The first view is always flown: on an empty map gains built on observed surfaces (rear
+      // side, proximity, area factor) are zero everywhere, and a first look is what they need.
+      if (i > 0 && res.best_score <= term.getDouble("min_gain")) {
         row.plan_status = "not_flown";
         row.unknown_after = row.unknown_before;
         sum.iterations.push_back(row);

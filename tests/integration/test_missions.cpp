@@ -83,8 +83,8 @@ TEST(Missions, SameConfigAndSeedSameNumbers) {
   EXPECT_NE(a.model_chamfer_m, c.model_chamfer_m) << "the seed drives the positioning noise";
 }
 
-// Every config shipped in configs/ runs to completion with a model (at most three views: the cage
-// configs fly their full mission).
+// Every config shipped in configs/ (the ablations included) runs to completion with a model; two
+// views keep it short.
 TEST(Missions, EveryShippedConfigCompletesWithAModel) {
   std::vector<std::string> configs;
   for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("configs")))
@@ -92,12 +92,12 @@ TEST(Missions, EveryShippedConfigCompletesWithAModel) {
         e.path().string().find("/scenes/") == std::string::npos)
       configs.push_back(fs::relative(e.path(), test::sourcePath("")).string());
   std::sort(configs.begin(), configs.end());
-  ASSERT_GE(configs.size(), 6u);
+  ASSERT_GE(configs.size(), 28u);
   for (const auto& c : configs) {
     SCOPED_TRACE(c);
     const std::string dir = test::tempDir("config_" + fs::path(c).stem().string());
     const MissionSummary s =
-        run(c, dir, {{"termination.max_views", "3"}, {"output.save_clouds", "false"}, {"output.save_views", "false"}});
+        run(c, dir, {{"termination.max_views", "2"}, {"output.save_clouds", "false"}, {"output.save_views", "false"}});
     EXPECT_EQ(s.status, "success") << s.reason;
     EXPECT_GE(s.main_clouds, 1u);
     EXPECT_LT(s.unknown_cells_final, s.unknown_cells_initial);

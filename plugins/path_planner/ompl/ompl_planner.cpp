@@ -27,6 +27,47 @@ namespace og = ompl::geometric;
 
 namespace vantage::path_planner {
 
+namespace {
+Eigen::Vector3d positionOf(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return Eigen::Vector3d(v->values[0], v->values[1], v->values[2]);
+}
+
+// Motions are checked by the collision checker's own segment test (continuous or sampled as it
+// is configured), so an OMPL path passes exactly the check the rest of Vantage applies.
+class CheckerMotionValidator : public ob::MotionValidator {
+ public:
+  CheckerMotionValidator(const ob::SpaceInformationPtr& si, CollisionChecker& cc) : ob::MotionValidator(si), cc_(cc) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    if (!si_->isValid(b)) {
+      ++invalid_;
+      return false;
+    }
+    const bool ok = cc_.isSegmentFree(positionOf(a), positionOf(b));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
+    if (checkMotion(a, b)) return true;
+    // The last valid state: bisect along the segment.
+    double lo = 0.0, hi = 1.0;
+    ob::State* probe = si_->allocState();
+    for (int i = 0; i < 12; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      si_->getStateSpace()->interpolate(a, b, mid, probe);
+      (si_->isValid(probe) && cc_.isSegmentFree(positionOf(a), positionOf(probe))) ? lo = mid : hi = mid;
+    }
+    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, lo, last_valid.first);
+    last_valid.second = lo;
+    si_->freeState(probe);
+    return false;
+  }
+
+ private:
+  CollisionChecker& cc_;
+};
+}  // namespace
+
 class Ompl : public PathPlanner {
  public:
   static ParamSchema declareParameters() {
@@ -36,7 +77,8 @@ class Ompl : public PathPlanner {
     s.addDouble("time_limit_s", 1.0, "planning time limit").range(1e-3, 600).withUnit("s");
     s.addBool("stop_at_first_solution", true, "stop when a path is found (reproducible); false: optimise until the limit");
     s.addDouble("range_m", 0.0, "extension step of the tree planners; 0 = OMPL's default").atLeast(0).withUnit("m");
-    s.addDouble("check_resolution_m", 0.02, "motions are checked every this far").range(1e-4, 10).withUnit("m");
+    s.addDouble("check_resolution_m", 0.02, "OMPL's state sampling resolution along motions (the collision checker "
+                                            "decides each motion)").range(1e-4, 10).withUnit("m");
     s.addBool("simplify", true, "shortcut and smooth the path (OMPL's PathSimplifier)");
     s.addDouble("yaw_weight_m", 0.1, "metres of path one radian of turning counts as").range(1e-4, 100).withUnit("m/rad");
     return s;
@@ -84,6 +126,7 @@ class Ompl : public PathPlanner {
       return cc.isFree(Eigen::Vector3d(v->values[0], v->values[1], v->values[2]));
     });
     ss.getSpaceInformation()->setStateValidityCheckingResolution(check_ / space->getMaximumExtent());
+    ss.getSpaceInformation()->setMotionValidator(std::make_shared<CheckerMotionValidator>(ss.getSpaceInformation(), cc));
     const double w = yaw_w_;
     auto set = [w](ob::ScopedState<>& st, const View& v) {
       st[0] = v.position_m.x(), st[1] = v.position_m.y(), st[2] = v.position_m.z(), st[3] = wrapAngle(v.yaw_rad) * w;

@@ -1,0 +1,8 @@
+# Ablation: Vasquez-Gomez et al.'s area factor
+# Everything else as configs/thesis.yaml (the validation scene, n = 24, the thesis' parameters).
+name: ablation_area_factor
+seed: 1
+scene: {name: thesis_validation}
+termination: {max_views: 4}
+initializer: {type: circular, n: 24, alpha_deg: 45, beta_deg: 10, tau_deg: 30.5}
+scorer: {type: area_factor, occupied_share: 0.2, occplane_share: 0.8}

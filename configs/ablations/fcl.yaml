@@ -1,0 +1,8 @@
+# Ablation: the FCL collision checker (cylinder UAV)
+# Everything else as configs/thesis.yaml (the validation scene, n = 24, the thesis' parameters).
+name: ablation_fcl
+seed: 1
+scene: {name: thesis_validation}
+termination: {max_views: 4}
+initializer: {type: circular, n: 24, alpha_deg: 45, beta_deg: 10, tau_deg: 30.5}
+collision_checker: {type: fcl, shape: cylinder, radius_m: 0.2, height_m: 0.15}

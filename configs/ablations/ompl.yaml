@@ -1,0 +1,8 @@
+# Ablation: OMPL RRT-Connect paths
+# Everything else as configs/thesis.yaml (the validation scene, n = 24, the thesis' parameters).
+name: ablation_ompl
+seed: 1
+scene: {name: thesis_validation}
+termination: {max_views: 4}
+initializer: {type: circular, n: 24, alpha_deg: 45, beta_deg: 10, tau_deg: 30.5}
+path_planner: {type: ompl, planner: rrt_connect, time_limit_s: 1.0}

@@ -1,0 +1,8 @@
+# Ablation: straight flights instead of the circle waypoints (no help clouds)
+# Everything else as configs/thesis.yaml (the validation scene, n = 24, the thesis' parameters).
+name: ablation_straight_line
+seed: 1
+scene: {name: thesis_validation}
+termination: {max_views: 4}
+initializer: {type: circular, n: 24, alpha_deg: 45, beta_deg: 10, tau_deg: 30.5}
+path_planner: {type: straight_line}

@@ -1,0 +1,12 @@
+# Ablation: the Gaussian gain discounted by the distance to fly
+# Everything else as configs/thesis.yaml (the validation scene, n = 24, the thesis' parameters).
+name: ablation_travel_cost
+seed: 1
+scene: {name: thesis_validation}
+termination: {max_views: 4}
+initializer: {type: circular, n: 24, alpha_deg: 45, beta_deg: 10, tau_deg: 30.5}
+scorer:
+  type: travel_cost
+  inner: {type: gaussian}
+  form: exponential
+  lambda: 0.3
