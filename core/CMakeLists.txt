@@ -19,6 +19,8 @@ add_library(vantage_core SHARED
   src/plugin.cpp
   src/progress.cpp
   src/registry.cpp
+  src/report.cpp
+  src/sweep.cpp
   src/view_ray_caster.cpp
   src/world_model.cpp
   src/sim/depth_camera.cpp
@@ -34,13 +36,17 @@ target_include_directories(vantage_core PUBLIC
 target_compile_options(vantage_core PRIVATE ${VANTAGE_WARNINGS})
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen octomap octomath yaml-cpp Boost::headers Boost::filesystem spdlog::spdlog Threads::Threads
-  PRIVATE embree assimp::assimp nlohmann_json::nlohmann_json nanoflann::nanoflann ${CMAKE_DL_LIBS})
+  PRIVATE embree assimp::assimp nlohmann_json::nlohmann_json nanoflann::nanoflann SQLite::SQLite3 ${CMAKE_DL_LIBS})
 # OctoMap's exported targets carry no include directory.
 target_include_directories(vantage_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 
 add_executable(vantage cli/main.cpp)
 target_compile_options(vantage PRIVATE ${VANTAGE_WARNINGS})
 target_link_libraries(vantage PRIVATE vantage_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The report's plotting script, found next to the executable (../share/vantage).
+configure_file(cli/plot_report.py ${PROJECT_BINARY_DIR}/share/vantage/plot_report.py COPYONLY)
+install(FILES cli/plot_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage)
 
 install(TARGETS vantage_core vantage EXPORT vantageTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -50,6 +50,8 @@ vantage_test(test_modeler LABEL integration SOURCES plugins/modeler/test_pose_ic
 vantage_test(test_missions LABEL integration SOURCES integration/test_missions.cpp)
 vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
 vantage_test(test_bench LABEL integration SOURCES integration/test_bench.cpp)
+vantage_test(test_sweep LABEL integration SOURCES integration/test_sweep.cpp)
+target_link_libraries(test_sweep PRIVATE SQLite::SQLite3)
 
 # Every README parameter table equals what the plugin declares.
 add_test(NAME docs.ParameterTablesMatchSchemas COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen-docs --check)

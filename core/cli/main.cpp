@@ -13,6 +13,7 @@
 #include "vantage/errors.hpp"
 #include "vantage/mission.hpp"
 #include "vantage/registry.hpp"
+#include "vantage/sweep.hpp"
 #include "vantage/version.hpp"
 
 using namespace vantage;
@@ -109,6 +110,29 @@ int main(int argc, char** argv) {
   bool markdown = false;
   describe->add_flag("--markdown", markdown, "print the parameter table in Markdown (as in the READMEs)");
 
+  std::string sweep_file, shard_text;
+  SweepOptions sweep_opt;
+  bool slurm = false, slurm_dry = false, slurm_wait = false;
+  int slurm_shards = 0;
+  auto* sweep = app.add_subcommand("sweep", "run many missions from a sweep file, in parallel and resumable");
+  sweep->add_option("file", sweep_file, "sweep file (YAML, see docs/ablation.md)")->required();
+  sweep->add_option("--out", sweep_opt.out_dir, "sweep directory (results.sqlite, runs/<id>/)")->required();
+  sweep->add_option("--jobs", sweep_opt.jobs, "missions at a time (0 = the cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--shard", shard_text, "run only shard i of N (i/N), into shards/shard-i-of-N.sqlite");
+  sweep->add_flag("--retry-failed", sweep_opt.retry_failed, "run again the runs recorded as failed");
+  sweep->add_flag("--quiet", sweep_opt.quiet, "no progress line");
+  sweep->add_flag("--validate", print_resolved, "expand and validate every run, then list them and stop");
+  sweep->add_flag("--slurm", slurm, "write a SLURM job array (one task per shard) and submit it with sbatch");
+  sweep->add_flag("--slurm-dry-run", slurm_dry, "write the SLURM batch script without submitting it");
+  sweep->add_flag("--slurm-wait", slurm_wait, "with --slurm: wait for the job array to finish (sbatch --wait)");
+  sweep->add_option("--slurm-shards", slurm_shards, "array tasks (default: min(runs, 64))")->check(CLI::PositiveNumber);
+
+  std::string report_dir;
+  bool no_plots = false;
+  auto* report = app.add_subcommand("report", "tables and plots of a sweep directory (merges shard databases)");
+  report->add_option("dir", report_dir, "sweep directory")->required();
+  report->add_flag("--no-plots", no_plots, "tables only");
+
   auto* bench = app.add_subcommand("bench", "benchmarks (see docs/performance.md)");
   bench->require_subcommand(1);
   auto* bench_eval = bench->add_subcommand("eval", "view evaluation: reference vs fast engine, full 65,856-view sweep");
@@ -129,7 +153,46 @@ int main(int argc, char** argv) {
       std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
       return 0;
     }
+    if (*report) {
+      std::cout << writeReport(report_dir, !no_plots) << "\nwritten to " << report_dir << "/report/\n";
+      return 0;
+    }
     PluginRegistry registry(searchPath(plugin_dirs));
+    if (*sweep) {
+      const SweepPlan plan = loadSweep(sweep_file, registry);
+      if (print_resolved) {
+        for (const auto& r : plan.runs) std::cout << r.id << "\n";
+        std::cout << plan.runs.size() << " runs, all valid\n";
+        return 0;
+      }
+      if (!shard_text.empty()) {
+        const auto slash = shard_text.find('/');
+        try {
+          sweep_opt.shard = std::stoi(shard_text.substr(0, slash));
+          sweep_opt.shards = std::stoi(shard_text.substr(slash + 1));
+        } catch (const std::exception&) {
+          throw ConfigError("--shard " + shard_text + ": expected i/N, e.g. 0/4");
+        }
+        if (slash == std::string::npos || sweep_opt.shards < 1 || sweep_opt.shard < 0 || sweep_opt.shard >= sweep_opt.shards)
+          throw ConfigError("--shard " + shard_text + ": expected i/N with 0 <= i < N");
+      }
+      if (slurm || slurm_dry) {
+        const int shards = slurm_shards > 0 ? slurm_shards : int(std::min<std::size_t>(plan.runs.size(), 64));
+        const std::string script = writeSlurmScript(plan, sweep_opt.out_dir, shards, std::max(1, sweep_opt.jobs));
+        std::cout << "SLURM batch script: " << script << " (" << plan.runs.size() << " runs, " << shards << " tasks)\n";
+        if (slurm_dry) return 0;
+        const std::string cmd = std::string("sbatch ") + (slurm_wait ? "--wait " : "") + "\"" + script + "\"";
+        const int rc = std::system(cmd.c_str());
+        if (rc != 0) throw Error("sbatch failed (exit " + std::to_string(rc) + "): is SLURM running here?");
+        std::cout << "then: vantage report " << sweep_opt.out_dir << "\n";
+        return 0;
+      }
+      const SweepOutcome o = runSweep(plan, sweep_opt);
+      std::printf("%s: %zu runs: %zu succeeded, %zu failed, %zu already recorded%s; database %s\n", plan.name.c_str(),
+                  o.total, o.succeeded, o.failed, o.skipped, o.interrupted ? " (interrupted: rerun to finish)" : "",
+                  o.database.c_str());
+      return o.interrupted ? 130 : 0;
+    }
     if (*plugins) {
       if (json) {
         nlohmann::json j = nlohmann::json::object();

@@ -118,7 +118,9 @@ void writeSummary(const std::string& dir, const MissionConfig& cfg, const Missio
   for (const auto& it : s.iterations)
     its.push_back({{"iteration", it.iteration}, {"unknown_before", it.unknown_before}, {"unknown_after", it.unknown_after},
                    {"views_evaluated", it.views_evaluated}, {"max_score", it.max_score},
-                   {"chosen", viewJson(it.chosen)}, {"plan_status", it.plan_status}});
+                   {"chosen", viewJson(it.chosen)}, {"plan_status", it.plan_status}, {"coverage", it.coverage},
+                   {"path_length_m", it.path_length_m}, {"flight_time_s", it.flight_time_s},
+                   {"help_clouds", it.help_clouds}, {"chosen_score", it.chosen_score}});
   j["iterations"] = its;
   writeFileAtomically(dir + "/summary.json", [&](std::ostream& o) { o << std::setw(2) << j << "\n"; });
 }
@@ -127,7 +129,7 @@ void writeIterations(const std::string& dir, const std::vector<IterationRecord>&
   writeFileAtomically(dir + "/iterations.csv", [&](std::ostream& o) {
     o << "iteration,unknown_before,unknown_after,views_evaluated,cache_hits,A,B,C,D,E,max_score,chosen_score,"
          "x,y,z,yaw_deg,seed_index,plan_status,path_length_m,flight_time_s,help_clouds,"
-         "t_score_s,t_optimize_s,t_plan_s,t_execute_s,t_map_s,optimizer_status\n";
+         "coverage,t_score_s,t_optimize_s,t_plan_s,t_execute_s,t_map_s,optimizer_status\n";
     o << std::setprecision(9);
     for (const auto& r : rows) {
       o << r.iteration << ',' << r.unknown_before << ',' << r.unknown_after << ',' << r.views_evaluated << ','
@@ -136,7 +138,7 @@ void writeIterations(const std::string& dir, const std::vector<IterationRecord>&
       o << ',' << r.max_score << ',' << r.chosen_score << ',' << r.chosen.position_m.x() << ',' << r.chosen.position_m.y()
         << ',' << r.chosen.position_m.z() << ',' << rad2deg(r.chosen.yaw_rad) << ',' << r.seed_index << ','
         << r.plan_status << ',' << r.path_length_m << ',' << r.flight_time_s << ',' << r.help_clouds << ','
-        << r.t_score_s << ',' << r.t_optimize_s << ',' << r.t_plan_s << ',' << r.t_execute_s << ',' << r.t_map_s << ','
+        << r.coverage << ',' << r.t_score_s << ',' << r.t_optimize_s << ',' << r.t_plan_s << ',' << r.t_execute_s << ',' << r.t_map_s << ','
         << '"' << r.optimizer_message << '"' << '\n';
     }
   });
@@ -286,6 +288,15 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
                  ctx.initial_views.size(), sum.target_cells, ctx.threads);
 
     sum.unknown_cells_initial = map.countUnknown(ctx.target.box());
+    // Ground truth for the coverage after each view: surface samples of the target, and the
+    // captured points near it (true poses), accumulated as the mission flies.
+    const sim::Mesh& truth = scene.targetMesh();
+    const std::vector<Eigen::Vector3f> gt = truth.triangles.empty() ? std::vector<Eigen::Vector3f>{}
+                                                                    : sampleSurface(truth, 20000, 12345);
+    Box3d near_target = ctx.target.box();
+    near_target.extend(near_target.min() - Eigen::Vector3d::Constant(2 * map.resolution()));
+    near_target.extend(near_target.max() + Eigen::Vector3d::Constant(2 * map.resolution()));
+    std::vector<Eigen::Vector3f> seen;
     const ParamSet& term = cfg.section("termination");
     const int max_views = int(term.getInt("max_views"));
     sum.termination = "max_views";
@@ -408,6 +419,14 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       row.t_map_s = seconds(t);
       stage("map_update", row.t_map_s);
       row.unknown_after = map.countUnknown(ctx.target.box());
+      if (!gt.empty()) {
+        t = Clock::now();
+        for (std::size_t k = captures.size() - ex.captures.size(); k < captures.size(); ++k)
+          for (const auto& p : toWorld(captures[k].points_camera, captures[k].T_world_camera_true))
+            if (near_target.contains(p.cast<double>())) seen.push_back(p);
+        row.coverage = surfaceCoverage(gt, seen, map.resolution());
+        stage("evaluate", seconds(t));
+      }
       sum.iterations.push_back(row);
       if (ex.status != ExecutionResult::Status::Success) {
         sum.termination = "execution_aborted";
@@ -453,17 +472,8 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
 
     // --- evaluation against the ground truth ----------------------------------------------
     t = Clock::now();
-    const sim::Mesh& truth = scene.targetMesh();
     if (!truth.triangles.empty()) {
-      const std::vector<Eigen::Vector3f> gt = sampleSurface(truth, 20000, 12345);
-      Box3d near_target = ctx.target.box();
-      near_target.extend(near_target.min() - Eigen::Vector3d::Constant(2 * map.resolution()));
-      near_target.extend(near_target.max() + Eigen::Vector3d::Constant(2 * map.resolution()));
-      std::vector<Eigen::Vector3f> seen;
-      for (const auto& c : captures)
-        for (const auto& p : toWorld(c.points_camera, c.T_world_camera_true))
-          if (near_target.contains(p.cast<double>())) seen.push_back(p);
-      sum.surface_coverage = surfaceCoverage(gt, seen, map.resolution());
+      sum.surface_coverage = sum.iterations.empty() || sum.iterations.back().coverage < 0 ? 0.0 : sum.iterations.back().coverage;
       if (model.status == ModelResult::Status::Success && !model.points_world.empty()) {
         // Accuracy against every true surface in the target box (the stand's top is real, too).
         sim::Mesh all;

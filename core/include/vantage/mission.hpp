@@ -33,6 +33,7 @@ struct IterationRecord {
   double path_length_m = 0.0;
   double flight_time_s = 0.0;
   int help_clouds = 0;
+  double coverage = -1.0;  ///< surface coverage by all clouds so far (-1 without ground truth)
   double t_score_s = 0, t_optimize_s = 0, t_plan_s = 0, t_execute_s = 0, t_map_s = 0;
 };
 

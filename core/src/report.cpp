@@ -1,0 +1,221 @@
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+#include <spdlog/spdlog.h>
+
+#include "vantage/errors.hpp"
+#include "vantage/io.hpp"
+#include "vantage/sweep.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vantage {
+
+namespace {
+
+struct RunRow {
+  std::string id, group;
+  std::map<std::string, double> metrics;
+  std::vector<std::array<double, 4>> curve;  // per view: unknown_after, coverage, cumulative path, views
+};
+
+// Student's t quantile t_{0.975, df} for the 95 % confidence interval of a mean.
+double t975(int df) {
+  static const double t[] = {0,     12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                             2.201, 2.179,  2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080,
+                             2.074, 2.069,  2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  return df <= 0 ? 0.0 : df <= 30 ? t[df] : 1.96;
+}
+
+struct Stat {
+  double mean = 0, sd = 0, ci = 0;
+  int n = 0;
+};
+Stat stat(const std::vector<double>& v) {
+  Stat s;
+  s.n = int(v.size());
+  if (!s.n) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= s.n;
+  if (s.n > 1) {
+    for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(s.sd / (s.n - 1));
+    s.ci = t975(s.n - 1) * s.sd / std::sqrt(double(s.n));
+  }
+  return s;
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, std::abs(v) >= 100 ? "%.1f" : "%.4g", v);
+  return b;
+}
+
+void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, std::vector<std::string>& axes) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
+    throw IoError("cannot open database '" + path + "'");
+  sqlite3_busy_timeout(db, 10000);
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db, "SELECT value FROM sweep WHERE key = 'axes'", -1, &st, nullptr) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW)
+    for (const auto& a : nlohmann::json::parse(reinterpret_cast<const char*>(sqlite3_column_text(st, 0))))
+      if (std::find(axes.begin(), axes.end(), a.get<std::string>()) == axes.end()) axes.push_back(a.get<std::string>());
+  sqlite3_finalize(st);
+  const char* cols[] = {"coverage", "unknown_final", "chamfer_m", "path_length_m", "flight_time_s", "views_evaluated",
+                        "wall_s"};
+  std::string sql = "SELECT run_id, params";
+  for (const char* c : cols) sql += std::string(", ") + c;
+  sql += " FROM runs WHERE status = 'success'";
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
+    throw IoError("'" + path + "' is not a Vantage sweep database: " + sqlite3_errmsg(db));
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    RunRow r;
+    r.id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    r.group = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+    for (int c = 0; c < 7; ++c) r.metrics[cols[c]] = sqlite3_column_double(st, c + 2);
+    runs[r.id] = r;  // a run recorded in two files (a rerun shard) counts once
+  }
+  sqlite3_finalize(st);
+  sqlite3_prepare_v2(db,
+                     "SELECT i.run_id, i.unknown_after, i.coverage, i.path_length_m FROM iterations i JOIN runs r ON "
+                     "r.run_id = i.run_id WHERE r.status = 'success' ORDER BY i.run_id, i.iteration",
+                     -1, &st, nullptr);
+  std::map<std::string, double> travelled;
+  std::map<std::string, std::vector<std::array<double, 4>>> curves;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    const std::string id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    travelled[id] += sqlite3_column_double(st, 3);
+    auto& c = curves[id];
+    c.push_back({sqlite3_column_double(st, 1), sqlite3_column_double(st, 2), travelled[id], double(c.size() + 1)});
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  for (auto& [id, c] : curves)
+    if (runs.count(id)) runs[id].curve = c;
+}
+
+}  // namespace
+
+std::string writeReport(const std::string& dir, bool plots) {
+  std::vector<std::string> files;
+  for (const std::string sub : {"", "/shards"}) {
+    std::error_code ec;
+    if (!fs::is_directory(dir + sub, ec)) continue;
+    for (const auto& e : fs::directory_iterator(dir + sub))
+      if (e.path().extension() == ".sqlite") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw IoError("'" + dir + "' holds no sweep database (results.sqlite or shards/*.sqlite)");
+  std::map<std::string, RunRow> runs;
+  std::vector<std::string> axes;
+  for (const auto& f : files) readDatabase(f, runs, axes);
+  if (runs.empty()) throw IoError("'" + dir + "': no successful run recorded yet");
+
+  // Groups: the swept values without the seed.
+  std::map<std::string, std::vector<const RunRow*>> groups;
+  for (const auto& [id, r] : runs) groups[r.group].push_back(&r);
+  const std::vector<std::string> metrics = {"coverage", "coverage_auc", "unknown_final", "chamfer_m", "path_length_m",
+                                            "flight_time_s", "views_evaluated"};
+  std::ostringstream md, csv, curves;
+  csv.precision(12);
+  curves.precision(12);
+  md << "| ";
+  csv << "group";
+  for (const auto& a : axes) md << a << " | ", csv << ',' << a;
+  md << "runs | ";
+  csv << ",runs";
+  for (const auto& m : metrics) md << m << " (mean ± sd [95% CI]) | ", csv << ',' << m << "_mean," << m << "_sd," << m << "_ci95";
+  md << "\n|";
+  for (std::size_t i = 0; i < axes.size() + 1 + metrics.size(); ++i) md << "---|";
+  md << "\n";
+  csv << "\n";
+  curves << "group,view,unknown_mean,unknown_sd,coverage_mean,coverage_sd,path_mean,runs\n";
+  int g = 0;
+  for (const auto& [key, members] : groups) {
+    const nlohmann::json params = nlohmann::json::parse(key);
+    const std::string label = "g" + std::to_string(g++);
+    md << "| ";
+    csv << label;
+    for (const auto& a : axes) {
+      const std::string v = params.contains(a) ? params[a].get<std::string>() : "";
+      md << v << " | ", csv << ",\"" << v << '"';
+    }
+    md << members.size() << " | ";
+    csv << ',' << members.size();
+    for (const auto& m : metrics) {
+      std::vector<double> v;
+      for (const RunRow* r : members) {
+        if (m == "coverage_auc") {
+          // Area under coverage-vs-views, normalised by the views: the mean coverage over them.
+          double a = 0;
+          for (const auto& c : r->curve) a += std::max(0.0, c[1]);
+          v.push_back(r->curve.empty() ? 0.0 : a / double(r->curve.size()));
+        } else {
+          v.push_back(r->metrics.at(m));
+        }
+      }
+      const Stat s = stat(v);
+      md << fmt(s.mean) << " ± " << fmt(s.sd) << " [" << fmt(s.mean - s.ci) << ", " << fmt(s.mean + s.ci) << "] | ";
+      csv << ',' << s.mean << ',' << s.sd << ',' << s.ci;
+    }
+    md << "\n";
+    csv << "\n";
+    std::size_t views = 0;
+    for (const RunRow* r : members) views = std::max(views, r->curve.size());
+    for (std::size_t k = 0; k < views; ++k) {
+      std::vector<double> unk, cov, path;
+      for (const RunRow* r : members)
+        if (k < r->curve.size()) unk.push_back(r->curve[k][0]), cov.push_back(r->curve[k][1]), path.push_back(r->curve[k][2]);
+      const Stat su = stat(unk), sc = stat(cov), sp = stat(path);
+      curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',' << sc.mean << ',' << sc.sd << ',' << sp.mean
+             << ',' << su.n << '\n';
+    }
+  }
+  const std::string out = dir + "/report";
+  ensureDirectory(out);
+  const std::string table = md.str();
+  writeFileAtomically(out + "/summary.md", [&](std::ostream& o) {
+    o << "# Sweep report\n\n" << runs.size() << " successful runs from " << files.size()
+      << " database(s), grouped by their swept values (seeds pooled). coverage_auc: the mean surface coverage over "
+         "the views flown (the area under coverage-vs-views, normalised).\n\n"
+      << table << "\nGroups (for the plots): ";
+    int k = 0;
+    for (const auto& [key, m] : groups) o << (k ? ", " : "") << "g" << k << " = " << key, ++k;
+    o << "\n";
+  });
+  writeFileAtomically(out + "/summary.csv", [&](std::ostream& o) { o << csv.str(); });
+  writeFileAtomically(out + "/curves.csv", [&](std::ostream& o) { o << curves.str(); });
+  {
+    nlohmann::json legend = nlohmann::json::object();
+    int k = 0;
+    for (const auto& [key, m] : groups) legend["g" + std::to_string(k++)] = nlohmann::json::parse(key);
+    writeFileAtomically(out + "/groups.json", [&](std::ostream& o) { o << legend.dump(2) << "\n"; });
+  }
+  if (plots) {
+    // Debian's matplotlib, through /usr/bin/python3 (the python3 first on PATH may not see it).
+    const fs::path exe = boost::dll::program_location().string();
+    std::vector<fs::path> candidates = {exe.parent_path().parent_path() / "share/vantage/plot_report.py",
+                                        exe.parent_path() / "plot_report.py"};
+    fs::path script;
+    for (const auto& c : candidates)
+      if (fs::exists(c)) script = c;
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    if (script.empty()) {
+      spdlog::warn("report: plot_report.py not found next to vantage; no plots");
+    } else {
+      const std::string cmd = python + " \"" + script.string() + "\" \"" + out + "\"";
+      if (std::system(cmd.c_str()) != 0) spdlog::warn("report: plotting failed (is python3-matplotlib installed?)");
+    }
+  }
+  return table;
+}
+
+}  // namespace vantage

@@ -1,0 +1,4 @@
+name: bad
+base: ../../../configs/thesis.yaml
+axes:
+  scorer.sigma: [0.1, -2]

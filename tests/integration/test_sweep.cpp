@@ -1,0 +1,198 @@
+// `vantage sweep` and `vantage report`: expansion, validation, parallel runs into SQLite,
+// resuming after kill -9, sharding and merging, statistics.
+#include <array>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "test_support.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/sweep.hpp"
+
+using namespace vantage;
+namespace fs = std::filesystem;
+
+namespace {
+std::string data(const std::string& f) { return std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/data/" + f; }
+
+int cli(const std::string& args, std::string* out = nullptr) {
+  const std::string cmd = std::string(VANTAGE_CLI) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
+  const int status = ::pclose(p);
+  if (out) *out = text;
+  return WEXITSTATUS(status);
+}
+
+// Rows of a query, each a vector of column texts.
+std::vector<std::vector<std::string>> query(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::vector<std::vector<std::string>> rows;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    std::vector<std::string> r;
+    for (int c = 0; c < sqlite3_column_count(st); ++c) {
+      const auto* t = sqlite3_column_text(st, c);
+      r.push_back(t ? reinterpret_cast<const char*>(t) : "");
+    }
+    rows.push_back(r);
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return rows;
+}
+}  // namespace
+
+TEST(Sweep, GridZipVariantsAndExcludesExpand) {
+  const SweepPlan grid = loadSweep(data("grid_sweep.yaml"), test::registry());
+  // 2 variants x (3 x 2 - 1 excluded) combinations x 3 seeds.
+  EXPECT_EQ(grid.runs.size(), 2u * 5u * 3u);
+  EXPECT_EQ(grid.axes, (std::vector<std::string>{"variant", "initializer.n", "scorer.sigma"}));
+  std::set<std::string> ids;
+  for (const auto& r : grid.runs) {
+    ids.insert(r.id);
+    EXPECT_FALSE(r.values[1].second == "6" && r.values[2].second == "0.2") << r.id;
+    EXPECT_GE(r.seed, 10u);
+    EXPECT_LE(r.seed, 12u);
+  }
+  EXPECT_EQ(ids.size(), grid.runs.size());
+  EXPECT_EQ(loadSweep(data("grid_sweep.yaml"), test::registry()).runs[7].id, grid.runs[7].id) << "ids are deterministic";
+  const SweepPlan zip = loadSweep(data("zip_sweep.yaml"), test::registry());
+  ASSERT_EQ(zip.runs.size(), 2u);
+  EXPECT_EQ(zip.runs[1].values[0].second, "12");
+  EXPECT_EQ(zip.runs[1].values[1].second, "4");
+}
+
+TEST(Sweep, EveryRunIsValidatedFirstAndErrorsNameTheRunAndKey) {
+  try {
+    loadSweep(data("bad_sweep.yaml"), test::registry());
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad_sweep.yaml: run 'scorer.sigma_-2__seed_1"), std::string::npos) << m;
+    EXPECT_NE(m.find("--set scorer.sigma: scorer.sigma = -2. Violated constraint"), std::string::npos) << m;
+  }
+  for (const char* shipped : {"configs/sweeps/scorers.yaml", "configs/sweeps/n_views.yaml", "configs/sweeps/cage_objects.yaml"})
+    EXPECT_GT(loadSweep(test::sourcePath(shipped), test::registry()).runs.size(), 10u) << shipped;
+}
+
+// Kill -9 in the middle, rerun the same command: every run recorded exactly once, database sound.
+TEST(Sweep, ResumesAfterKillNineWithoutCountingARunTwice) {
+  const std::string dir = test::tempDir("sweep_kill");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl(VANTAGE_CLI, VANTAGE_CLI, "sweep", data("tiny_sweep.yaml").c_str(), "--out", dir.c_str(), "--jobs", "1",
+            "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until the first run is recorded, then kill the sweep hard.
+  const std::string db = dir + "/results.sqlite";
+  for (int i = 0; i < 600; ++i) {
+    if (fs::exists(db) && !query(db, "SELECT run_id FROM runs").empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const std::size_t before = query(db, "SELECT run_id FROM runs").size();
+  EXPECT_GE(before, 1u);
+  EXPECT_LT(before, 4u) << "the kill came too late to test anything";
+  std::string out;
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --jobs 2 --quiet", &out), 0) << out;
+  EXPECT_NE(out.find(std::to_string(before) + " already recorded"), std::string::npos) << out;
+  const auto rows = query(db, "SELECT run_id, status FROM runs ORDER BY run_id");
+  ASSERT_EQ(rows.size(), 4u);
+  for (const auto& r : rows) EXPECT_EQ(r[1], "success") << r[0];
+  EXPECT_EQ(query(db, "SELECT run_id, COUNT(*) c FROM iterations GROUP BY run_id HAVING c != 1").size(), 0u);
+  EXPECT_EQ(query(db, "PRAGMA integrity_check")[0][0], "ok");
+  EXPECT_EQ(query(db, "SELECT COUNT(DISTINCT ax_scorer_type) FROM runs")[0][0], "2");
+}
+
+// Two shards into two databases, merged by the report, equal a local run of the same sweep.
+TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
+  const std::string local = test::tempDir("sweep_local"), sharded = test::tempDir("sweep_sharded");
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + local + " --jobs 2 --quiet"), 0);
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 0/2 --quiet"), 0);
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 1/2 --quiet"), 0);
+  EXPECT_EQ(query(sharded + "/shards/shard-0-of-2.sqlite", "SELECT run_id FROM runs").size(), 2u);
+  const std::string sql = "SELECT run_id, unknown_final, coverage, chamfer_m FROM runs ORDER BY run_id";
+  auto merged = query(sharded + "/shards/shard-0-of-2.sqlite", sql);
+  for (auto& r : query(sharded + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
+  std::sort(merged.begin(), merged.end());
+  EXPECT_EQ(merged, query(local + "/results.sqlite", sql)) << "same config and seed, same numbers";
+
+  std::string out;
+  ASSERT_EQ(cli("report " + sharded + " --no-plots", &out), 0) << out;
+  ASSERT_EQ(cli("report " + local, &out), 0) << out;
+  for (const char* f : {"summary.md", "summary.csv", "curves.csv", "coverage_vs_views.png", "unknown_vs_path.png"})
+    EXPECT_TRUE(fs::exists(local + "/report/" + f)) << f;
+  // The report's mean and standard deviation of unknown_final per scorer, checked by hand.
+  std::map<std::string, std::vector<double>> by;
+  for (const auto& r : query(local + "/results.sqlite", "SELECT ax_scorer_type, unknown_final FROM runs"))
+    by[r[0]].push_back(std::stod(r[1]));
+  std::ifstream csv(local + "/report/summary.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    // group, scorer.type, runs, coverage m/sd/ci, auc m/sd/ci, unknown_final m/sd/ci, ...
+    const std::string scorer = f[1].substr(1, f[1].size() - 2);
+    const auto& v = by.at(scorer);
+    ASSERT_EQ(v.size(), 2u);
+    const double mean = (v[0] + v[1]) / 2, sd = std::abs(v[0] - v[1]) / std::sqrt(2.0);
+    EXPECT_NEAR(std::stod(f[9]), mean, 1e-9) << scorer;
+    EXPECT_NEAR(std::stod(f[10]), sd, 1e-9) << scorer;
+    EXPECT_NEAR(std::stod(f[11]), 12.706 * sd / std::sqrt(2.0), 1e-6) << "t(0.975, 1) = 12.706";
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
+}
+
+TEST(Sweep, SlurmDryRunWritesAJobArray) {
+  const std::string dir = test::tempDir("sweep_slurm");
+  std::string out;
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --slurm-dry-run --slurm-shards 2", &out), 0) << out;
+  std::ifstream in(dir + "/slurm/sweep.sbatch");
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find("#SBATCH --array=0-1"), std::string::npos) << s.str();
+  EXPECT_NE(s.str().find("--shard \"${SLURM_ARRAY_TASK_ID}/2\""), std::string::npos) << s.str();
+  EXPECT_FALSE(fs::exists(dir + "/results.sqlite")) << "a dry run runs nothing";
+}
+
+// The real thing: a one-node SLURM cluster (scripts/slurm-local start, which .ci/run calls) runs
+// the sweep as a job array of two shards; the merged databases equal a local run.
+TEST(Sweep, SlurmClusterRunsTheJobArray) {
+  std::string info;
+  if (cli("--version") != 0 || ::system("sinfo -h -o %T 2>/dev/null | grep -qE 'idle|mix|alloc'") != 0)
+    GTEST_SKIP() << "no SLURM cluster answers here: start one with `scripts/slurm-local start` (as root; .ci/run does)";
+  const std::string local = test::tempDir("slurm_local"), cluster = test::tempDir("slurm_cluster");
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + local + " --jobs 2 --quiet"), 0);
+  std::string out;
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + cluster + " --slurm --slurm-wait --slurm-shards 2", &out),
+            0)
+      << out;
+  const std::string sql = "SELECT run_id, status, unknown_final, coverage, chamfer_m FROM runs ORDER BY run_id";
+  auto merged = query(cluster + "/shards/shard-0-of-2.sqlite", sql);
+  for (auto& r : query(cluster + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
+  std::sort(merged.begin(), merged.end());
+  EXPECT_EQ(merged, query(local + "/results.sqlite", sql));
+  ASSERT_EQ(cli("report " + cluster + " --no-plots", &out), 0) << out;
+  EXPECT_NE(out.find("| gaussian | 2 |"), std::string::npos) << out;
+}
