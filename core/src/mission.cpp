@@ -297,12 +297,14 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     near_target.extend(near_target.min() - Eigen::Vector3d::Constant(2 * map.resolution()));
     near_target.extend(near_target.max() + Eigen::Vector3d::Constant(2 * map.resolution()));
     std::vector<Eigen::Vector3f> seen;
+    double coverage_so_far = gt.empty() ? -1.0 : 0.0;
     const ParamSet& term = cfg.section("termination");
     const int max_views = int(term.getInt("max_views"));
     sum.termination = "max_views";
     for (int i = 0; i < max_views; ++i) {
       IterationRecord row;
       row.iteration = i;
+      row.coverage = coverage_so_far;  // unchanged unless this step flies
       row.unknown_before = map.countUnknown(ctx.target.box());
       // Score the initial views; those the UAV cannot occupy are rejected.
       t = Clock::now();
@@ -424,7 +426,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
         for (std::size_t k = captures.size() - ex.captures.size(); k < captures.size(); ++k)
           for (const auto& p : toWorld(captures[k].points_camera, captures[k].T_world_camera_true))
             if (near_target.contains(p.cast<double>())) seen.push_back(p);
-        row.coverage = surfaceCoverage(gt, seen, map.resolution());
+        row.coverage = coverage_so_far = surfaceCoverage(gt, seen, map.resolution());
         stage("evaluate", seconds(t));
       }
       sum.iterations.push_back(row);
@@ -473,7 +475,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     // --- evaluation against the ground truth ----------------------------------------------
     t = Clock::now();
     if (!truth.triangles.empty()) {
-      sum.surface_coverage = sum.iterations.empty() || sum.iterations.back().coverage < 0 ? 0.0 : sum.iterations.back().coverage;
+      sum.surface_coverage = coverage_so_far;
       if (model.status == ModelResult::Status::Success && !model.points_world.empty()) {
         // Accuracy against every true surface in the target box (the stand's top is real, too).
         sim::Mesh all;
