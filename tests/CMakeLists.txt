@@ -62,3 +62,10 @@ set_tests_properties(docs.ParameterTablesMatchSchemas PROPERTIES LABELS unit
 add_test(NAME install.ConsumerPluginBuildsAgainstInstalledVantage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.ConsumerPluginBuildsAgainstInstalledVantage PROPERTIES LABELS integration TIMEOUT 600)
+
+add_executable(test_reproduction integration/test_reproduction.cpp)
+target_link_libraries(test_reproduction PRIVATE vantage_test_support GTest::gtest_main)
+add_dependencies(test_reproduction vantage)
+get_property(_plugins GLOBAL PROPERTY VANTAGE_PLUGIN_TARGETS)
+add_dependencies(test_reproduction ${_plugins})
+gtest_discover_tests(test_reproduction PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)

@@ -445,8 +445,10 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   g_stop = 0;
   auto old_int = std::signal(SIGINT, onSignal);
   auto old_term = std::signal(SIGTERM, onSignal);
+  const bool tty = ::isatty(2);
   auto progress = [&](bool final) {
     if (opt.quiet) return;
+    if (!tty && !final) return;  // a log file gets one line per finished run (below), not a bar
     const std::size_t finished = out.succeeded + out.failed;
     const std::size_t left = todo.size() - finished;
     const double eta = finished ? elapsed() / double(finished) * double(left) : 0.0;
@@ -526,6 +528,10 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
     if (g_stop && WIFSIGNALED(status)) continue;  // interrupted by us: not a result, rerun later
     record(db, plan, run, summary, ok ? "success" : "failed", ok ? "" : error, wall);
     ok ? ++out.succeeded : ++out.failed;
+    if (!tty && !opt.quiet)
+      std::fprintf(stderr, "[sweep %s] %s %s in %.1f s (%zu/%zu, %s elapsed)%s%s\n", plan.name.c_str(), run.id.c_str(),
+                   ok ? "done" : "FAILED", wall, out.succeeded + out.failed + out.skipped, out.total,
+                   clock(elapsed()).c_str(), ok ? "" : ": ", ok ? "" : error.c_str());
     progress(false);
   }
   out.interrupted = g_stop != 0;

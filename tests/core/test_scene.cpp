@@ -126,3 +126,29 @@ TEST(Evaluation, CoverageAndChamferOfKnownSets) {
   EXPECT_NEAR(m.completeness_m, 0.01, 1e-3);
   EXPECT_NEAR(m.coverage, 1.0, 1e-9);
 }
+
+TEST(Scene, SceneFilesPlaceMeshesWithPoseAndScale) {
+  const std::string dir = std::string(VANTAGE_TEST_DATA_DIR) + "/scenes/";
+  const Scene s = loadSceneFile(dir + "mesh_scene.yaml");
+  ASSERT_EQ(s.objects().size(), 3u);  // the floor, the plinth, the tetrahedron
+  const Box3d b = s.targetMesh().bounds();
+  // The unit tetrahedron scaled by 0.2, its base on the plinth's top (z = 0.5), yawed 90 deg.
+  EXPECT_NEAR(b.min().z(), 0.5, 1e-6);
+  EXPECT_NEAR(b.max().z(), 0.7, 1e-6);
+  EXPECT_NEAR(b.sizes().x(), 0.2, 1e-6);
+  EXPECT_NEAR(s.target.height_m, 0.2, 1e-6);
+  EXPECT_NEAR(s.target.center_m.z(), 0.6, 1e-6);
+  EXPECT_TRUE(s.workspace.max().isApprox(Eigen::Vector3d(1, 1, 2)));
+  try {
+    loadSceneFile(dir + "missing_mesh.yaml");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such.ply' does not exist"), std::string::npos) << e.what();
+  }
+  try {
+    loadSceneFile(dir + "two_targets.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("exactly one object needs 'target: true' (found 2)"), std::string::npos);
+  }
+}

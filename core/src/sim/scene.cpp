@@ -249,6 +249,8 @@ Scene loadSceneFile(const std::string& path) {
   obj.addString("up", "z", "the mesh file's up axis").oneOf({"z", "y"});
   obj.addVector3("size", {0.2, 0.2, 0.2}, "box size, or (2r, 2r, h) of a cylinder/sphere; a mesh is fitted to it")
       .withUnit("m");
+  obj.addDouble("scale", 0.0, "a mesh: uniform scale factor from file units to metres instead of fitting it to size (0)")
+      .atLeast(0);
   obj.addVector3("position", {0, 0, 0}, "centre of the object's base (bottom face)").withUnit("m");
   obj.addDouble("yaw_deg", 0.0, "rotation about z").withUnit("deg");
   obj.addBool("target", false, "the object to model (exactly one)");
@@ -266,7 +268,17 @@ Scene loadSceneFile(const std::string& path) {
       std::string file = p.getString("mesh");
       if (file.empty()) throw ConfigError(path + ": " + key + ".mesh: a mesh object needs a mesh file");
       if (std::filesystem::path(file).is_relative()) file = (dir / file).string();
-      local = fitMesh(loadMesh(file), 0.5 * std::max(size.x(), size.y()), size.z(), p.getString("up") == "y");
+      if (p.getDouble("scale") > 0) {
+        // Keep the file's proportions and size, scaled; its base on `position`, centred in x and y.
+        Mesh m = loadMesh(file);
+        if (p.getString("up") == "y")
+          for (auto& v : m.vertices) v = Eigen::Vector3f(v.x(), -v.z(), v.y());
+        const Box3d b = m.bounds();
+        const Eigen::Vector3d offset(-b.center().x(), -b.center().y(), -b.min().z());
+        local = transformed(transformed(m, Pose(Eigen::Translation3d(offset))), Pose::Identity(), p.getDouble("scale"));
+      } else {
+        local = fitMesh(loadMesh(file), 0.5 * std::max(size.x(), size.y()), size.z(), p.getString("up") == "y");
+      }
     } else if (shape == "box") {
       local = transformed(makeBox(size), at({0, 0, size.z() / 2}));
     } else if (shape == "cylinder") {

@@ -14,6 +14,7 @@
 
 #include "vantage/context.hpp"
 #include "vantage/io.hpp"
+#include "vantage/progress.hpp"
 #include "vantage/roles/modeler.hpp"
 #include "vantage/version.hpp"
 
@@ -126,6 +127,7 @@ class PoseIcp : public Modeler {
     bool anchored = false;
     std::vector<Pose> refined_poses;
     std::vector<const Capture*> used;
+    Progress progress("pose_icp: registering clouds", captures.size());
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
       if (c.kind == CaptureKind::Help && !use_help_) continue;
@@ -174,6 +176,7 @@ class PoseIcp : public Modeler {
       pcl::transformPointCloud(*ds, *moved_ds, correction);
       *model_ds += *moved_ds;
       model_ds = voxel(model_ds, reg_voxel_);
+      progress.advance();
     }
     if (model->empty()) {
       res.status = ModelResult::Status::Failed;

@@ -1,0 +1,3 @@
+objects:
+  - {name: a, shape: box, target: true}
+  - {name: b, shape: sphere, target: true}
