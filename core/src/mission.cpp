@@ -451,7 +451,6 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       if (out.getBool("save_map")) map.saveBinary(dir + "/map_final.bt");
       if (out.getBool("save_clouds") && opt.save_clouds) {
         ensureDirectory(dir + "/clouds");
-        std::ofstream poses;
         writeFileAtomically(dir + "/clouds/poses.csv", [&](std::ostream& o) {
           o << "file,kind,iteration,est_x,est_y,est_z,true_x,true_y,true_z\n";
           int idx = 0;

@@ -38,11 +38,15 @@ class RayCastingScorer : public Scorer {
     s.addDouble("surface_threshold", 0.5, "a cell above this occupancy is surface (OctoMap's occupied)").range(0.0, 1.0);
   }
   float surfaceThreshold(const ParamSet& p) const { return float(p.getDouble("surface_threshold")); }
+  /// For visibility-weighted gains: `paper` (1 - P per cell before) or `legacy` (P).
+  static void declareVisibility(ParamSchema& s) {
+    s.addString("visibility", "paper", "visibility factor per cell: paper (1 - P) or legacy (P)").oneOf({"paper", "legacy"});
+  }
+  static bool legacyVisibility(const ParamSet& p) { return p.getString("visibility") == "legacy"; }
 
   void configure(MissionContext& ctx, const ParamSet& p) override {
     ctx_ = &ctx;
     caster_.configure(ctx.camera, p, ctx.target.box());
-    occupied_ = float(p.getDouble("occupied_threshold"));
     self().configureKernel(ctx, p);
   }
 
@@ -60,7 +64,6 @@ class RayCastingScorer : public Scorer {
   Derived& self() { return static_cast<Derived&>(*this); }
   MissionContext* ctx_ = nullptr;
   ViewRayCaster caster_;
-  float occupied_ = 0.8f;
   std::uint64_t prepared_ = ~std::uint64_t(0);
 };
 

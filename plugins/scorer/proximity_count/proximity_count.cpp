@@ -10,13 +10,13 @@ class ProximityCount : public RayCastingScorer<ProximityCount> {
     ParamSchema s;
     s.addDouble("max_distance_m", 0.1, "unknown cells farther than this from any occupied cell count nothing")
         .range(1e-3, 10).withUnit("m");
-    s.addString("visibility", "paper", "visibility factor per cell: paper (1 - P) or legacy (P)").oneOf({"paper", "legacy"});
+    declareVisibility(s);
     declareSurfaceThreshold(s);
     declareRayParameters(s);
     return s;
   }
   void configureKernel(MissionContext&, const ParamSet& p) {
-    legacy_ = p.getString("visibility") == "legacy";
+    legacy_ = legacyVisibility(p);
     d_max_ = float(p.getDouble("max_distance_m"));
     surface_ = surfaceThreshold(p);
   }

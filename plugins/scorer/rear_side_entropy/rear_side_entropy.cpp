@@ -8,13 +8,13 @@ class RearSideEntropy : public RayCastingScorer<RearSideEntropy> {
  public:
   static ParamSchema declareParameters() {
     ParamSchema s;
-    s.addString("visibility", "paper", "visibility factor per cell: paper (1 - P) or legacy (P)").oneOf({"paper", "legacy"});
+    declareVisibility(s);
     declareSurfaceThreshold(s);
     declareRayParameters(s);
     return s;
   }
   void configureKernel(MissionContext&, const ParamSet& p) {
-    legacy_ = p.getString("visibility") == "legacy";
+    legacy_ = legacyVisibility(p);
     surface_ = surfaceThreshold(p);
   }
 

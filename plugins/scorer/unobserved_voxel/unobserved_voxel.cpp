@@ -7,11 +7,11 @@ class UnobservedVoxel : public RayCastingScorer<UnobservedVoxel> {
  public:
   static ParamSchema declareParameters() {
     ParamSchema s;
-    s.addString("visibility", "paper", "visibility factor per cell: paper (1 - P) or legacy (P)").oneOf({"paper", "legacy"});
+    declareVisibility(s);
     declareRayParameters(s);
     return s;
   }
-  void configureKernel(MissionContext&, const ParamSet& p) { legacy_ = p.getString("visibility") == "legacy"; }
+  void configureKernel(MissionContext&, const ParamSet& p) { legacy_ = legacyVisibility(p); }
 
   struct Kernel {
     bool legacy;
