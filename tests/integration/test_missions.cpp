@@ -88,7 +88,9 @@ TEST(Missions, SameConfigAndSeedSameNumbers) {
 TEST(Missions, EveryShippedConfigCompletesWithAModel) {
   std::vector<std::string> configs;
   for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("configs")))
+    // Mission configs; sweep files (sweeps/, experiments/) and scene files (scenes/) are not missions.
     if (e.path().extension() == ".yaml" && e.path().string().find("/sweeps/") == std::string::npos &&
+        e.path().string().find("/experiments/") == std::string::npos &&
         e.path().string().find("/scenes/") == std::string::npos)
       configs.push_back(fs::relative(e.path(), test::sourcePath("")).string());
   std::sort(configs.begin(), configs.end());
