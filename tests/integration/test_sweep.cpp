@@ -85,8 +85,12 @@ TEST(Sweep, EveryRunIsValidatedFirstAndErrorsNameTheRunAndKey) {
     EXPECT_NE(m.find("bad_sweep.yaml: run 'scorer.sigma_-2__seed_1"), std::string::npos) << m;
     EXPECT_NE(m.find("--set scorer.sigma: scorer.sigma = -2. Violated constraint"), std::string::npos) << m;
   }
-  for (const char* shipped : {"configs/sweeps/scorers.yaml", "configs/sweeps/n_views.yaml", "configs/sweeps/cage_objects.yaml"})
+  for (const char* shipped : {"configs/sweeps/scorers.yaml", "configs/sweeps/n_views.yaml", "configs/sweeps/cage_objects.yaml",
+                              "configs/experiments/n_views.yaml", "configs/experiments/cage.yaml",
+                              "configs/experiments/ablation.yaml"})
     EXPECT_GT(loadSweep(test::sourcePath(shipped), test::registry()).runs.size(), 10u) << shipped;
+  for (const char* shipped : {"configs/experiments/validation_exhaustive.yaml", "configs/experiments/validation_hill_climb.yaml"})
+    EXPECT_EQ(loadSweep(test::sourcePath(shipped), test::registry()).runs.size(), 5u) << shipped;
 }
 
 // Kill -9 in the middle, rerun the same command: every run recorded exactly once, database sound.
