@@ -24,8 +24,9 @@ namespace fs = std::filesystem;
 namespace {
 std::string data(const std::string& f) { return std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/data/" + f; }
 
+// Runs the CLI; a command that hangs (a SLURM job that never starts) is killed after 5 minutes.
 int cli(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(VANTAGE_CLI) + " " + args + " 2>&1";
+  const std::string cmd = "timeout 300 " + std::string(VANTAGE_CLI) + " " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   std::string text;
   std::array<char, 4096> buf{};
