@@ -36,6 +36,7 @@ std::vector<View> initialViews() {
 
 // The Gaussian kernel of the thesis scorer (mu 0.5, sigma 0.1, k 1), with the plugin's memo.
 struct Gaussian {
+  static constexpr bool kCountedOnly = true;
   float last_p = -1.0f;
   double last_g = 0.0;
   void beginRay() {}

@@ -88,6 +88,7 @@ const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::v
     region.extend(need.min() - Eigen::Vector3d::Constant(0.5));
     region.extend(need.max() + Eigen::Vector3d::Constant(0.5));
     grid_ = OccupancyGrid(map, region);
+    grid_.computeClearance(occupied_);  // empty-space skipping before the target (scoreView)
     have_grid_ = true;
     ++generation_;
   }

@@ -10,6 +10,7 @@
 #include "vantage/io.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/parallel.hpp"
+#include "vantage/distance_transform.hpp"
 
 namespace vantage {
 
@@ -152,6 +153,13 @@ WorldModel WorldModel::loadBinary(const std::string& path, const MapOptions& opt
   if (!m.tree_->readBinary(path)) throw IoError("'" + path + "' is not an OctoMap binary (.bt) file");
   m.revision_ = 1;
   return m;
+}
+
+void OccupancyGrid::computeClearance(float occupied) {
+  clearance_.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) clearance_[i] = p_[i] > occupied ? 0.0f : kNoObstacle;
+  squaredDistanceTransform(clearance_, nx_, ny_, nz_);
+  for (auto& c : clearance_) c = std::sqrt(c);
 }
 
 OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {

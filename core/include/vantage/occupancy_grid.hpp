@@ -34,6 +34,21 @@ class OccupancyGrid {
   Box3d bounds() const { return Box3d(origin_, origin_ + res_ * Eigen::Vector3d(nx_, ny_, nz_)); }
   std::uint64_t revision() const { return revision_; }
 
+  /// Per cell, the distance in cells (centre to centre) to the nearest cell with P > `occupied`,
+  /// for empty-space skipping; computed by computeClearance(), empty before.
+  const std::vector<float>& clearance() const { return clearance_; }
+  void computeClearance(float occupied);
+  /// Index of the cell containing `p`, clamped into the grid.
+  std::size_t cellIndexAt(const Eigen::Vector3d& p) const {
+    int c[3];
+    const int n[3] = {nx_, ny_, nz_};
+    for (int a = 0; a < 3; ++a) {
+      c[a] = static_cast<int>(std::floor((p[a] - origin_[a]) / res_));
+      c[a] = c[a] < 0 ? 0 : (c[a] >= n[a] ? n[a] - 1 : c[a]);
+    }
+    return index(c[0], c[1], c[2]);
+  }
+
   /// Walks the cells the segment origin + t*dir, t in [t_begin, t_end], passes through, in order,
   /// calling `kernel(cell_index, p_occupied, t_enter, t_exit)`; it returns false to stop the ray.
   /// `dir` need not be unit length; t is in units of |dir|. Cells outside the grid are skipped.
@@ -46,6 +61,7 @@ class OccupancyGrid {
   double res_ = 1.0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> p_;
+  std::vector<float> clearance_;
   std::uint64_t revision_ = 0;
 };
 

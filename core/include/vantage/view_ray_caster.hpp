@@ -37,9 +37,18 @@ namespace vantage {
 
 constexpr std::size_t kNoCell = ~std::size_t(0);
 
+/// A kernel declaring `static constexpr bool kCountedOnly = true` ignores cells that are not
+/// counted (outside the target or the range): the engine may then skip empty space in front of
+/// the target volume instead of handing it every cell (same scores, fewer voxel steps).
+template <class K, class = void>
+struct CountedOnly : std::false_type {};
+template <class K>
+struct CountedOnly<K, std::void_t<decltype(K::kCountedOnly)>> : std::bool_constant<K::kCountedOnly> {};
+
 /// Adapts a per-voxel lambda `double(float p)` (called for counted cells only) to the kernel protocol.
 template <class F>
 struct VoxelKernel {
+  static constexpr bool kCountedOnly = true;
   F f;
   void beginRay() {}
   double cell(std::size_t, float p, bool counted) { return counted ? f(p) : 0.0; }
@@ -152,7 +161,40 @@ double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Ker
       ++rays;
       kernel.beginRay();
       bool stopped = false;
-      grid.traverse(o, dir, 0.0, t1, [&](std::size_t idx, float p, double, double t_exit) {
+      double t_start = 0.0;
+      if constexpr (CountedOnly<Kernel>::value) {
+        // Empty-space skipping up to where counting starts (t0): from a point in a cell whose
+        // centre is d cells from the nearest occupied centre, a move of (d - sqrt 3) cells cannot
+        // touch an occupied cell. Close to one, the exact traversal takes over.
+        const double cells_per_t = dir.norm() / grid.resolution();
+        const float* clear = grid.clearance().data();
+        bool blocked = false;
+        double t = 0.0;
+        while (t < t0) {
+          const std::size_t idx = grid.cellIndexAt(o + dir * t);
+          const double d = clear[idx] - 1.75;
+          if (d < 2.0) break;
+          t += d / cells_per_t;
+          ++steps;
+        }
+        if (t < t0) {
+          // The cell where counting starts belongs to the counting pass below, also when it
+          // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
+          const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
+          grid.traverse(o, dir, t, t0, [&](std::size_t idx, float p, double, double) {
+            if (idx == first_counted) return false;
+            ++steps;
+            if (p > occ) blocked = true;
+            return !blocked;
+          });
+        }
+        if (blocked) {
+          total += kernel.endRay(true);
+          continue;
+        }
+        t_start = t0;
+      }
+      grid.traverse(o, dir, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
         ++steps;
         total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
         if (p > occ) {

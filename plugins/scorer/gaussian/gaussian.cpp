@@ -36,6 +36,7 @@ class Gaussian : public Scorer {
   // g(p) with a one-entry memo: consecutive cells of a ray mostly share their probability (all
   // unknown cells are 0.5), so most exp() calls are saved; exact, not an approximation.
   struct Kernel {
+    static constexpr bool kCountedOnly = true;
     double mu, a, b;
     float last_p = -1.0f;
     double last_g = 0.0;
