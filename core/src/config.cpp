@@ -169,6 +169,7 @@ ParamSchema sceneSchema() {
   std::vector<std::string> objects = sim::cageObjects();
   s.addString("object", "cereal", "object of the cage scene (Table 5.4)").oneOf(objects);
   s.addString("object_mesh", "", "mesh file (PLY/OBJ/OFF/STL) replacing the procedural target, scaled to its size");
+  s.addString("object_mesh_up", "z", "the mesh file's up axis (the Stanford bunny and dragon are y-up)").oneOf({"z", "y"});
   s.addString("file", "", "scene file (YAML) when name is 'file'; relative to the config's folder");
   return s;
 }

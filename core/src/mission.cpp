@@ -59,7 +59,8 @@ sim::Scene buildScene(const MissionConfig& cfg) {
     return fs::exists(rel) ? rel.string() : p;
   };
   if (s.getString("name") == "file") return sim::loadSceneFile(resolve(s.getString("file")));
-  return sim::makeBuiltinScene(s.getString("name"), s.getString("object"), resolve(s.getString("object_mesh")));
+  return sim::makeBuiltinScene(s.getString("name"), s.getString("object"), resolve(s.getString("object_mesh")),
+                               s.getString("object_mesh_up") == "y");
 }
 
 // The "given map" of thesis §1: every surface of the scene but the target, as occupied cells.

@@ -180,7 +180,8 @@ const CageObject kCage[] = {{"cereal", 0.0975, 0.28, {0, 0, 0.85}},
 
 }  // namespace
 
-Scene makeBuiltinScene(const std::string& name, const std::string& object, const std::string& object_mesh) {
+Scene makeBuiltinScene(const std::string& name, const std::string& object, const std::string& object_mesh,
+                       bool object_mesh_y_up) {
   Scene s;
   s.name = name;
   std::string shape;
@@ -217,7 +218,7 @@ Scene makeBuiltinScene(const std::string& name, const std::string& object, const
   }
   const TargetObject& t = s.target;
   Mesh local = object_mesh.empty() ? proceduralObject(shape, t.radius_m, t.height_m)
-                                   : fitMesh(loadMesh(object_mesh), t.radius_m, t.height_m, false);
+                                   : fitMesh(loadMesh(object_mesh), t.radius_m, t.height_m, object_mesh_y_up);
   s.add({"target", transformed(local, at({t.center_m.x(), t.center_m.y(), t.center_m.z() - t.height_m / 2})), true});
   return s;
 }

@@ -74,7 +74,8 @@ const std::vector<std::string>& cageObjects();
 /// thesis_validation: the §5.2.1 cylinder (r 0.1, h 0.2) on a stand at (0, 0, 1.0) in an open room.
 /// cage: the 3 x 3 x 3 m cage with its podium and one of the Table 5.4 objects.
 /// `object_mesh` (optional) replaces the procedural target by a mesh scaled to its rough size.
-Scene makeBuiltinScene(const std::string& name, const std::string& object = "", const std::string& object_mesh = "");
+Scene makeBuiltinScene(const std::string& name, const std::string& object = "", const std::string& object_mesh = "",
+                       bool object_mesh_y_up = false);
 /// A scene file (YAML): workspace, objects with shape or mesh, pose, scale, and which is the target.
 Scene loadSceneFile(const std::string& path);
 
