@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 # C is needed as soon as anything links pcl_io/pcl_surface: VTK drags in MPI::MPI_C.
-project(vantage VERSION 0.1.0 LANGUAGES C CXX)
+project(vantage VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -47,7 +47,7 @@ find_package(SQLite3 REQUIRED)
 add_subdirectory(core)
 include(VantagePlugin)
 add_subdirectory(plugins)
-add_subdirectory(experiments/benchmarks)
+add_subdirectory(experiments)
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()

@@ -7,20 +7,25 @@ set(VANTAGE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_PREFIX}/${VANTAGE_PLUGIN_SUBDIR})
 configure_file(include/vantage/version.hpp.in ${PROJECT_BINARY_DIR}/generated/vantage/version.hpp @ONLY)
 
 add_library(vantage_core SHARED
-  src/bench.cpp
   src/camera_model.cpp
+  src/capture_log.cpp
   src/config.cpp
   src/distance_transform.cpp
   src/evaluation.cpp
   src/geometry.cpp
   src/io.cpp
-  src/mission.cpp
+  src/mission/evaluate.cpp
+  src/mission/mission.cpp
+  src/mission/outputs.cpp
+  src/mission/roles.cpp
+  src/mission/step.cpp
+  src/mission/world.cpp
   src/parameters.cpp
   src/plugin.cpp
+  src/plugin_factory.cpp
   src/progress.cpp
   src/registry.cpp
-  src/report.cpp
-  src/sweep.cpp
+  src/status.cpp
   src/view_ray_caster.cpp
   src/world_model.cpp
   src/sim/depth_camera.cpp
@@ -36,17 +41,13 @@ target_include_directories(vantage_core PUBLIC
 target_compile_options(vantage_core PRIVATE ${VANTAGE_WARNINGS})
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen octomap octomath yaml-cpp Boost::headers Boost::filesystem spdlog::spdlog Threads::Threads
-  PRIVATE embree assimp::assimp nlohmann_json::nlohmann_json nanoflann::nanoflann SQLite::SQLite3 ${CMAKE_DL_LIBS})
+  PRIVATE embree assimp::assimp nlohmann_json::nlohmann_json nanoflann::nanoflann ${CMAKE_DL_LIBS})
 # OctoMap's exported targets carry no include directory.
 target_include_directories(vantage_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 
 add_executable(vantage cli/main.cpp)
 target_compile_options(vantage PRIVATE ${VANTAGE_WARNINGS})
-target_link_libraries(vantage PRIVATE vantage_core CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-# The report's plotting script, found next to the executable (../share/vantage).
-configure_file(cli/plot_report.py ${PROJECT_BINARY_DIR}/share/vantage/plot_report.py COPYONLY)
-install(FILES cli/plot_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage)
+target_link_libraries(vantage PRIVATE vantage_core vantage_experiments CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 install(TARGETS vantage_core vantage EXPORT vantageTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

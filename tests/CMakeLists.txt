@@ -10,6 +10,14 @@ endforeach()
 add_library(vantage_test_nosymbol MODULE test_plugins/nosymbol/nosymbol.cpp)
 set_target_properties(vantage_test_nosymbol PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_ROOT}/nosymbol)
 
+# A plugin exported under the wrong role must not compile (the export macro's static_assert).
+add_library(vantage_test_wrong_role OBJECT EXCLUDE_FROM_ALL test_plugins/wrong_role/wrong_role.cpp)
+target_link_libraries(vantage_test_wrong_role PRIVATE vantage_core)
+add_test(NAME plugin.ExportedUnderTheWrongRoleDoesNotCompile
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target vantage_test_wrong_role)
+set_tests_properties(plugin.ExportedUnderTheWrongRoleDoesNotCompile PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "NotAnOptimizer does not derive from vantage::Optimizer, the role it is exported as")
+
 add_library(vantage_test_support STATIC support/test_support.cpp)
 target_link_libraries(vantage_test_support PUBLIC vantage_core GTest::gtest)
 target_include_directories(vantage_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -51,7 +59,7 @@ vantage_test(test_missions LABEL integration SOURCES integration/test_missions.c
 vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
 vantage_test(test_bench LABEL integration SOURCES integration/test_bench.cpp)
 vantage_test(test_sweep LABEL integration SOURCES integration/test_sweep.cpp)
-target_link_libraries(test_sweep PRIVATE SQLite::SQLite3)
+target_link_libraries(test_sweep PRIVATE SQLite::SQLite3 vantage_experiments)
 
 # Every README parameter table equals what the plugin declares.
 add_test(NAME docs.ParameterTablesMatchSchemas COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen-docs --check)

@@ -8,15 +8,18 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "vantage/bench.hpp"
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
+#include "vantage/experiments/bench.hpp"
+#include "vantage/experiments/report.hpp"
+#include "vantage/experiments/slurm.hpp"
+#include "vantage/experiments/sweep_runner.hpp"
 #include "vantage/mission.hpp"
 #include "vantage/registry.hpp"
-#include "vantage/sweep.hpp"
 #include "vantage/version.hpp"
 
 using namespace vantage;
+using namespace vantage::experiments;
 
 namespace {
 
@@ -33,13 +36,19 @@ nlohmann::json schemaJson(const ParamSchema& schema) {
     p["default"] = s.type == ParamType::Plugin ? s.plugin_default
                    : s.default_value            ? formatValue(*s.default_value)
                                                 : std::string("(unset)");
-    if (s.type == ParamType::Plugin) p["role"] = toString(static_cast<Role>(s.plugin_role));
+    if (s.plugin_role) p["role"] = toString(*s.plugin_role);
     if (s.min) p["min"] = *s.min;
     if (s.max) p["max"] = *s.max;
     if (!s.choices.empty()) p["choices"] = s.choices;
     params.push_back(p);
   }
   return params;
+}
+
+nlohmann::json constraintsJson(const ParamSchema& schema) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : schema.constraints()) out.push_back({{"constraint", c.description}, {"keys", c.keys}});
+  return out;
 }
 
 void printSchemaTable(const ParamSchema& schema) {
@@ -56,6 +65,7 @@ void printSchemaTable(const ParamSchema& schema) {
     if (!c.empty()) std::cout << "  [" << c << "]";
     std::cout << "\n      " << s.doc << "\n";
   }
+  for (const auto& c : schema.constraints()) std::cout << "  constraint: " << c.description << "\n";
 }
 
 void setupLogging(const std::string& level) {
@@ -158,6 +168,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     PluginRegistry registry(searchPath(plugin_dirs));
+    // A broken library costs only its own plugins: name it, keep the others working.
+    for (const auto& p : registry.problems()) spdlog::warn("skipped plugin library '{}': {}", p.library, p.error);
     if (*sweep) {
       const SweepPlan plan = loadSweep(sweep_file, registry);
       if (print_resolved) {
@@ -200,15 +212,22 @@ int main(int argc, char** argv) {
           nlohmann::json arr = nlohmann::json::array();
           for (const auto* p : registry.plugins(static_cast<Role>(r)))
             arr.push_back({{"name", p->name}, {"summary", p->summary}, {"library", p->library},
-                           {"parameters", schemaJson(p->schema)}});
+                           {"parameters", schemaJson(p->schema)}, {"constraints", constraintsJson(p->schema)}});
           j[toString(static_cast<Role>(r))] = arr;
         }
+        nlohmann::json broken = nlohmann::json::array();
+        for (const auto& p : registry.problems()) broken.push_back({{"library", p.library}, {"error", p.error}});
+        j["skipped_libraries"] = broken;
         std::cout << j.dump(2) << "\n";
       } else {
         for (int r = 0; r < kRoleCount; ++r) {
           const Role role = static_cast<Role>(r);
           std::cout << toString(role) << " (default: " << defaultPluginType(role) << ")\n";
           for (const auto* p : registry.plugins(role)) std::printf("  %-22s %s\n", p->name.c_str(), p->summary.c_str());
+        }
+        if (!registry.problems().empty()) {
+          std::cout << "skipped libraries (their plugins are not available):\n";
+          for (const auto& p : registry.problems()) std::cout << "  " << p.library << ": " << p.error << "\n";
         }
       }
       return 0;
@@ -258,16 +277,17 @@ int main(int argc, char** argv) {
     RunOptions opt;
     opt.out_dir = out_dir;
     MissionSummary s = runMission(cfg, registry, opt);
-    std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), s.status.c_str(), s.termination.c_str());
+    std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
     std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
                 s.target_cells);
-    std::printf("  surface coverage     : %.1f %%\n", 100.0 * s.surface_coverage);
+    if (s.surface_coverage) std::printf("  surface coverage     : %.1f %%\n", 100.0 * *s.surface_coverage);
+    else std::printf("  ground truth         : none (%s)\n", s.no_ground_truth.c_str());
     std::printf("  main / help clouds   : %zu / %zu\n", s.main_clouds, s.help_clouds);
     std::printf("  views evaluated      : %zu\n", s.views_evaluated);
     std::printf("  path / flight time   : %.2f m / %.1f s\n", s.path_length_m, s.flight_time_s);
-    if (s.model_chamfer_m >= 0)
-      std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n", 1000 * s.model_chamfer_m,
-                  1000 * s.model_accuracy_m, 1000 * s.model_completeness_m);
+    if (s.model_chamfer_m)
+      std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n", 1000 * *s.model_chamfer_m,
+                  1000 * *s.model_accuracy_m, 1000 * *s.model_completeness_m);
     std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
     return 0;
   } catch (const Error& e) {

@@ -77,15 +77,18 @@ ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Sourc
                   const std::vector<std::string>& skip, const std::string& owner);
 
 // A nested plugin: `NAME` or {type: NAME, ...}, validated against that plugin's schema.
-NestedPluginPtr nestedPlugin(const ParamSpec& spec, const YAML::Node& v, const Source& src, const std::string& key) {
-  const Role role = static_cast<Role>(spec.plugin_role);
+PluginConfigPtr nestedPlugin(const ParamSpec& spec, const YAML::Node& v, const Source& src, const std::string& key) {
+  const Role role = *spec.plugin_role;
   if (!src.registry) fail(src, v, key, key + ": plugin parameters need the plugin registry");
   std::string type = spec.plugin_default;
   YAML::Node params;
   if (v && v.IsScalar()) {
     type = v.Scalar();
   } else if (v && v.IsMap()) {
-    if (v["type"]) type = v["type"].as<std::string>();
+    if (v["type"]) {
+      if (!v["type"].IsScalar()) fail(src, v["type"], key + ".type", key + ".type: expected a plugin name");
+      type = v["type"].Scalar();
+    }
     params = v;
   } else if (v && !v.IsNull()) {
     fail(src, v, key, key + " = " + scalarText(v) + ": expected " + expectedText(ParamType::Plugin));
@@ -101,9 +104,9 @@ NestedPluginPtr nestedPlugin(const ParamSpec& spec, const YAML::Node& v, const S
     fail(src, v ? v : YAML::Node(), key + ".type",
          "unknown " + std::string(toString(role)) + " '" + type + "'" + suggestion(type, names) + "; available: " + avail);
   }
-  auto np = std::make_shared<NestedPlugin>();
+  auto np = std::make_shared<PluginConfig>();
   np->type = type;
-  np->schema = &info->schema;
+  np->info = info;
   np->params = validate(info->schema, params, src, key, {"type"}, type + " " + toString(role));
   return np;
 }
@@ -127,120 +130,66 @@ ParamValue convert(const ParamSpec& spec, const YAML::Node& v, const Source& src
   fail(src, v, key, key + " = " + scalarText(v) + ": expected " + expectedText(spec.type));
 }
 
+// Cross-field constraints of the schema, reported at the first related key the config sets,
+// with every related value.
+void checkConstraints(const ParamSchema& schema, const ParamSet& set, const YAML::Node& node, const Source& src,
+                      const std::string& path) {
+  const ParamConstraint* c = schema.firstViolated(set);
+  if (!c) return;
+  auto dotted = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
+  std::string values;
+  YAML::Node at = node;
+  std::string at_key = path;
+  bool located = false;
+  for (const auto& k : c->keys) {
+    values += (values.empty() ? "" : ", ") + dotted(k) + " = " + (set.has(k) ? formatValue(set.at(k)) : "(unset)");
+    if (located) continue;
+    if (src.overridden.count(dotted(k))) {
+      at_key = dotted(k), located = true;
+    } else if (node && node.IsMap() && node[k]) {
+      at = node[k], at_key = dotted(k), located = true;
+    }
+  }
+  fail(src, at ? at : YAML::Node(), at_key, values + ". Violated constraint: " + c->description);
+}
+
 ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Source& src, const std::string& path,
                   const std::vector<std::string>& skip, const std::string& owner) {
   ParamSet set(schema);
-  if ((!node || node.IsNull()) && src.registry) {
-    for (const auto& spec : schema.specs())
-      if (spec.type == ParamType::Plugin)
-        set.set(spec.name, nestedPlugin(spec, YAML::Node(), src, path.empty() ? spec.name : path + "." + spec.name));
-    return set;
-  }
-  if (!node || node.IsNull()) return set;
-  if (!node.IsMap()) fail(src, node, path, path + " = " + scalarText(node) + ": expected a mapping of parameters");
-  std::vector<std::string> names;
-  for (const auto& s : schema.specs()) names.push_back(s.name);
-  for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
-    const std::string key = path.empty() ? k : path + "." + k;
-    if (std::find(skip.begin(), skip.end(), k) != skip.end()) continue;
-    const ParamSpec* spec = schema.find(k);
-    if (!spec)
-      fail(src, kv.first, key,
-           "unknown key '" + key + "'" + suggestion(k, names) + " (" + owner + " accepts: " + schema.names() + ")");
-    ParamValue value = convert(*spec, kv.second, src, key);
-    const std::string violated = spec->check(value);
-    if (!violated.empty())
-      fail(src, kv.second, key, key + " = " + formatValue(value) + ". Violated constraint: " + violated);
-    set.set(k, std::move(value));
+  auto dotted = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
+  if (node && !node.IsNull()) {
+    if (!node.IsMap()) fail(src, node, path, path + " = " + scalarText(node) + ": expected a mapping of parameters");
+    std::vector<std::string> names;
+    for (const auto& s : schema.specs()) names.push_back(s.name);
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      const std::string key = dotted(k);
+      if (std::find(skip.begin(), skip.end(), k) != skip.end()) continue;
+      const ParamSpec* spec = schema.find(k);
+      if (!spec) {
+        std::string accepted = schema.names();
+        for (const auto& s : skip) accepted += ", " + s;
+        names.insert(names.end(), skip.begin(), skip.end());
+        fail(src, kv.first, key, "unknown key '" + key + "'" + suggestion(k, names) + " (" + owner + " accepts: " + accepted + ")");
+      }
+      ParamValue value = convert(*spec, kv.second, src, key);
+      const std::string violated = spec->check(value);
+      if (!violated.empty())
+        fail(src, kv.second, key, key + " = " + formatValue(value) + ". Violated constraint: " + violated);
+      set.set(k, std::move(value));
+    }
   }
   // Plugin-typed parameters left out take their default plugin with its defaults.
-  for (const auto& spec : schema.specs())
-    if (spec.type == ParamType::Plugin && !set.has(spec.name) && src.registry)
-      set.set(spec.name, nestedPlugin(spec, YAML::Node(), src, path.empty() ? spec.name : path + "." + spec.name));
+  if (src.registry)
+    for (const auto& spec : schema.specs())
+      if (spec.type == ParamType::Plugin && !set.has(spec.name))
+        set.set(spec.name, nestedPlugin(spec, YAML::Node(), src, dotted(spec.name)));
+  checkConstraints(schema, set, node, src, path);
   return set;
 }
 
-ParamSchema sceneSchema() {
-  ParamSchema s;
-  std::vector<std::string> scenes = sim::builtinScenes();
-  scenes.push_back("file");
-  s.addString("name", "thesis_validation", "built-in scene, or 'file' to load `file`").oneOf(scenes);
-  std::vector<std::string> objects = sim::cageObjects();
-  s.addString("object", "cereal", "object of the cage scene (Table 5.4)").oneOf(objects);
-  s.addString("object_mesh", "", "mesh file (PLY/OBJ/OFF/STL) replacing the procedural target, scaled to its size");
-  s.addString("object_mesh_up", "z", "the mesh file's up axis (the Stanford bunny and dragon are y-up)").oneOf({"z", "y"});
-  s.addString("file", "", "scene file (YAML) when name is 'file'; relative to the config's folder");
-  return s;
-}
-
-ParamSchema targetSchema() {
-  ParamSchema s;
-  s.addOptional("center", ParamType::Vector3, "centre of the object's bounding cylinder; default: the scene's target")
-      .withUnit("m");
-  s.addOptional("radius_m", ParamType::Double, "rough radius of the object; default: the scene's target")
-      .range(0.001, 10).withUnit("m");
-  s.addOptional("height_m", ParamType::Double, "rough height of the object; default: the scene's target")
-      .range(0.001, 10).withUnit("m");
-  s.addDouble("scale", 1.5, "target volume = scale x the object's rough size (thesis: 1.5)").range(1.0, 10.0);
-  s.addString("shape", "cube", "cube: edge scale*max(2r, h); per_axis: scale*(2r, 2r, h)").oneOf({"cube", "per_axis"});
-  return s;
-}
-
-ParamSchema cameraSchema() {
-  ParamSchema s;
-  s.addDouble("hfov_deg", 54.0, "horizontal field of view (Primesense: 54)").range(1, 179).withUnit("deg");
-  s.addDouble("vfov_deg", 45.0, "vertical field of view (Primesense: 45)").range(1, 179).withUnit("deg");
-  s.addInt("width", 640, "image width").range(1, 10000).withUnit("px");
-  s.addInt("height", 480, "image height").range(1, 10000).withUnit("px");
-  s.addDouble("near_m", 0.35, "no depth return closer than this").range(0.01, 100).withUnit("m");
-  s.addDouble("far_m", 3.0, "no depth return beyond this; scorer rays stop here").range(0.02, 100).withUnit("m");
-  s.addInt("ray_step_px", 10, "scorers cast one ray per ray_step_px x ray_step_px pixels").range(1, 1000).withUnit("px");
-  return s;
-}
-
-ParamSchema uavSchema() {
-  ParamSchema s;
-  s.addDouble("radius_m", 0.2, "bounding-sphere radius of the airframe").range(0.0, 5).withUnit("m");
-  s.addDouble("max_speed_mps", 0.5, "cruise speed").range(0.01, 50).withUnit("m/s");
-  s.addDouble("max_yaw_rate_dps", 30.0, "yaw rate").range(0.1, 720).withUnit("deg/s");
-  s.addOptional("start_position", ParamType::Vector3, "take-off position; default: the scene's").withUnit("m");
-  s.addDouble("start_yaw_deg", 0.0, "take-off heading").range(-360, 360).withUnit("deg");
-  return s;
-}
-
-ParamSchema mapSchema() {
-  ParamSchema s;
-  s.addDouble("resolution_m", 0.025, "leaf size of the octree (thesis: 0.025)").range(0.001, 1.0).withUnit("m");
-  s.addDouble("prob_hit", 0.7, "P(occupied | hit) of the sensor model").range(0.5001, 0.9999);
-  s.addDouble("prob_miss", 0.4, "P(occupied | ray passed) of the sensor model").range(0.0001, 0.4999);
-  s.addDouble("clamp_min", 0.1192, "lower clamping of a cell's probability").range(0.0001, 0.5);
-  s.addDouble("clamp_max", 0.971, "upper clamping of a cell's probability").range(0.5, 0.9999);
-  s.addDouble("max_range_m", -1.0, "insertion range limit; < 0: the camera's far_m").withUnit("m");
-  s.addString("prior", "none", "initial map: none, or environment (the scene without the target, as occupied cells)")
-      .oneOf({"none", "environment"});
-  return s;
-}
-
-ParamSchema outputSchema() {
-  ParamSchema s;
-  s.addBool("save_clouds", true, "write every captured cloud as PCD under clouds/");
-  s.addBool("save_map", true, "write map_final.bt");
-  s.addBool("save_views", true, "write views.csv with every evaluated view");
-  return s;
-}
-
-ParamSchema terminationSchema() {
-  ParamSchema s;
-  s.addInt("max_views", 5, "stop after this many main clouds (next best views)").range(1, 10000);
-  s.addDouble("min_gain", 0.0, "from the second view on, stop when the best score is at or below this").atLeast(0.0);
-  s.addInt("min_unknown_change", 0, "stop when a view changes fewer unknown target cells than this").atLeast(0);
-  s.addInt("plan_attempts", 5, "when no path reaches the best view, try this many candidates in score order")
-      .range(1, 1000);
-  return s;
-}
-
-const std::vector<std::string> kSectionNames = {"scene", "target", "camera", "uav", "map", "output", "termination"};
+const std::vector<std::string> kSectionNames = {"scene",     "target", "camera",     "uav", "map",
+                                               "workspace", "output", "termination"};
 const std::vector<std::string> kScalarKeys = {"name", "seed", "threads"};
 
 }  // namespace
@@ -249,10 +198,138 @@ const std::vector<std::string>& CoreSections::names() { return kSectionNames; }
 
 const ParamSchema& CoreSections::schema(const std::string& section) {
   static const std::map<std::string, ParamSchema> schemas = {
-      {"scene", sceneSchema()},   {"target", targetSchema()}, {"camera", cameraSchema()},
-      {"uav", uavSchema()},       {"map", mapSchema()},       {"output", outputSchema()},
-      {"termination", terminationSchema()}};
+      {"scene", schemaOf<SceneConfig>()},   {"target", schemaOf<TargetConfig>()},
+      {"camera", schemaOf<CameraConfig>()}, {"uav", schemaOf<UavConfig>()},
+      {"map", schemaOf<MapConfig>()},       {"workspace", schemaOf<WorkspaceConfig>()},
+      {"output", schemaOf<OutputConfig>()}, {"termination", schemaOf<TerminationConfig>()}};
   return schemas.at(section);
+}
+
+void SceneConfig::declareParameters(ParamBinder<SceneConfig>& p) {
+  std::vector<std::string> scenes = sim::builtinScenes();
+  scenes.push_back("file");
+  scenes.push_back("none");
+  p.add("name", &SceneConfig::name,
+        "built-in scene, 'file' to load `file`, or 'none' (no simulated world: the executor brings the captures)")
+      .oneOf(scenes);
+  p.add("object", &SceneConfig::object, "object of the cage scene (Table 5.4)").oneOf(sim::cageObjects());
+  p.add("object_mesh", &SceneConfig::object_mesh,
+        "mesh file (PLY/OBJ/OFF/STL) replacing the procedural target, scaled to its size");
+  p.choice("object_mesh_up", &SceneConfig::object_mesh_y_up, {{"z", false}, {"y", true}},
+           "the mesh file's up axis (the Stanford bunny and dragon are y-up)");
+  p.add("file", &SceneConfig::file, "scene file (YAML) when name is 'file'; relative to the config's folder");
+  p.require("name = file needs a file", [](const SceneConfig& s) { return s.name != "file" || !s.file.empty(); },
+            &SceneConfig::name, &SceneConfig::file);
+}
+
+void TargetConfig::declareParameters(ParamBinder<TargetConfig>& p) {
+  p.add("center", &TargetConfig::center, "centre of the object's bounding cylinder; default: the scene's target")
+      .withUnit("m");
+  p.add("radius_m", &TargetConfig::radius_m, "rough radius of the object; default: the scene's target")
+      .range(0.001, 10)
+      .withUnit("m");
+  p.add("height_m", &TargetConfig::height_m, "rough height of the object; default: the scene's target")
+      .range(0.001, 10)
+      .withUnit("m");
+  p.add("scale", &TargetConfig::scale, "target volume = scale x the object's rough size (thesis: 1.5)").range(1.0, 10.0);
+  p.choice("shape", &TargetConfig::shape,
+           {{"cube", TargetVolume::Shape::Cube}, {"per_axis", TargetVolume::Shape::PerAxis}},
+           "cube: edge scale*max(2r, h); per_axis: scale*(2r, 2r, h)");
+}
+
+void CameraConfig::declareParameters(ParamBinder<CameraConfig>& p) {
+  p.add("hfov_deg", &CameraConfig::hfov_deg, "horizontal field of view (Primesense: 54)").range(1, 179).withUnit("deg");
+  p.add("vfov_deg", &CameraConfig::vfov_deg, "vertical field of view (Primesense: 45)").range(1, 179).withUnit("deg");
+  p.add("width", &CameraConfig::width, "image width").range(1, 10000).withUnit("px");
+  p.add("height", &CameraConfig::height, "image height").range(1, 10000).withUnit("px");
+  p.add("near_m", &CameraConfig::near_m, "no depth return closer than this").range(0.01, 100).withUnit("m");
+  p.add("far_m", &CameraConfig::far_m, "no depth return beyond this; scorer rays stop here").range(0.02, 100).withUnit("m");
+  p.add("ray_step_px", &CameraConfig::ray_step_px, "scorers cast one ray per ray_step_px x ray_step_px pixels")
+      .range(1, 1000)
+      .withUnit("px");
+  p.require("far_m > near_m", [](const CameraConfig& c) { return c.far_m > c.near_m; }, &CameraConfig::far_m,
+            &CameraConfig::near_m);
+  p.require("ray_step_px <= min(width, height)",
+            [](const CameraConfig& c) { return c.ray_step_px <= std::min(c.width, c.height); },
+            &CameraConfig::ray_step_px, &CameraConfig::width, &CameraConfig::height);
+}
+
+CameraModel CameraConfig::model() const {
+  CameraModel c = CameraModel::fromFov(hfov_deg, vfov_deg, width, height, near_m, far_m);
+  c.ray_step_px = ray_step_px;
+  return c;
+}
+
+void UavConfig::declareParameters(ParamBinder<UavConfig>& p) {
+  p.add("radius_m", &UavConfig::radius_m, "bounding-sphere radius of the airframe").range(0.0, 5).withUnit("m");
+  p.add("max_speed_mps", &UavConfig::max_speed_mps, "cruise speed").range(0.01, 50).withUnit("m/s");
+  p.add("max_yaw_rate_dps", &UavConfig::max_yaw_rate_dps, "yaw rate").range(0.1, 720).withUnit("deg/s");
+  p.add("start_position", &UavConfig::start_position, "take-off position; default: a corner of the workspace")
+      .withUnit("m");
+  p.add("start_yaw_deg", &UavConfig::start_yaw_deg, "take-off heading").range(-360, 360).withUnit("deg");
+}
+
+void MapConfig::declareParameters(ParamBinder<MapConfig>& p) {
+  p.add("resolution_m", &MapConfig::resolution_m, "leaf size of the octree (thesis: 0.025)")
+      .range(0.001, 1.0)
+      .withUnit("m");
+  p.add("prob_hit", &MapConfig::prob_hit, "P(occupied | hit) of the sensor model").range(0.5001, 0.9999);
+  p.add("prob_miss", &MapConfig::prob_miss, "P(occupied | ray passed) of the sensor model").range(0.0001, 0.4999);
+  p.add("clamp_min", &MapConfig::clamp_min, "lower clamping of a cell's probability").range(0.0001, 0.5);
+  p.add("clamp_max", &MapConfig::clamp_max, "upper clamping of a cell's probability").range(0.5, 0.9999);
+  p.add("max_range_m", &MapConfig::max_range_m, "insertion range limit; < 0: the camera's far_m").withUnit("m");
+  p.choice("prior", &MapConfig::prior, {{"none", MapPrior::None}, {"environment", MapPrior::Environment}},
+           "initial map: none, or environment (the scene without the target, as occupied cells)");
+  p.require("clamp_min < clamp_max", [](const MapConfig& m) { return m.clamp_min < m.clamp_max; },
+            &MapConfig::clamp_min, &MapConfig::clamp_max);
+}
+
+MapOptions MapConfig::options(double camera_far_m) const {
+  MapOptions o;
+  o.resolution_m = resolution_m;
+  o.prob_hit = prob_hit;
+  o.prob_miss = prob_miss;
+  o.clamp_min = clamp_min;
+  o.clamp_max = clamp_max;
+  o.max_range_m = max_range_m < 0 ? camera_far_m : max_range_m;
+  return o;
+}
+
+void WorkspaceConfig::declareParameters(ParamBinder<WorkspaceConfig>& p) {
+  p.add("min", &WorkspaceConfig::min, "lowest corner of the box the UAV may fly in; default: the scene's")
+      .withUnit("m");
+  p.add("max", &WorkspaceConfig::max, "highest corner; default: the scene's").withUnit("m");
+  p.require("min and max are given together", [](const WorkspaceConfig& w) { return bool(w.min) == bool(w.max); },
+            &WorkspaceConfig::min, &WorkspaceConfig::max);
+  p.require("min < max on every axis",
+            [](const WorkspaceConfig& w) { return !w.min || !w.max || (w.min->array() < w.max->array()).all(); },
+            &WorkspaceConfig::min, &WorkspaceConfig::max);
+}
+
+void OutputConfig::declareParameters(ParamBinder<OutputConfig>& p) {
+  p.add("save_clouds", &OutputConfig::save_clouds, "write every captured cloud as PCD under clouds/");
+  p.add("save_map", &OutputConfig::save_map, "write map_final.bt");
+  p.add("save_views", &OutputConfig::save_views, "write views.csv with every evaluated view");
+}
+
+void TerminationConfig::declareParameters(ParamBinder<TerminationConfig>& p) {
+  p.add("max_views", &TerminationConfig::max_views, "stop after this many main clouds (next best views)")
+      .range(1, 10000);
+  p.add("min_gain", &TerminationConfig::min_gain,
+        "from the second view on, stop when the best score is at or below this")
+      .atLeast(0.0);
+  p.add("min_unknown_change", &TerminationConfig::min_unknown_change,
+        "stop when a view changes fewer unknown target cells than this")
+      .atLeast(0);
+  p.add("plan_attempts", &TerminationConfig::plan_attempts,
+        "when no path reaches the best view, try this many candidates in score order")
+      .range(1, 1000);
+}
+
+void TopLevelConfig::declareParameters(ParamBinder<TopLevelConfig>& p) {
+  p.add("name", &TopLevelConfig::name, "mission name; default: the config file's stem");
+  p.add("seed", &TopLevelConfig::seed, "seed of every random choice").atLeast(0);
+  p.add("threads", &TopLevelConfig::threads, "worker threads; 0 = all cores").range(0, 1024);
 }
 
 const char* defaultPluginType(Role role) {
@@ -271,7 +348,7 @@ const char* defaultPluginType(Role role) {
 ParamSet validateParams(const ParamSchema& schema, const YAML::Node& node, const std::string& source,
                         const std::string& path, const std::vector<std::string>& skip, const PluginRegistry* registry) {
   Source src{source, {}, registry};
-  return validate(schema, node, src, path, skip, path);
+  return validate(schema, node, src, path, skip, path.empty() ? "the top level" : path);
 }
 
 Override parseOverride(const std::string& text) {
@@ -334,46 +411,49 @@ MissionConfig build(YAML::Node root, const Source& src, const PluginRegistry& re
   }
 
   // Top-level scalars.
-  ParamSchema top;
-  top.addString("name", "", "mission name");
-  top.addInt("seed", 1, "seed of every random choice").atLeast(0);
-  top.addInt("threads", 0, "worker threads; 0 = all cores").range(0, 1024);
+  static const ParamSchema top = schemaOf<TopLevelConfig>();
   YAML::Node scalars(YAML::NodeType::Map);
   for (const auto& k : kScalarKeys)
     if (root[k]) scalars[k] = root[k];
-  ParamSet ts = validate(top, scalars, src, "", {}, "top level");
-  cfg.name = ts.getString("name");
+  TopLevelConfig tl;
+  top.apply(&tl, validate(top, scalars, src, "", {}, "top level"));
+  cfg.name = tl.name;
   if (cfg.name.empty()) cfg.name = src.file.empty() ? "mission" : std::filesystem::path(src.file).stem().string();
-  cfg.seed = static_cast<std::uint64_t>(ts.getInt("seed"));
-  cfg.threads = static_cast<int>(ts.getInt("threads"));
+  cfg.seed = static_cast<std::uint64_t>(tl.seed);
+  cfg.threads = tl.threads;
 
   for (const auto& section : kSectionNames)
     cfg.sections[section] = validate(CoreSections::schema(section), root[section], src, section, {}, section);
+  auto read = [&](const std::string& section, void* into) {
+    CoreSections::schema(section).apply(into, cfg.sections[section]);
+  };
+  read("scene", &cfg.scene);
+  read("target", &cfg.target);
+  read("camera", &cfg.camera);
+  read("uav", &cfg.uav);
+  read("map", &cfg.map);
+  read("workspace", &cfg.workspace);
+  read("output", &cfg.output);
+  read("termination", &cfg.termination);
 
-  // Cross-field constraints.
-  const ParamSet& map = cfg.sections["map"];
-  if (map.getDouble("clamp_min") >= map.getDouble("clamp_max"))
-    fail(src, root["map"]["clamp_min"], "map.clamp_min",
-         "map.clamp_min = " + formatValue(map.getDouble("clamp_min")) +
-             ". Violated constraint: clamp_min < clamp_max (" + formatValue(map.getDouble("clamp_max")) + ")");
-  const ParamSet& cam = cfg.sections["camera"];
-  if (cam.getDouble("far_m") <= cam.getDouble("near_m"))
-    fail(src, root["camera"]["far_m"], "camera.far_m",
-         "camera.far_m = " + formatValue(cam.getDouble("far_m")) + ". Violated constraint: far_m > near_m (" +
-             formatValue(cam.getDouble("near_m")) + ")");
-  if (cam.getInt("ray_step_px") > std::min(cam.getInt("width"), cam.getInt("height")))
-    fail(src, root["camera"]["ray_step_px"], "camera.ray_step_px",
-         "camera.ray_step_px = " + std::to_string(cam.getInt("ray_step_px")) +
-             ". Violated constraint: ray_step_px <= min(width, height)");
-  const ParamSet& scene = cfg.sections["scene"];
-  if (scene.getString("name") == "file" && scene.getString("file").empty())
-    fail(src, root["scene"], "scene.file", "scene.name = file needs scene.file (a scene YAML file)");
+  // Across sections: without a scene nothing else says where the UAV may fly or what to model.
+  if (cfg.scene.none()) {
+    const YAML::Node at = root["scene"] ? root["scene"] : root;
+    if (!cfg.workspace.min)
+      fail(src, at, "workspace", "scene.name = none needs workspace.min and workspace.max (no scene to take them from)");
+    if (!cfg.target.center || !cfg.target.radius_m || !cfg.target.height_m)
+      fail(src, at, "target",
+           "scene.name = none needs target.center, target.radius_m and target.height_m (no scene to take them from)");
+    if (cfg.map.prior == MapPrior::Environment)
+      fail(src, root["map"] && root["map"]["prior"] ? root["map"]["prior"] : at, "map.prior",
+           "map.prior = environment needs a scene (the environment is the scene without the target)");
+  }
 
   for (int r = 0; r < kRoleCount; ++r) {
     const Role role = static_cast<Role>(r);
     const std::string rn = toString(role);
     YAML::Node block = root[rn];
-    RoleConfig& rc = cfg.roles[r];
+    PluginConfig& rc = cfg.roles[r];
     rc.type = defaultPluginType(role);
     if (block && block.IsScalar()) {
       rc.type = block.Scalar();
@@ -387,15 +467,19 @@ MissionConfig build(YAML::Node root, const Source& src, const PluginRegistry& re
     const PluginInfo* info = registry.tryFind(role, rc.type);
     if (!info) {
       std::string avail;
-      for (const auto* p : registry.plugins(role)) avail += (avail.empty() ? "" : ", ") + p->name;
       std::vector<std::string> names;
-      for (const auto* p : registry.plugins(role)) names.push_back(p->name);
+      for (const auto* p : registry.plugins(role)) {
+        avail += (avail.empty() ? "" : ", ") + p->name;
+        names.push_back(p->name);
+      }
       const YAML::Node at = (block && block.IsMap() && block["type"]) ? block["type"] : root[rn];
-      fail(src, at ? at : root, rn + ".type",
-           "unknown " + rn + " '" + rc.type + "'" + suggestion(rc.type, names) +
-               "; available: " + (avail.empty() ? "(none)" : avail));
+      std::string msg = "unknown " + rn + " '" + rc.type + "'" + suggestion(rc.type, names) +
+                        "; available: " + (avail.empty() ? "(none)" : avail);
+      const std::string why = registry.whyMissing(role, rc.type);
+      if (!why.empty()) msg += " (" + why + ")";
+      fail(src, at ? at : root, rn + ".type", msg);
     }
-    rc.plugin = info;
+    rc.info = info;
     rc.params = validate(info->schema, block, src, rn, {"type"}, rc.type + " " + rn);
   }
   return cfg;
@@ -438,11 +522,11 @@ YAML::Node MissionConfig::resolved() const {
   n["threads"] = threads;
   for (const auto& s : CoreSections::names()) n[s] = sections.at(s).toYaml(CoreSections::schema(s));
   for (int r = 0; r < kRoleCount; ++r) {
-    const RoleConfig& rc = roles[r];
+    const PluginConfig& rc = roles[r];
     YAML::Node block(YAML::NodeType::Map);
     block["type"] = rc.type;
-    if (rc.plugin) {
-      YAML::Node p = rc.params.toYaml(rc.plugin->schema);
+    if (rc.info) {
+      YAML::Node p = rc.params.toYaml(rc.info->schema);
       for (const auto& kv : p) block[kv.first] = kv.second;
     }
     n[toString(static_cast<Role>(r))] = block;

@@ -1,10 +1,14 @@
 #include "vantage/parameters.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
+
+#include "vantage/registry.hpp"
 
 namespace vantage {
 
@@ -29,6 +33,18 @@ std::string formatNumber(double v) {
 }
 }  // namespace
 
+namespace detail {
+double shortestDouble(float v) {
+  for (int digits = 1; digits < 10; ++digits) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, double(v));
+    const double d = std::strtod(buf, nullptr);
+    if (static_cast<float>(d) == v) return d;
+  }
+  return double(v);
+}
+}  // namespace detail
+
 std::string formatValue(const ParamValue& value) {
   struct Visitor {
     std::string operator()(bool b) const { return b ? "true" : "false"; }
@@ -38,7 +54,7 @@ std::string formatValue(const ParamValue& value) {
     std::string operator()(const Eigen::Vector3d& v) const {
       return "[" + formatNumber(v.x()) + ", " + formatNumber(v.y()) + ", " + formatNumber(v.z()) + "]";
     }
-    std::string operator()(const NestedPluginPtr& p) const { return p ? "{type: " + p->type + "}" : "(none)"; }
+    std::string operator()(const PluginConfigPtr& p) const { return p ? "{type: " + p->type + "}" : "(none)"; }
   };
   return std::visit(Visitor{}, value);
 }
@@ -69,50 +85,17 @@ std::string ParamSpec::check(const ParamValue& value) const {
   }
   if (!std::isfinite(v)) return "a finite number";
   if ((min && v < *min) || (max && v > *max)) return constraint();
+  if (type == ParamType::Int && (v < representable_min || v > representable_max))
+    return "in [" + formatNumber(representable_min) + ", " + formatNumber(representable_max) + "] (what the parameter can hold)";
   return "";
 }
 
-static ParamSpec makeSpec(const std::string& name, ParamType type, std::optional<ParamValue> def, const std::string& doc) {
-  ParamSpec s;
-  s.name = name;
-  s.type = type;
-  s.default_value = std::move(def);
-  s.doc = doc;
-  return s;
-}
-
-ParamSpec& ParamSchema::add(ParamSpec spec) {
+ParamSpec& ParamSchema::add(ParamSpec spec, Binding binding) {
   for (const auto& s : specs_)
     if (s.name == spec.name) throw std::logic_error("parameter '" + spec.name + "' declared twice");
   specs_.push_back(std::move(spec));
+  bindings_->push_back(std::move(binding));
   return specs_.back();
-}
-
-ParamSpec& ParamSchema::addBool(const std::string& name, bool def, const std::string& doc) {
-  return add(makeSpec(name, ParamType::Bool, ParamValue(def), doc));
-}
-ParamSpec& ParamSchema::addInt(const std::string& name, long long def, const std::string& doc) {
-  return add(makeSpec(name, ParamType::Int, ParamValue(def), doc));
-}
-ParamSpec& ParamSchema::addDouble(const std::string& name, double def, const std::string& doc) {
-  return add(makeSpec(name, ParamType::Double, ParamValue(def), doc));
-}
-ParamSpec& ParamSchema::addString(const std::string& name, const std::string& def, const std::string& doc) {
-  return add(makeSpec(name, ParamType::String, ParamValue(def), doc));
-}
-ParamSpec& ParamSchema::addVector3(const std::string& name, const Eigen::Vector3d& def, const std::string& doc) {
-  return add(makeSpec(name, ParamType::Vector3, ParamValue(def), doc));
-}
-ParamSpec& ParamSchema::addPlugin(const std::string& name, int role, const std::string& default_type,
-                                   const std::string& doc) {
-  ParamSpec& s = add(makeSpec(name, ParamType::Plugin, std::nullopt, doc));
-  s.plugin_role = role;
-  s.plugin_default = default_type;
-  return s;
-}
-
-ParamSpec& ParamSchema::addOptional(const std::string& name, ParamType type, const std::string& doc) {
-  return add(makeSpec(name, type, std::nullopt, doc));
 }
 
 const ParamSpec* ParamSchema::find(const std::string& name) const {
@@ -127,6 +110,30 @@ std::string ParamSchema::names() const {
   return s.empty() ? "(none)" : s;
 }
 
+const ParamConstraint* ParamSchema::firstViolated(const ParamSet& values) const {
+  for (const auto& c : constraints_)
+    if (!c.holds(values)) return &c;
+  return nullptr;
+}
+
+void ParamSchema::apply(void* object, const ParamSet& values, const PluginMaker& make) const {
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    const ParamSpec& spec = specs_[i];
+    if (!values.has(spec.name)) continue;
+    const Binding& b = (*bindings_)[i];
+    if (spec.type == ParamType::Plugin) {
+      if (make) b.set_plugin(object, make(spec.name, values.getPlugin(spec.name)));
+    } else {
+      b.set(object, values.at(spec.name));
+    }
+  }
+}
+
+void ParamSchema::apply(Plugin& plugin, const ParamSet& values, const PluginMaker& make) const {
+  if (!downcast_) throw std::logic_error("this schema was not declared for a plugin");
+  apply(downcast_(plugin), values, make);
+}
+
 std::string markdownTable(const ParamSchema& schema) {
   std::string t = "| parameter | type | default | range | unit | description |\n|---|---|---|---|---|---|\n";
   if (schema.specs().empty()) return t + "| (none) | | | | | |\n";
@@ -136,6 +143,11 @@ std::string markdownTable(const ParamSchema& schema) {
                                                              : "(unset)";
     t += "| `" + s.name + "` | " + toString(s.type) + " | `" + def + "` | " + s.constraint() + " | " + s.unit + " | " +
          s.doc + " |\n";
+  }
+  if (!schema.constraints().empty()) {
+    t += "\nConstraints:";
+    for (const auto& c : schema.constraints()) t += " `" + c.description + "`;";
+    t.back() = '\n';
   }
   return t;
 }
@@ -170,8 +182,8 @@ const std::string& ParamSet::getString(const std::string& name) const {
 Eigen::Vector3d ParamSet::getVector3(const std::string& name) const {
   return typed<Eigen::Vector3d>(at(name), name, "vector3");
 }
-const NestedPlugin& ParamSet::getPlugin(const std::string& name) const {
-  const NestedPluginPtr& p = typed<NestedPluginPtr>(at(name), name, "plugin");
+const PluginConfig& ParamSet::getPlugin(const std::string& name) const {
+  const PluginConfigPtr& p = typed<PluginConfigPtr>(at(name), name, "plugin");
   if (!p) throw std::logic_error("parameter '" + name + "' holds no plugin");
   return *p;
 }
@@ -191,11 +203,11 @@ YAML::Node ParamSet::toYaml(const ParamSchema& schema) const {
       for (int k = 0; k < 3; ++k) seq.push_back((*e)[k]);
       seq.SetStyle(YAML::EmitterStyle::Flow);
       node[spec.name] = seq;
-    } else if (auto* np = std::get_if<NestedPluginPtr>(&v)) {
+    } else if (auto* np = std::get_if<PluginConfigPtr>(&v)) {
       YAML::Node inner(YAML::NodeType::Map);
       inner["type"] = (*np)->type;
-      if ((*np)->schema)
-        for (const auto& kv : (*np)->params.toYaml(*(*np)->schema)) inner[kv.first] = kv.second;
+      if ((*np)->info)
+        for (const auto& kv : (*np)->params.toYaml((*np)->info->schema)) inner[kv.first] = kv.second;
       node[spec.name] = inner;
     }
   }

@@ -50,15 +50,7 @@ const char* toString(ViewKind kind) {
   return "?";
 }
 
-const char* toString(PlanResult::Status s) {
-  switch (s) {
-    case PlanResult::Status::Success: return "success";
-    case PlanResult::Status::Blocked: return "blocked";
-    case PlanResult::Status::Timeout: return "timeout";
-    case PlanResult::Status::InvalidGoal: return "invalid_goal";
-  }
-  return "?";
-}
+const char* toString(CaptureKind kind) { return kind == CaptureKind::Main ? "main" : "help"; }
 
 double pathLength(const View& start, const std::vector<View>& waypoints) {
   double len = 0;
@@ -70,14 +62,38 @@ double pathLength(const View& start, const std::vector<View>& waypoints) {
   return len;
 }
 
-std::mt19937_64 MissionContext::rng(const std::string& stream) const {
-  // FNV-1a of the stream name mixed with the seed: independent, reproducible streams.
+PlanningContext::PlanningContext(const WorldModel& map, const CameraModel& camera, const TargetVolume& target,
+                                 const Box3d& workspace, const UavModel& uav, std::uint64_t seed, int threads)
+    : map_(&map),
+      camera_(camera),
+      target_(target),
+      workspace_(workspace),
+      uav_(uav),
+      seed_(seed),
+      threads_(threads < 1 ? 1 : threads),
+      uav_view_(uav.start) {}
+
+namespace {
+// FNV-1a of the stream's key mixed with the seed: independent, reproducible streams.
+std::mt19937_64 streamFor(std::uint64_t seed, const std::string& key) {
   std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : stream) h = (h ^ c) * 1099511628211ULL;
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ULL;
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
   return std::mt19937_64(seq);
 }
+std::string keyOf(const Plugin& owner, const std::string& stream) {
+  return stream.empty() ? owner.name() : owner.name() + "/" + stream;
+}
+}  // namespace
+
+std::mt19937_64 PlanningContext::rng(const Plugin& owner, const std::string& stream) const {
+  return streamFor(seed_, keyOf(owner, stream));
+}
+std::uint64_t PlanningContext::seedFor(const Plugin& owner, const std::string& stream) const {
+  return seedFor(keyOf(owner, stream));
+}
+std::uint64_t PlanningContext::seedFor(const std::string& key) const { return streamFor(seed_, key)(); }
 
 int hardwareThreads() {
   const unsigned n = std::thread::hardware_concurrency();

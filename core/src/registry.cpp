@@ -51,44 +51,61 @@ std::vector<std::string> PluginRegistry::defaultSearchPath() {
 }
 
 void PluginRegistry::scanLibrary(const std::string& file) {
+  auto problem = [&](const std::string& what) { problems_.push_back({file, what}); };
   std::vector<std::string> symbols;
   try {
     boost::dll::library_info info(file);
     symbols = info.symbols(BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION));
   } catch (const std::exception& e) {
-    throw PluginError("cannot read plugin library '" + file + "': " + e.what());
+    return problem(std::string("cannot read plugin library: ") + e.what());
   }
   if (symbols.empty())
-    throw PluginError("library '" + file + "' exports no Vantage plugin (no symbols in section '" +
-                      BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION) +
-                      "'); was it built with a VANTAGE_EXPORT_* macro? Remove it from the plugin path.");
+    return problem(std::string("exports no Vantage plugin (no symbols in section '") +
+                   BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION) +
+                   "'); was it built with a VANTAGE_EXPORT_* macro? Remove it from the plugin path.");
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    throw PluginError("cannot load plugin library '" + file + "': " + e.what());
+    return problem(std::string("cannot load plugin library: ") + e.what());
   }
   for (const auto& sym : symbols) {
-    const PluginDescriptor& d = lib->get_alias<const PluginDescriptor>(sym);
-    if (d.abi_version != VANTAGE_PLUGIN_ABI_VERSION)
-      throw PluginError("plugin library '" + file + "' was built against Vantage plugin ABI " +
-                        std::to_string(d.abi_version) + ", this core (" VANTAGE_VERSION_STRING ") has ABI " +
-                        std::to_string(VANTAGE_PLUGIN_ABI_VERSION) + "; rebuild the plugin");
-    if (const PluginInfo* other = tryFind(d.role, d.name))
-      throw PluginError(std::string("duplicate ") + toString(d.role) + " '" + d.name + "': defined in '" +
-                        other->library + "' and in '" + file + "'");
-    PluginInfo info;
-    info.role = d.role;
-    info.name = d.name;
-    info.summary = d.summary;
-    info.library = file;
-    info.descriptor = &d;
-    info.handle = lib;
+    const PluginDescriptor* d = nullptr;
     try {
-      info.schema = d.schema();
+      d = &lib->get_alias<const PluginDescriptor>(sym);
     } catch (const std::exception& e) {
-      throw PluginError(std::string("plugin '") + d.name + "' in '" + file + "' failed to declare its parameters: " +
-                        e.what());
+      problem("cannot read plugin '" + sym + "': " + e.what());
+      continue;
+    }
+    if (d->abi_version != VANTAGE_PLUGIN_ABI_VERSION) {
+      problem("was built against Vantage plugin ABI " + std::to_string(d->abi_version) +
+              ", this core (" VANTAGE_VERSION_STRING ") has ABI " + std::to_string(VANTAGE_PLUGIN_ABI_VERSION) +
+              "; rebuild the plugin");
+      return;  // nothing else of the library can be trusted
+    }
+    const auto key = std::make_pair(d->role, std::string(d->name));
+    const PluginInfo* other = nullptr;
+    for (const auto& p : plugins_)
+      if (p.role == d->role && p.name == d->name) other = &p;
+    if (other) {
+      const std::string both = "defined in '" + other->library + "' and in '" + file + "'";
+      ambiguous_[key] = both;
+      problem(std::string("duplicate ") + toString(d->role) + " '" + d->name + "': " + both +
+              "; remove one from the plugin path");
+      continue;
+    }
+    PluginInfo info;
+    info.handle = lib;
+    info.role = d->role;
+    info.name = d->name;
+    info.summary = d->summary;
+    info.library = file;
+    info.descriptor = d;
+    try {
+      info.schema = d->schema();
+    } catch (const std::exception& e) {
+      problem(std::string("plugin '") + d->name + "' failed to declare its parameters: " + e.what());
+      continue;
     }
     plugins_.push_back(std::move(info));
   }
@@ -97,15 +114,26 @@ void PluginRegistry::scanLibrary(const std::string& file) {
 std::vector<const PluginInfo*> PluginRegistry::plugins(Role role) const {
   std::vector<const PluginInfo*> out;
   for (const auto& p : plugins_)
-    if (p.role == role) out.push_back(&p);
+    if (p.role == role && !ambiguous_.count({role, p.name})) out.push_back(&p);
   std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->name < b->name; });
   return out;
 }
 
 const PluginInfo* PluginRegistry::tryFind(Role role, const std::string& name) const {
+  if (ambiguous_.count({role, name})) return nullptr;
   for (const auto& p : plugins_)
     if (p.role == role && p.name == name) return &p;
   return nullptr;
+}
+
+std::string PluginRegistry::whyMissing(Role role, const std::string& name) const {
+  auto it = ambiguous_.find({role, name});
+  if (it != ambiguous_.end()) return std::string("duplicate ") + toString(role) + " '" + name + "': " + it->second;
+  // A skipped library named after the plugin (vantage_<role>_<name>.so) most likely held it.
+  const std::string stem = std::string("vantage_") + toString(role) + "_" + name;
+  for (const auto& pr : problems_)
+    if (fs::path(pr.library).stem().string() == stem) return "'" + pr.library + "' was skipped: " + pr.error;
+  return "";
 }
 
 const PluginInfo& PluginRegistry::find(Role role, const std::string& name) const {
@@ -114,6 +142,8 @@ const PluginInfo& PluginRegistry::find(Role role, const std::string& name) const
   for (const auto* p : plugins(role)) avail += (avail.empty() ? "" : ", ") + p->name;
   std::string msg = std::string("unknown ") + toString(role) + " '" + name + "'; available: " +
                     (avail.empty() ? "(none)" : avail);
+  const std::string why = whyMissing(role, name);
+  if (!why.empty()) msg += " (" + why + ")";
   if (directories_.empty()) msg += " (no plugin directory found; set VANTAGE_PLUGIN_PATH)";
   throw PluginError(msg);
 }
@@ -121,32 +151,21 @@ const PluginInfo& PluginRegistry::find(Role role, const std::string& name) const
 std::vector<const PluginInfo*> PluginRegistry::findAnyRole(const std::string& name) const {
   std::vector<const PluginInfo*> out;
   for (const auto& p : plugins_)
-    if (p.name == name) out.push_back(&p);
+    if (p.name == name && !ambiguous_.count({p.role, p.name})) out.push_back(&p);
   return out;
 }
 
-std::shared_ptr<Plugin> PluginRegistry::createPlugin(Role role, const std::string& name) const {
-  const PluginInfo& info = find(role, name);
+std::shared_ptr<Plugin> PluginRegistry::instantiate(const PluginInfo& info) const {
   Plugin* raw = nullptr;
   try {
     raw = info.descriptor->create();
   } catch (const std::exception& e) {
-    throw PluginError(std::string(toString(role)) + " '" + name + "' failed to construct: " + e.what());
+    throw PluginError(std::string(toString(info.role)) + " '" + info.name + "' failed to construct: " + e.what());
   }
-  raw->type_name_ = name;
+  raw->type_ = info.name;
   // The deleter holds the library: the object's code is never unloaded before the object dies.
   auto lib = info.handle;
   return std::shared_ptr<Plugin>(raw, [lib](Plugin* p) { delete p; });
-}
-
-void configurePlugin(Plugin& plugin, Role role, MissionContext& context, const ParamSet& params) {
-  try {
-    plugin.configure(context, params);
-  } catch (const Error& e) {
-    throw PluginError(std::string(toString(role)) + " '" + plugin.typeName() + "' failed to configure: " + e.what());
-  } catch (const std::exception& e) {
-    throw PluginError(std::string(toString(role)) + " '" + plugin.typeName() + "' failed to configure: " + e.what());
-  }
 }
 
 }  // namespace vantage

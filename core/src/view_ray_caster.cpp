@@ -7,18 +7,6 @@
 
 namespace vantage {
 
-void ViewRayCaster::declareParameters(ParamSchema& s) {
-  s.addDouble("occupied_threshold", 0.8, "a ray stops at the first cell with P above this (thesis T)").range(0.5, 1.0);
-  s.addInt("ray_step_px", 0, "cast one ray per N x N pixels; 0 = camera.ray_step_px").range(0, 1000).withUnit("px");
-  s.addString("engine", "fast", "fast: dense snapshot + culling; reference: OctoMap key rays (for checking)")
-      .oneOf({"fast", "reference"});
-}
-
-void ViewRayCaster::configure(const CameraModel& camera, const ParamSet& p, const Box3d& target_box) {
-  configure(camera, int(p.getInt("ray_step_px")), p.getDouble("occupied_threshold"), target_box,
-            p.getString("engine") == "reference" ? Engine::Reference : Engine::Fast);
-}
-
 void ViewRayCaster::configure(const CameraModel& camera, int ray_step_px, double occupied_threshold,
                               const Box3d& target_box, Engine engine) {
   camera_ = camera;

@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "vantage/capture.hpp"
+#include "vantage/information.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/target_volume.hpp"
@@ -44,12 +45,8 @@ Fixture& fixture() {
   static Fixture f;
   return f;
 }
-auto gaussian() {
-  return voxelKernel([](float p) {
-    const double d = double(p) - 0.5;
-    return 3.989422804014327 * std::exp(-d * d * 50.0);
-  });
-}
+// The kernel the thesis scorer ships.
+GaussianKernel gaussian() { return GaussianKernel::make(0.5, 0.1, 1.0); }
 }  // namespace
 
 static void BM_GridSnapshot(benchmark::State& s) {

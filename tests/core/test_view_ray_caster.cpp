@@ -54,10 +54,11 @@ TEST_P(EngineEquality, FastEqualsReference) {
   for (int m = 0; m < 4; ++m) {
     WorldModel map;
     randomMap(map, rng);
-    MissionContext ctx = test::makeContext(map);
-    if (m % 2) ctx.target = TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
-    auto fast = test::makePlugin<Scorer>(Role::Scorer, GetParam(), ctx, "{engine: fast}");
-    auto ref = test::makePlugin<Scorer>(Role::Scorer, GetParam(), ctx, "{engine: reference}");
+    test::ContextSpec spec;
+    if (m % 2) spec.target = TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
+    const PlanningContext ctx = spec.make(map);
+    auto fast = test::makeScorer(ctx, GetParam(), "{engine: fast}");
+    auto ref = test::makeScorer(ctx, GetParam(), "{engine: reference}");
     const auto views = randomViews(rng, 40);
     std::vector<double> a(views.size()), b(views.size());
     fast->scoreBatch(views, a);
@@ -83,11 +84,11 @@ INSTANTIATE_TEST_SUITE_P(AllRayCastingScorers, EngineEquality, ::testing::Values
 TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
   // Counting kernel: rays cast with culling equal rays whose slab test passes over all pixels.
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  const PlanningContext ctx = test::makeContext(map);
   ViewRayCaster caster;
-  caster.configure(ctx.camera, 10, 0.8, ctx.target.box());
+  caster.configure(ctx.camera(), 10, 0.8, ctx.target().box());
   ViewRayCaster reference;
-  reference.configure(ctx.camera, 10, 0.8, ctx.target.box(), ViewRayCaster::Engine::Reference);
+  reference.configure(ctx.camera(), 10, 0.8, ctx.target().box(), ViewRayCaster::Engine::Reference);
   std::mt19937 rng(9);
   const auto views = randomViews(rng, 200);
   std::vector<double> a(views.size()), b(views.size());

@@ -2,11 +2,13 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
+#include "vantage/version.hpp"
 
 namespace {
 struct Result {
@@ -29,7 +31,7 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(r.code, 0);
   for (const char* sub : {"run", "validate", "plugins", "describe"}) EXPECT_NE(r.out.find(sub), std::string::npos);
   EXPECT_EQ(cli("run --help").code, 0);
-  EXPECT_NE(cli("--version").out.find("0.1.0"), std::string::npos);
+  EXPECT_NE(cli("--version").out.find(VANTAGE_VERSION_STRING), std::string::npos);
   EXPECT_NE(cli("").code, 0);  // a subcommand is required
 }
 
@@ -77,4 +79,39 @@ TEST(Cli, RunWritesTheRunDirectory) {
   const Result missing = cli("run /no/such/config.yaml");
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.out.find("/no/such/config.yaml: cannot open config file"), std::string::npos);
+}
+
+// A cross-field constraint a plugin declares is checked before anything runs, with the line and
+// both values.
+TEST(Cli, ValidateChecksCrossFieldConstraints) {
+  const Result r = cli("validate " + std::string(VANTAGE_TEST_DATA_DIR) + "/bad_configs/view_sphere_elevations.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("view_sphere_elevations.yaml:3:22: initializer.min_elevation_deg = 50, "
+                       "initializer.max_elevation_deg = 40. Violated constraint: min_elevation_deg < max_elevation_deg"),
+            std::string::npos)
+      << r.out;
+}
+
+// A corrupt library in the plugin path costs only itself: listing and running still work, and
+// the broken file is named in a warning.
+TEST(Cli, ACorruptPluginLibraryIsNamedAndSkipped) {
+  const std::string dir = vantage::test::tempDir("cli_corrupt_plugin");
+  {
+    std::ofstream junk(dir + "/vantage_scorer_broken.so", std::ios::binary);
+    junk << "\x7f" << "ELF\x02\x01 truncated";
+  }
+  const Result list = cli("--plugin-path " + dir + " plugins");
+  EXPECT_EQ(list.code, 0) << list.out;
+  EXPECT_NE(list.out.find("skipped plugin library '" + dir + "/vantage_scorer_broken.so'"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("gaussian"), std::string::npos);
+  const std::string out = vantage::test::tempDir("cli_corrupt_plugin_run");
+  const Result run = cli("--plugin-path " + dir + " --log-level warn run " +
+                         vantage::test::sourcePath("configs/thesis.yaml") + " --out " + out +
+                         " --set termination.max_views=1 --set output.save_clouds=false --set modeler.method=none");
+  EXPECT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("vantage_scorer_broken.so"), std::string::npos) << run.out;
+  const Result use = cli("--plugin-path " + dir + " validate " + vantage::test::sourcePath("configs/thesis.yaml") +
+                         " --set scorer=broken");
+  EXPECT_EQ(use.code, 2);
+  EXPECT_NE(use.out.find("vantage_scorer_broken.so' was skipped"), std::string::npos) << use.out;
 }

@@ -1,5 +1,7 @@
 // End-to-end missions through the mission loop, with asserted, measured outcomes.
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -35,18 +37,20 @@ std::size_t lines(const std::string& file) {
 TEST(Missions, ThesisConfigModelsTheObject) {
   const std::string dir = test::tempDir("thesis");
   const MissionSummary s = run("configs/thesis.yaml", dir);
-  EXPECT_EQ(s.status, "success");
-  EXPECT_EQ(s.termination, "max_views");
+  EXPECT_EQ(s.status, MissionStatus::Success);
+  EXPECT_EQ(s.termination, Termination::MaxViews);
   EXPECT_EQ(s.unknown_cells_initial, 1728u);
   EXPECT_LT(s.unknown_cells_final, 0.22 * s.unknown_cells_initial);
   ASSERT_GE(s.iterations.size(), 2u);
   EXPECT_LT(s.iterations[0].unknown_after, 0.45 * s.iterations[0].unknown_before) << "most cells in the first view";
   for (const auto& it : s.iterations) EXPECT_LE(it.unknown_after, it.unknown_before);
-  EXPECT_GT(s.surface_coverage, 0.95);
+  ASSERT_TRUE(s.surface_coverage);
+  EXPECT_GT(*s.surface_coverage, 0.95);
   EXPECT_EQ(s.main_clouds, 5u);
   EXPECT_GT(s.help_clouds, 0u);
-  EXPECT_GT(s.model_chamfer_m, 0.0);
-  EXPECT_LT(s.model_chamfer_m, 0.022);
+  ASSERT_TRUE(s.model_chamfer_m);
+  EXPECT_GT(*s.model_chamfer_m, 0.0);
+  EXPECT_LT(*s.model_chamfer_m, 0.022);
   for (const char* f : {"config.resolved.yaml", "summary.json", "iterations.csv", "views.csv", "log.txt",
                         "map_final.bt", "model.ply", "clouds/000_help.pcd", "clouds/poses.csv"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
@@ -59,6 +63,8 @@ TEST(Missions, ThesisConfigModelsTheObject) {
   EXPECT_EQ(j["seed"], 1);
   EXPECT_EQ(j["unknown_cells_initial"], 1728);
   EXPECT_TRUE(j["wall_time_s"].contains("score"));
+  EXPECT_TRUE(j["ground_truth"]["available"].get<bool>());
+  EXPECT_TRUE(j["model"].contains("chamfer_m"));
   EXPECT_EQ(j["registration"].size(), s.main_clouds + s.help_clouds);
   // Nothing half-written is left behind.
   for (const auto& e : fs::recursive_directory_iterator(dir))
@@ -100,11 +106,11 @@ TEST(Missions, EveryShippedConfigCompletesWithAModel) {
     const std::string dir = test::tempDir("config_" + fs::path(c).stem().string());
     const MissionSummary s =
         run(c, dir, {{"termination.max_views", "2"}, {"output.save_clouds", "false"}, {"output.save_views", "false"}});
-    EXPECT_EQ(s.status, "success") << s.reason;
+    EXPECT_EQ(s.status, MissionStatus::Success) << s.reason;
     EXPECT_GE(s.main_clouds, 1u);
     EXPECT_LT(s.unknown_cells_final, s.unknown_cells_initial);
     EXPECT_TRUE(fs::exists(dir + "/model.ply"));
-    EXPECT_GT(s.surface_coverage, 0.3);
+    EXPECT_GT(s.surface_coverage.value_or(0), 0.3);
   }
 }
 
@@ -135,4 +141,87 @@ TEST(Missions, ExhaustiveGridRunsOnline) {
   // both find the same view (measured: 112844.8 with 24 + 24 * 6^3 views against 43).
   EXPECT_GE(g.iterations[0].max_score, h.iterations[0].max_score - 1e-9);
   EXPECT_LT(h.iterations[0].views_evaluated * 50, g.iterations[0].views_evaluated);
+}
+
+namespace {
+// The scalar numbers of a summary.json, everything but timings and the build.
+std::map<std::string, std::string> numbers(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(in);
+  std::map<std::string, std::string> out;
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v, const std::string& k) {
+    if (v.is_object()) {
+      for (const auto& [key, x] : v.items())
+        if (key != "wall_time_s" && key.rfind("t_", 0) != 0) walk(x, k + "." + key);
+    } else if (v.is_array()) {
+      for (std::size_t i = 0; i < v.size(); ++i) walk(v[i], k + "[" + std::to_string(i) + "]");
+    } else {
+      out[k] = v.dump();
+    }
+  };
+  walk(j, "");
+  return out;
+}
+}  // namespace
+
+// OMPL draws from one process-wide generator: each plan is seeded from the mission's seed, so two
+// missions in one process give the numbers of two processes.
+TEST(Missions, TwoOmplMissionsInOneProcessAreIdentical) {
+  const std::vector<Override> o = {{"path_planner", "{type: ompl, planner: rrt, stop_at_first_solution: true}"},
+                                   {"termination.max_views", "3"},
+                                   {"output.save_clouds", "false"},
+                                   {"modeler.method", "none"}};
+  const std::string a = test::tempDir("ompl_a"), b = test::tempDir("ompl_b");
+  run("configs/thesis.yaml", a, o);
+  run("configs/thesis.yaml", b, o);
+  EXPECT_EQ(numbers(a), numbers(b));
+  std::ifstream ia(a + "/iterations.csv"), ib(b + "/iterations.csv");
+  std::string la, lb;
+  double path = 0;
+  while (std::getline(ia, la) && std::getline(ib, lb)) {
+    // Compare all but the timings at the end of each row.
+    EXPECT_EQ(la.substr(0, la.find(",\"flown\"")), lb.substr(0, lb.find(",\"flown\"")));
+  }
+  const MissionSummary s = run("configs/thesis.yaml", test::tempDir("ompl_c"), o);
+  for (const auto& it : s.iterations) path += it.path_length_m;
+  EXPECT_GT(path, 0.0) << "the OMPL planner flew";
+}
+
+// A mission without a simulated scene: the replay executor brings a recorded run's captures.
+// The map is built from the same clouds at the same estimated poses, so it has exactly the
+// recorded run's unknown cells; there is no ground truth, and the summary says so.
+TEST(Missions, ReplayRunsWithoutAScene) {
+  const std::string recorded = test::tempDir("replay_recorded");
+  const MissionSummary rec = run("configs/thesis.yaml", recorded, {{"termination.max_views", "3"}, {"modeler.method", "none"}});
+  ASSERT_EQ(rec.status, MissionStatus::Success);
+  const std::string dir = test::tempDir("replay_run");
+  const MissionSummary s =
+      run("configs/thesis.yaml", dir,
+          {{"scene", "{name: none}"},
+           {"workspace", "{min: [-3, -3, 0.1], max: [3, 3, 3]}"},
+           {"target", "{center: [0, 0, 1.0], radius_m: 0.1, height_m: 0.2}"},
+           {"executor", "{type: replay, run: " + recorded + "}"},
+           {"termination.max_views", "3"},
+           {"modeler.method", "none"}});
+  EXPECT_EQ(s.status, MissionStatus::Success) << s.reason;
+  ASSERT_EQ(s.iterations.size(), rec.iterations.size());
+  for (std::size_t i = 0; i < s.iterations.size(); ++i) {
+    EXPECT_EQ(s.iterations[i].unknown_before, rec.iterations[i].unknown_before) << i;
+    EXPECT_EQ(s.iterations[i].unknown_after, rec.iterations[i].unknown_after) << i;
+  }
+  EXPECT_EQ(s.main_clouds, rec.main_clouds);
+  EXPECT_EQ(s.help_clouds, rec.help_clouds);
+  EXPECT_FALSE(s.surface_coverage);
+  EXPECT_FALSE(s.model_chamfer_m);
+  // The recording carried the true poses: the registration errors are still measured.
+  ASSERT_EQ(s.registrations.size(), rec.registrations.size());
+  ASSERT_TRUE(s.registrations[0].prior_error_m);
+  EXPECT_NEAR(*s.registrations[3].prior_error_m, *rec.registrations[3].prior_error_m, 1e-9);
+  std::ifstream js(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(js);
+  EXPECT_FALSE(j["ground_truth"]["available"].get<bool>());
+  EXPECT_NE(j["ground_truth"]["why"].get<std::string>().find("no scene"), std::string::npos);
+  EXPECT_FALSE(j.contains("surface_coverage"));
+  EXPECT_FALSE(j.contains("model"));
+  EXPECT_TRUE(fs::exists(dir + "/model.ply"));
 }

@@ -16,9 +16,10 @@
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
-#include "vantage/sweep.hpp"
+#include "vantage/experiments/sweep_plan.hpp"
 
 using namespace vantage;
+using namespace vantage::experiments;
 namespace fs = std::filesystem;
 
 namespace {
@@ -121,7 +122,7 @@ TEST(Sweep, ResumesAfterKillNineWithoutCountingARunTwice) {
   const auto rows = query(db, "SELECT run_id, status FROM runs ORDER BY run_id");
   ASSERT_EQ(rows.size(), 4u);
   for (const auto& r : rows) EXPECT_EQ(r[1], "success") << r[0];
-  EXPECT_EQ(query(db, "SELECT run_id, COUNT(*) c FROM iterations GROUP BY run_id HAVING c != 1").size(), 0u);
+  EXPECT_EQ(query(db, "SELECT run_id, COUNT(*) AS n_steps FROM iterations GROUP BY run_id HAVING n_steps != 1").size(), 0u);
   EXPECT_EQ(query(db, "PRAGMA integrity_check")[0][0], "ok");
   EXPECT_EQ(query(db, "SELECT COUNT(DISTINCT ax_scorer_type) FROM runs")[0][0], "2");
 }
@@ -133,7 +134,7 @@ TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 0/2 --quiet"), 0);
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 1/2 --quiet"), 0);
   EXPECT_EQ(query(sharded + "/shards/shard-0-of-2.sqlite", "SELECT run_id FROM runs").size(), 2u);
-  const std::string sql = "SELECT run_id, unknown_final, coverage, chamfer_m FROM runs ORDER BY run_id";
+  const std::string sql = "SELECT run_id, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
   auto merged = query(sharded + "/shards/shard-0-of-2.sqlite", sql);
   for (auto& r : query(sharded + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
   std::sort(merged.begin(), merged.end());
@@ -146,24 +147,35 @@ TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
     EXPECT_TRUE(fs::exists(local + "/report/" + f)) << f;
   // The report's mean and standard deviation of unknown_final per scorer, checked by hand.
   std::map<std::string, std::vector<double>> by;
-  for (const auto& r : query(local + "/results.sqlite", "SELECT ax_scorer_type, unknown_final FROM runs"))
+  for (const auto& r : query(local + "/results.sqlite", "SELECT ax_scorer_type, unknown_cells_final FROM runs"))
     by[r[0]].push_back(std::stod(r[1]));
   std::ifstream csv(local + "/report/summary.csv");
-  std::string header, line;
-  std::getline(csv, header);
-  int rows = 0;
-  while (std::getline(csv, line)) {
+  auto split = [](const std::string& line) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    // group, scorer.type, runs, coverage m/sd/ci, auc m/sd/ci, unknown_final m/sd/ci, ...
-    const std::string scorer = f[1].substr(1, f[1].size() - 2);
+    return f;
+  };
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name << " in " << line;
+    return std::size_t(it - header.begin());
+  };
+  const std::size_t mean_col = column("unknown_cells_final_mean"), sd_col = column("unknown_cells_final_sd"),
+                    ci_col = column("unknown_cells_final_ci95"), type_col = column("scorer.type");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> f = split(line);
+    const std::string scorer = f[type_col].substr(1, f[type_col].size() - 2);
     const auto& v = by.at(scorer);
     ASSERT_EQ(v.size(), 2u);
     const double mean = (v[0] + v[1]) / 2, sd = std::abs(v[0] - v[1]) / std::sqrt(2.0);
-    EXPECT_NEAR(std::stod(f[9]), mean, 1e-9) << scorer;
-    EXPECT_NEAR(std::stod(f[10]), sd, 1e-9) << scorer;
-    EXPECT_NEAR(std::stod(f[11]), 12.706 * sd / std::sqrt(2.0), 1e-6) << "t(0.975, 1) = 12.706";
+    EXPECT_NEAR(std::stod(f[mean_col]), mean, 1e-9) << scorer;
+    EXPECT_NEAR(std::stod(f[sd_col]), sd, 1e-9) << scorer;
+    EXPECT_NEAR(std::stod(f[ci_col]), 12.706 * sd / std::sqrt(2.0), 1e-6) << "t(0.975, 1) = 12.706";
     ++rows;
   }
   EXPECT_EQ(rows, 2);
@@ -193,7 +205,7 @@ TEST(Sweep, SlurmClusterRunsTheJobArray) {
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + cluster + " --slurm --slurm-wait --slurm-shards 2", &out),
             0)
       << out;
-  const std::string sql = "SELECT run_id, status, unknown_final, coverage, chamfer_m FROM runs ORDER BY run_id";
+  const std::string sql = "SELECT run_id, status, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
   auto merged = query(cluster + "/shards/shard-0-of-2.sqlite", sql);
   for (auto& r : query(cluster + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
   std::sort(merged.begin(), merged.end());

@@ -9,17 +9,44 @@ const PluginRegistry& registry() {
   return r;
 }
 
-MissionContext makeContext(WorldModel& map) {
-  MissionContext ctx;
-  ctx.map = &map;
-  ctx.camera = CameraModel::primesense();
-  ctx.target = TargetVolume({{0, 0, 1.0}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);
-  ctx.workspace = Box3d(Eigen::Vector3d(-3, -3, 0.1), Eigen::Vector3d(3, 3, 3));
-  ctx.uav.start = View({2, 0, 0.5}, kPi, 0);
-  ctx.seed = 7;
-  ctx.threads = 2;
-  ctx.registry = &registry();
-  return ctx;
+PlanningContext makeContext(const WorldModel& map, const Box3d& workspace, const View& start) {
+  ContextSpec spec;
+  spec.workspace = workspace;
+  spec.uav.start = start;
+  return spec.make(map);
+}
+
+namespace {
+PluginConfig configOf(const PlanningContext& ctx, Role role, const std::string& type, const std::string& yaml) {
+  return PluginFactory(registry(), ctx).config(role, type, yaml);
+}
+}  // namespace
+
+std::shared_ptr<Scorer> makeScorer(const PlanningContext& ctx, const std::string& type, const std::string& yaml) {
+  return PluginFactory(registry(), ctx).scorer(configOf(ctx, Role::Scorer, type, yaml));
+}
+std::shared_ptr<Initializer> makeInitializer(const PlanningContext& ctx, const std::string& type,
+                                             const std::string& yaml) {
+  return PluginFactory(registry(), ctx).initializer(configOf(ctx, Role::Initializer, type, yaml));
+}
+std::shared_ptr<CollisionChecker> makeCollisionChecker(const PlanningContext& ctx, const std::string& type,
+                                                       const std::string& yaml) {
+  return PluginFactory(registry(), ctx).collisionChecker(configOf(ctx, Role::CollisionChecker, type, yaml));
+}
+std::shared_ptr<Optimizer> makeOptimizer(const PlanningContext& ctx, const std::string& type, Scorer& scorer,
+                                         const CollisionChecker& collision, const std::string& yaml) {
+  return PluginFactory(registry(), ctx).optimizer(configOf(ctx, Role::Optimizer, type, yaml), scorer, collision);
+}
+std::shared_ptr<PathPlanner> makePathPlanner(const PlanningContext& ctx, const std::string& type,
+                                             const CollisionChecker& collision, const std::string& yaml) {
+  return PluginFactory(registry(), ctx).pathPlanner(configOf(ctx, Role::PathPlanner, type, yaml), collision);
+}
+std::shared_ptr<Executor> makeExecutor(const PlanningContext& ctx, const std::string& type, const sim::Scene* scene,
+                                       const std::string& yaml) {
+  return PluginFactory(registry(), ctx).executor(configOf(ctx, Role::Executor, type, yaml), scene);
+}
+std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::string& type, const std::string& yaml) {
+  return PluginFactory(registry(), ctx).modeler(configOf(ctx, Role::Modeler, type, yaml));
 }
 
 std::string sourcePath(const std::string& relative) { return std::string(VANTAGE_SOURCE_DIR) + "/" + relative; }

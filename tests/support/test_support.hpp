@@ -1,5 +1,5 @@
 #pragma once
-// Shared helpers for the tests: the real plugin registry and a minimal mission context.
+// Shared helpers for the tests: the real plugin registry, a planning context and plugin makers.
 #include <memory>
 #include <string>
 
@@ -7,6 +7,7 @@
 
 #include "vantage/config.hpp"
 #include "vantage/context.hpp"
+#include "vantage/plugin_factory.hpp"
 #include "vantage/registry.hpp"
 #include "vantage/world_model.hpp"
 
@@ -15,20 +16,43 @@ namespace vantage::test {
 /// The registry over the build's plugin folder (the plugins a user gets).
 const PluginRegistry& registry();
 
-/// A context over `map` with the Primesense camera, a 0.3 m target cube at (0, 0, 1) and an
-/// open 6 x 6 x 3 m workspace; roles unset.
-MissionContext makeContext(WorldModel& map);
+/// What a test context is made of; change a field, then make(map).
+struct ContextSpec {
+  CameraModel camera = CameraModel::primesense();
+  TargetVolume target = TargetVolume({{0, 0, 1.0}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);
+  Box3d workspace = Box3d(Eigen::Vector3d(-3, -3, 0.1), Eigen::Vector3d(3, 3, 3));
+  UavModel uav = [] {
+    UavModel u;
+    u.start = View({2, 0, 0.5}, kPi, 0);
+    return u;
+  }();
+  std::uint64_t seed = 7;
+  int threads = 2;
+  PlanningContext make(const WorldModel& map) const {
+    return PlanningContext(map, camera, target, workspace, uav, seed, threads);
+  }
+};
 
-/// Creates and configures plugin `name` of `role` with parameters from YAML text (defaults
-/// for the rest), validated against its schema.
-template <class T>
-std::shared_ptr<T> makePlugin(Role role, const std::string& name, MissionContext& ctx, const std::string& yaml = "{}") {
-  const PluginInfo& info = registry().find(role, name);
-  ParamSet params = validateParams(info.schema, YAML::Load(yaml), "<test>", toString(role), {"type"}, &registry());
-  auto p = registry().create<T>(role, name);
-  configurePlugin(*p, role, ctx, params);
-  return p;
-}
+/// A context over `map` with the Primesense camera, a 0.3 m target cube at (0, 0, 1), an open
+/// 6 x 6 x 3 m workspace (z from 0.1), the UAV starting at (2, 0, 0.5) facing -x, seed 7, 2 threads.
+PlanningContext makeContext(const WorldModel& map, const Box3d& workspace = Box3d(Eigen::Vector3d(-3, -3, 0.1),
+                                                                                  Eigen::Vector3d(3, 3, 3)),
+                            const View& start = View({2, 0, 0.5}, kPi, 0));
+
+/// Plugins of the build by type, with parameters from YAML text (defaults for the rest),
+/// validated and configured as a mission would.
+std::shared_ptr<Scorer> makeScorer(const PlanningContext& ctx, const std::string& type, const std::string& yaml = "{}");
+std::shared_ptr<Initializer> makeInitializer(const PlanningContext& ctx, const std::string& type,
+                                             const std::string& yaml = "{}");
+std::shared_ptr<CollisionChecker> makeCollisionChecker(const PlanningContext& ctx, const std::string& type,
+                                                       const std::string& yaml = "{}");
+std::shared_ptr<Optimizer> makeOptimizer(const PlanningContext& ctx, const std::string& type, Scorer& scorer,
+                                         const CollisionChecker& collision, const std::string& yaml = "{}");
+std::shared_ptr<PathPlanner> makePathPlanner(const PlanningContext& ctx, const std::string& type,
+                                             const CollisionChecker& collision, const std::string& yaml = "{}");
+std::shared_ptr<Executor> makeExecutor(const PlanningContext& ctx, const std::string& type, const sim::Scene* scene,
+                                       const std::string& yaml = "{}");
+std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::string& type, const std::string& yaml = "{}");
 
 /// Path of a file in the source tree.
 std::string sourcePath(const std::string& relative);

@@ -1,7 +1,9 @@
 #pragma once
-// What a plugin may use during a mission. Owned by the mission loop; outlives every plugin.
+// What every plugin may read during a mission: the planning context (as OMPL's SpaceInformation,
+// apart from the query). Plugins get it as a const reference in configure(); the mission loop
+// owns it and updates the live parts (initial views, the UAV's estimated view) between stages.
+// It holds no ground truth: only the simulated executor and the evaluation see the scene.
 #include <cstdint>
-#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -13,42 +15,74 @@
 namespace vantage {
 
 class WorldModel;
-class Scorer;
-class CollisionChecker;
-class Executor;
-class PluginRegistry;
-namespace sim {
-class Scene;
-}
+class Plugin;
 
 /// Physical limits of the UAV (config section `uav`).
 struct UavModel {
-  double radius_m = 0.25;              ///< bounding sphere of the airframe
+  double radius_m = 0.2;              ///< bounding sphere of the airframe
   double max_speed_mps = 0.5;
   double max_yaw_rate_radps = 0.5;
-  View start;                           ///< take-off view
+  View start;                          ///< take-off view
 };
 
-struct MissionContext {
-  WorldModel* map = nullptr;
-  CameraModel camera;
-  TargetVolume target;
-  Box3d workspace;                      ///< where the UAV may fly (e.g. the cage), world frame
-  UavModel uav;
-  const sim::Scene* scene = nullptr;    ///< ground truth; only simulators and evaluation read it
-  std::vector<View> initial_views;      ///< filled after the initializer ran
-  // Other roles, for plugins that compose them (an optimizer uses the scorer and checker).
-  Scorer* scorer = nullptr;
-  CollisionChecker* collision = nullptr;
-  Executor* executor = nullptr;
-  std::uint64_t seed = 0;
-  int threads = 1;                      ///< worker threads a plugin may use (>= 1)
-  std::string run_dir;                  ///< output folder of the run ("" when none)
-  const PluginRegistry* registry = nullptr;  ///< for plugins that build others (decorators)
+/// How far the UAV's true pose may be from where it believes it is (Gaussian, per axis).
+struct PoseErrorModel {
+  double position_sigma_m = 0.0;
+  double yaw_sigma_rad = 0.0;
+};
 
-  /// An independent, reproducible random stream for `stream` (e.g. the plugin's role name):
-  /// the same seed and name give the same numbers, whatever other plugins draw.
-  std::mt19937_64 rng(const std::string& stream) const;
+class PlanningContext {
+ public:
+  /// `map` must outlive the context (the mission's map, updated as it flies).
+  PlanningContext(const WorldModel& map, const CameraModel& camera, const TargetVolume& target, const Box3d& workspace,
+                  const UavModel& uav, std::uint64_t seed, int threads);
+
+  /// The occupancy map. Changes between stages (after each main cloud), never during a call.
+  const WorldModel& map() const { return *map_; }
+  const CameraModel& camera() const { return camera_; }
+  const TargetVolume& target() const { return target_; }
+  /// Where the UAV may fly, world frame.
+  const Box3d& workspace() const { return workspace_; }
+  const UavModel& uav() const { return uav_; }
+  std::uint64_t seed() const { return seed_; }
+  /// Worker threads a plugin may use (>= 1).
+  int threads() const { return threads_; }
+
+  /// The initial views once the initializer ran (empty before): path planners use them as safe
+  /// waypoints.
+  const std::vector<View>& initialViews() const { return initial_views_; }
+  /// Where the UAV believes it is (the executor's estimate; the start view before it flies).
+  const View& uavView() const { return uav_view_; }
+  /// The arrival error the executor expects (zero when it does not know); set before scorers
+  /// are configured, so a scorer may read it in configure().
+  const PoseErrorModel& poseErrorModel() const { return pose_error_; }
+
+  /// An independent, reproducible random stream for plugin instance `owner` (keyed by its
+  /// instance name and `stream`): the same seed and names give the same numbers whatever other
+  /// plugins draw, and two instances of one plugin type draw different ones.
+  std::mt19937_64 rng(const Plugin& owner, const std::string& stream = "") const;
+  /// The 64-bit seed behind rng(owner, stream), for libraries with their own generators.
+  std::uint64_t seedFor(const Plugin& owner, const std::string& stream = "") const;
+  /// The same for a stream named outside any plugin (the mission's own draws, tests).
+  std::uint64_t seedFor(const std::string& key) const;
+
+  // --- the mission loop's side ----------------------------------------------------------------
+  void setInitialViews(std::vector<View> views) { initial_views_ = std::move(views); }
+  void setUavView(const View& v) { uav_view_ = v; }
+  void setPoseErrorModel(const PoseErrorModel& m) { pose_error_ = m; }
+  void setThreads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+
+ private:
+  const WorldModel* map_;
+  CameraModel camera_;
+  TargetVolume target_;
+  Box3d workspace_;
+  UavModel uav_;
+  std::uint64_t seed_;
+  int threads_;
+  std::vector<View> initial_views_;
+  View uav_view_;
+  PoseErrorModel pose_error_;
 };
 
 }  // namespace vantage

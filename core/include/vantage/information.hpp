@@ -1,7 +1,9 @@
 #pragma once
-// Per-voxel information measures shared by the information-gain scorers, and the base class
-// that wires a kernel into the traversal engine.
+// Per-voxel information measures shared by the information-gain scorers, the kernels the shipped
+// scorers plug into the traversal (the benchmark uses the same ones), and the base class that
+// wires a kernel into the traversal engine.
 #include <cmath>
+#include <vector>
 
 #include "vantage/context.hpp"
 #include "vantage/distance_transform.hpp"
@@ -25,46 +27,125 @@ inline bool isUnknown(float p) { return p == 0.5f; }
 /// `legacy`: P itself, as a widely used reference implementation multiplies.
 inline double visibilityFactor(float p, bool legacy) { return legacy ? double(p) : 1.0 - double(p); }
 
-/// Base of ray-casting scorers (CRTP): declares the shared ray rules, configures the caster and
-/// hands `Derived::kernel()` to it per batch. `Derived::prepare(grid)` runs once per snapshot for
+/// Thesis Eq. 4.4: g(p) = k / sqrt(2 pi sigma^2) exp(-(p - mu)^2 / (2 sigma^2)) summed over the
+/// counted cells, with a one-entry memo: consecutive cells of a ray mostly share their
+/// probability (every unknown cell is 0.5), so most exp() calls are saved; exact.
+struct GaussianKernel {
+  static constexpr bool kCountedOnly = true;
+  double mu = 0.5, a = 3.989422804014327, b = 50.0;  // defaults: mu 0.5, sigma 0.1, k 1
+  float last_p = -1.0f;
+  double last_g = 0.0;
+  static GaussianKernel make(double mu, double sigma, double k) {
+    return {mu, k / std::sqrt(2.0 * kPi * sigma * sigma), 1.0 / (2.0 * sigma * sigma)};
+  }
+  void beginRay() {}
+  double cell(std::size_t, float p, bool counted) {
+    if (!counted) return 0.0;
+    if (p != last_p) {
+      const double d = double(p) - mu;
+      last_p = p;
+      last_g = a * std::exp(-d * d * b);
+    }
+    return last_g;
+  }
+  double endRay(bool) { return 0.0; }
+  double finishView(double sum) { return sum; }
+};
+
+/// The visibility-weighted gains of Isler et al. (ICRA 2016) and Delmerico et al. (2018): along a
+/// ray the visibility of a cell is the product of visibilityFactor() over the cells before it;
+/// `Gain` says what a cell adds given that visibility:
+///   double operator()(std::size_t idx, float p, bool counted, double visibility);
+///   void beginRay();   // per-ray state of the gain, if any
+template <class Gain>
+struct VisibilityKernel {
+  Gain gain;
+  bool legacy = false;
+  double visibility = 1.0;
+  void beginRay() {
+    visibility = 1.0;
+    gain.beginRay();
+  }
+  double cell(std::size_t idx, float p, bool counted) {
+    const double g = gain(idx, p, counted, visibility);
+    visibility *= visibilityFactor(p, legacy);
+    return g;
+  }
+  double endRay(bool) { return 0.0; }
+  double finishView(double s) { return s; }
+};
+
+/// Base of ray-casting scorers (CRTP): binds the shared ray rules, configures the caster and
+/// hands `Derived::kernel()` to it per batch. Optional hooks of Derived:
+/// `configureKernel(context)` after the caster is set up, `prepare(grid)` once per snapshot for
 /// side data (e.g. a distance field).
 template <class Derived>
 class RayCastingScorer : public Scorer {
  public:
-  static void declareRayParameters(ParamSchema& s) { ViewRayCaster::declareParameters(s); }
+  /// occupied_threshold, ray_step_px, engine: the ray rules of the thesis scorer.
+  static void declareRayParameters(ParamBinder<Derived>& p) {
+    p.add("occupied_threshold", &RayCastingScorer::occupied_threshold_,
+          "a ray stops at the first cell with P above this (thesis T)")
+        .range(0.5, 1.0);
+    p.add("ray_step_px", &RayCastingScorer::ray_step_px_, "cast one ray per N x N pixels; 0 = camera.ray_step_px")
+        .range(0, 1000)
+        .withUnit("px");
+    p.choice("engine", &RayCastingScorer::engine_,
+             {{"fast", ViewRayCaster::Engine::Fast}, {"reference", ViewRayCaster::Engine::Reference}},
+             "fast: dense snapshot + culling; reference: OctoMap key rays (for checking)");
+  }
   /// For gains built on surfaces: the occupancy above which a cell is a (seen) surface. Lower than
   /// the ray-stopping threshold by default: one hit (P = 0.7) makes a surface, two stop rays.
-  static void declareSurfaceThreshold(ParamSchema& s) {
-    s.addDouble("surface_threshold", 0.5, "a cell above this occupancy is surface (OctoMap's occupied)").range(0.0, 1.0);
+  static void declareSurfaceThreshold(ParamBinder<Derived>& p) {
+    p.add("surface_threshold", &RayCastingScorer::surface_,
+          "a cell above this occupancy is surface (OctoMap's occupied)")
+        .range(0.0, 1.0);
   }
-  float surfaceThreshold(const ParamSet& p) const { return float(p.getDouble("surface_threshold")); }
-  /// For visibility-weighted gains: `paper` (1 - P per cell before) or `legacy` (P).
-  static void declareVisibility(ParamSchema& s) {
-    s.addString("visibility", "paper", "visibility factor per cell: paper (1 - P) or legacy (P)").oneOf({"paper", "legacy"});
-  }
-  static bool legacyVisibility(const ParamSet& p) { return p.getString("visibility") == "legacy"; }
 
-  void configure(MissionContext& ctx, const ParamSet& p) override {
+  void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;
-    caster_.configure(ctx.camera, p, ctx.target.box());
-    self().configureKernel(ctx, p);
+    caster_.configure(ctx.camera(), ray_step_px_, occupied_threshold_, ctx.target().box(), engine_);
+    self().configureKernel(ctx);
   }
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
-    const OccupancyGrid& grid = caster_.snapshot(*ctx_->map, views);
+    const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views);
     if (caster_.generation() != prepared_) {
       self().prepare(grid);
       prepared_ = caster_.generation();
     }
-    caster_.scoreBatch(*ctx_->map, views, scores, ctx_->threads, self().kernel());
+    caster_.scoreBatch(ctx_->map(), views, scores, ctx_->threads(), self().kernel());
   }
 
  protected:
+  void configureKernel(const PlanningContext&) {}
   void prepare(const OccupancyGrid&) {}
   Derived& self() { return static_cast<Derived&>(*this); }
-  MissionContext* ctx_ = nullptr;
+  const PlanningContext* ctx_ = nullptr;
   ViewRayCaster caster_;
   std::uint64_t prepared_ = ~std::uint64_t(0);
+  double occupied_threshold_ = 0.8;
+  int ray_step_px_ = 0;
+  ViewRayCaster::Engine engine_ = ViewRayCaster::Engine::Fast;
+  float surface_ = 0.5f;
+};
+
+/// Base of the visibility-weighted scorers: binds `visibility` and builds the kernel from
+/// `Derived::gain()`.
+template <class Derived>
+class VisibilityScorer : public RayCastingScorer<Derived> {
+ public:
+  static void declareVisibility(ParamBinder<Derived>& p) {
+    p.choice("visibility", &VisibilityScorer::legacy_, {{"paper", false}, {"legacy", true}},
+             "visibility factor per cell: paper (1 - P) or legacy (P)");
+  }
+  auto kernel() const {
+    using Gain = decltype(static_cast<const Derived*>(this)->gain());
+    return VisibilityKernel<Gain>{static_cast<const Derived*>(this)->gain(), legacy_};
+  }
+
+ protected:
+  bool legacy_ = false;
 };
 
 /// Distance (m) from every cell of `grid` to the nearest cell with P > `occupied`, capped.

@@ -1,13 +1,18 @@
 #pragma once
 // The mission loop, written once (thesis Algorithm 1): initialize -> score -> optimize -> plan ->
-// execute -> update the map -> check termination -> model. Plugins only fill roles.
+// execute -> update the map -> check termination -> model -> evaluate. Plugins only fill roles.
+// Its stages are named functions in core/src/mission/ (docs/architecture.md walks through them).
 #include <array>
+#include <atomic>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "vantage/capture.hpp"
 #include "vantage/config.hpp"
 #include "vantage/geometry.hpp"
-#include "vantage/roles/modeler.hpp"
+#include "vantage/status.hpp"
 
 namespace vantage {
 
@@ -17,56 +22,70 @@ class PluginRegistry;
 /// A: score = 0, B: (0, 50%], C: (50, 75%], D: (75, 90%], E: > 90%.
 std::array<std::size_t, 5> scoreBuckets(const std::vector<double>& scores);
 
+/// One next-best-view step. Its fields are written by the output table (outputs.hpp).
 struct IterationRecord {
   int iteration = 0;
   std::size_t unknown_before = 0;  ///< never-observed cells in the target volume
   std::size_t unknown_after = 0;
-  std::size_t views_evaluated = 0;  ///< initial views + optimizer evaluations
+  std::size_t views_evaluated = 0;  ///< initial views + optimizer evaluations (rejected ones excluded)
   std::size_t cache_hits = 0;
   std::array<std::size_t, 5> buckets{};
   double max_score = 0.0;
   View chosen;
   double chosen_score = 0.0;
   int seed_index = -1;
-  std::string plan_status;
-  std::string optimizer_message;  ///< e.g. NLopt's status
+  std::optional<PlanStatus> plan_status;  ///< unset when the step stopped before planning
+  std::string step_outcome;               ///< flown, not_flown (min_gain), no_valid_view, plan_failed, ...
+  std::string optimizer_message;          ///< e.g. NLopt's status
   double path_length_m = 0.0;
   double flight_time_s = 0.0;
   int help_clouds = 0;
-  double coverage = -1.0;  ///< surface coverage by all clouds so far (-1 without ground truth)
+  std::optional<double> coverage;  ///< surface coverage by all clouds so far (ground truth only)
   double t_score_s = 0, t_optimize_s = 0, t_plan_s = 0, t_execute_s = 0, t_map_s = 0;
 };
 
+/// Registration of one cloud against the ground truth (errors only where true poses exist).
+struct RegistrationRecord {
+  int cloud = 0;
+  CaptureKind kind = CaptureKind::Main;
+  bool converged = false;
+  std::optional<double> prior_error_m, refined_error_m, prior_error_deg, refined_error_deg;
+};
+
 struct MissionSummary {
-  std::string status = "failed";  ///< "success" | "failed"
-  std::string reason;             ///< failure reason or why the loop stopped
-  std::string termination;        ///< max_views | min_gain | min_unknown_change | plan_failed | ...
+  MissionStatus status = MissionStatus::Failed;
+  Termination termination = Termination::None;
+  std::string reason;  ///< failure reason or why the loop stopped
+  std::string mission;
   std::uint64_t seed = 0;
+  std::size_t target_cells = 0;
   std::size_t unknown_cells_initial = 0;
   std::size_t unknown_cells_final = 0;
-  std::size_t target_cells = 0;
   std::size_t views_evaluated = 0;
   std::size_t main_clouds = 0;
   std::size_t help_clouds = 0;
   double path_length_m = 0.0;
   double flight_time_s = 0.0;
-  double surface_coverage = -1.0;  ///< -1 when there is no ground truth
-  double model_accuracy_m = -1.0;
-  double model_completeness_m = -1.0;
-  double model_chamfer_m = -1.0;
-  std::vector<CloudRegistration> registrations;
+  /// Why there are no ground-truth metrics ("" when there are).
+  std::string no_ground_truth;
+  std::optional<double> surface_coverage;
+  std::optional<double> model_accuracy_m, model_completeness_m, model_chamfer_m;
+  std::vector<std::pair<std::string, std::string>> plugins;  ///< role -> type
+  std::vector<RegistrationRecord> registrations;
   std::vector<IterationRecord> iterations;
   std::vector<std::pair<std::string, double>> stage_seconds;
   double wall_time_s = 0.0;
 };
 
 struct RunOptions {
-  std::string out_dir;        ///< "" = write nothing
-  bool save_clouds = true;
+  std::string out_dir;  ///< "" = write nothing
+  /// Polled between stages: when it turns true the mission stops at the next safe point, writes
+  /// what it collected and ends with status `interrupted`.
+  const std::atomic<bool>* stop = nullptr;
 };
 
-/// Runs one mission. Never throws for algorithm outcomes; configuration or plugin errors are
-/// recorded in the summary (status "failed", reason) and in summary.json, then rethrown.
+/// Runs one mission. Algorithm outcomes are statuses in the summary; configuration or plugin
+/// errors are recorded (status "failed", reason, summary.json) and then rethrown.
 MissionSummary runMission(const MissionConfig& config, const PluginRegistry& registry, const RunOptions& options);
 
 }  // namespace vantage

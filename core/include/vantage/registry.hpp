@@ -1,5 +1,7 @@
 #pragma once
-// Finds plugin libraries, lists their descriptors, and creates plugins by role and name.
+// Finds plugin libraries, lists their descriptors, and creates plugins by role and name. A
+// library that cannot be used (unreadable, no plugin, another ABI, a name another library
+// already defines) is reported by name and skipped; the others keep working.
 #include <map>
 #include <memory>
 #include <string>
@@ -17,22 +19,31 @@ class shared_library;
 namespace vantage {
 
 struct PluginInfo {
-  Role role;
+  // Declared first so that it is destroyed last: the schema's functions live in the library.
+  std::shared_ptr<boost::dll::shared_library> handle;
+  Role role = Role::Scorer;
   std::string name;
   std::string summary;
   std::string library;  ///< file it came from
   ParamSchema schema;
   const PluginDescriptor* descriptor = nullptr;
-  std::shared_ptr<boost::dll::shared_library> handle;
+};
+
+/// A library found in the plugin path that could not be used, and why.
+struct LibraryProblem {
+  std::string library;
+  std::string error;
 };
 
 class PluginRegistry {
  public:
-  /// Scans every `*.so` in `directories` (missing directories are ignored). Throws PluginError on a
-  /// library that cannot be loaded, exports no plugin, was built for another core ABI, or defines
-  /// a name that another library already defines for the same role (naming both files).
+  /// Scans every `*.so` in `directories` (missing directories are skipped: the install folder
+  /// need not exist; the CLI checks the folders a user names). Never throws for a bad library:
+  /// see problems().
   explicit PluginRegistry(const std::vector<std::string>& directories);
   ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
 
   /// The build's plugin folder (next to the executable: ../lib/vantage/plugins), the install
   /// folder, then each entry of VANTAGE_PLUGIN_PATH (colon separated).
@@ -41,30 +52,28 @@ class PluginRegistry {
   const std::vector<PluginInfo>& plugins() const { return plugins_; }
   std::vector<const PluginInfo*> plugins(Role role) const;
   const std::vector<std::string>& directories() const { return directories_; }
+  /// Libraries that were skipped, with the reason (also for a duplicate name: both files).
+  const std::vector<LibraryProblem>& problems() const { return problems_; }
 
-  /// Throws PluginError "unknown scorer 'x'; available: a, b" when missing.
+  /// Throws PluginError "unknown scorer 'x'; available: a, b" when missing (or ambiguous).
   const PluginInfo& find(Role role, const std::string& name) const;
+  /// nullptr when missing or defined by two libraries.
   const PluginInfo* tryFind(Role role, const std::string& name) const;
+  /// Why `name` is not available although a library mentions it ("" when nothing is known).
+  std::string whyMissing(Role role, const std::string& name) const;
   /// Looks a name up in every role (for `vantage describe NAME`).
   std::vector<const PluginInfo*> findAnyRole(const std::string& name) const;
 
-  /// A new, unconfigured plugin. The returned object keeps its library loaded.
-  template <class T>
-  std::shared_ptr<T> create(Role role, const std::string& name) const {
-    std::shared_ptr<Plugin> p = createPlugin(role, name);
-    auto t = std::dynamic_pointer_cast<T>(p);
-    if (!t) throw PluginError("plugin '" + name + "' does not implement role " + toString(role));
-    return t;
-  }
-  std::shared_ptr<Plugin> createPlugin(Role role, const std::string& name) const;
+  /// A new plugin object with its type set; parameters unbound, not configured (use
+  /// PluginFactory). The object keeps its library loaded.
+  std::shared_ptr<Plugin> instantiate(const PluginInfo& info) const;
 
  private:
   void scanLibrary(const std::string& file);
   std::vector<std::string> directories_;
   std::vector<PluginInfo> plugins_;
+  std::vector<LibraryProblem> problems_;
+  std::map<std::pair<Role, std::string>, std::string> ambiguous_;  // -> "defined in A and in B"
 };
-
-/// Calls plugin->configure(), rethrowing any exception as PluginError naming the plugin.
-void configurePlugin(Plugin& plugin, Role role, MissionContext& context, const ParamSet& params);
 
 }  // namespace vantage

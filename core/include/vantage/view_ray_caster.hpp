@@ -30,7 +30,6 @@
 #include "vantage/geometry.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/parallel.hpp"
-#include "vantage/parameters.hpp"
 #include "vantage/world_model.hpp"
 
 namespace vantage {
@@ -68,11 +67,6 @@ class ViewRayCaster {
  public:
   enum class Engine { Fast, Reference };
 
-  /// Declares the parameters every ray-casting scorer shares (occupied_threshold, ray_step_px,
-  /// engine) into `schema`.
-  static void declareParameters(ParamSchema& schema);
-  /// Configures from those parameters.
-  void configure(const CameraModel& camera, const ParamSet& params, const Box3d& target_box);
   /// `ray_step_px` <= 0 uses the camera's own subsampling.
   void configure(const CameraModel& camera, int ray_step_px, double occupied_threshold, const Box3d& target_box,
                  Engine engine = Engine::Fast);

@@ -223,6 +223,32 @@ Scene makeBuiltinScene(const std::string& name, const std::string& object, const
   return s;
 }
 
+void SceneFileConfig::declareParameters(ParamBinder<SceneFileConfig>& p) {
+  p.add("workspace_min", &SceneFileConfig::workspace_min, "where the UAV may fly, min corner").withUnit("m");
+  p.add("workspace_max", &SceneFileConfig::workspace_max, "where the UAV may fly, max corner").withUnit("m");
+  p.add("floor", &SceneFileConfig::floor, "add a floor plane at z = 0");
+  p.require("workspace_min < workspace_max on every axis",
+            [](const SceneFileConfig& c) { return (c.workspace_min.array() < c.workspace_max.array()).all(); },
+            &SceneFileConfig::workspace_min, &SceneFileConfig::workspace_max);
+}
+
+void SceneObjectConfig::declareParameters(ParamBinder<SceneObjectConfig>& p) {
+  p.add("name", &SceneObjectConfig::name, "object name");
+  p.add("shape", &SceneObjectConfig::shape, "primitive or mesh").oneOf({"mesh", "box", "cylinder", "sphere"});
+  p.add("mesh", &SceneObjectConfig::mesh, "mesh file (PLY/OBJ/OFF/STL), relative to the scene file");
+  p.choice("up", &SceneObjectConfig::y_up, {{"z", false}, {"y", true}}, "the mesh file's up axis");
+  p.add("size", &SceneObjectConfig::size, "box size, or (2r, 2r, h) of a cylinder/sphere; a mesh is fitted to it")
+      .withUnit("m");
+  p.add("scale", &SceneObjectConfig::scale,
+        "a mesh: uniform scale factor from file units to metres instead of fitting it to size (0)")
+      .atLeast(0);
+  p.add("position", &SceneObjectConfig::position, "centre of the object's base (bottom face)").withUnit("m");
+  p.add("yaw_deg", &SceneObjectConfig::yaw_deg, "rotation about z").withUnit("deg");
+  p.add("target", &SceneObjectConfig::target, "the object to model (exactly one)");
+  p.require("size > 0 on every axis", [](const SceneObjectConfig& c) { return (c.size.array() > 0).all(); },
+            &SceneObjectConfig::size);
+}
+
 Scene loadSceneFile(const std::string& path) {
   YAML::Node root;
   try {
@@ -234,51 +260,39 @@ Scene loadSceneFile(const std::string& path) {
                       ": YAML syntax error: " + e.msg);
   }
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  ParamSchema top;
-  top.addVector3("workspace_min", {-1.5, -1.5, 0.1}, "where the UAV may fly, min corner").withUnit("m");
-  top.addVector3("workspace_max", {1.5, 1.5, 2.9}, "where the UAV may fly, max corner").withUnit("m");
-  top.addBool("floor", true, "add a floor plane at z = 0");
-  ParamSet ts = validateParams(top, root, path, "", {"objects"});
+  static const ParamSchema top = schemaOf<SceneFileConfig>();
+  SceneFileConfig file_cfg;
+  top.apply(&file_cfg, validateParams(top, root, path, "", {"objects"}));
   Scene s;
   s.name = std::filesystem::path(path).stem().string();
-  s.workspace = Box3d(ts.getVector3("workspace_min"), ts.getVector3("workspace_max"));
-  if (ts.getBool("floor")) addFloor(s, 0.5 * s.workspace.sizes().head<2>().maxCoeff() + 1.0);
-  ParamSchema obj;
-  obj.addString("name", "object", "object name");
-  obj.addString("shape", "mesh", "primitive or mesh").oneOf({"mesh", "box", "cylinder", "sphere"});
-  obj.addString("mesh", "", "mesh file (PLY/OBJ/OFF/STL), relative to the scene file");
-  obj.addString("up", "z", "the mesh file's up axis").oneOf({"z", "y"});
-  obj.addVector3("size", {0.2, 0.2, 0.2}, "box size, or (2r, 2r, h) of a cylinder/sphere; a mesh is fitted to it")
-      .withUnit("m");
-  obj.addDouble("scale", 0.0, "a mesh: uniform scale factor from file units to metres instead of fitting it to size (0)")
-      .atLeast(0);
-  obj.addVector3("position", {0, 0, 0}, "centre of the object's base (bottom face)").withUnit("m");
-  obj.addDouble("yaw_deg", 0.0, "rotation about z").withUnit("deg");
-  obj.addBool("target", false, "the object to model (exactly one)");
+  s.workspace = Box3d(file_cfg.workspace_min, file_cfg.workspace_max);
+  if (file_cfg.floor) addFloor(s, 0.5 * s.workspace.sizes().head<2>().maxCoeff() + 1.0);
+  static const ParamSchema obj = schemaOf<SceneObjectConfig>();
   const YAML::Node objects = root["objects"];
   if (!objects || !objects.IsSequence() || objects.size() == 0)
     throw ConfigError(path + ": 'objects' must be a non-empty list of objects");
   int targets = 0;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string key = "objects[" + std::to_string(i) + "]";
-    ParamSet p = validateParams(obj, objects[i], path, key);
-    const Eigen::Vector3d size = p.getVector3("size");
-    const std::string shape = p.getString("shape");
+    SceneObjectConfig p;
+    obj.apply(&p, validateParams(obj, objects[i], path, key));
+    const Eigen::Vector3d& size = p.size;
+    const std::string& shape = p.shape;
     Mesh local;
     if (shape == "mesh") {
-      std::string file = p.getString("mesh");
+      std::string file = p.mesh;
       if (file.empty()) throw ConfigError(path + ": " + key + ".mesh: a mesh object needs a mesh file");
       if (std::filesystem::path(file).is_relative()) file = (dir / file).string();
-      if (p.getDouble("scale") > 0) {
+      if (p.scale > 0) {
         // Keep the file's proportions and size, scaled; its base on `position`, centred in x and y.
         Mesh m = loadMesh(file);
-        if (p.getString("up") == "y")
+        if (p.y_up)
           for (auto& v : m.vertices) v = Eigen::Vector3f(v.x(), -v.z(), v.y());
         const Box3d b = m.bounds();
         const Eigen::Vector3d offset(-b.center().x(), -b.center().y(), -b.min().z());
-        local = transformed(transformed(m, Pose(Eigen::Translation3d(offset))), Pose::Identity(), p.getDouble("scale"));
+        local = transformed(transformed(m, Pose(Eigen::Translation3d(offset))), Pose::Identity(), p.scale);
       } else {
-        local = fitMesh(loadMesh(file), 0.5 * std::max(size.x(), size.y()), size.z(), p.getString("up") == "y");
+        local = fitMesh(loadMesh(file), 0.5 * std::max(size.x(), size.y()), size.z(), p.y_up);
       }
     } else if (shape == "box") {
       local = transformed(makeBox(size), at({0, 0, size.z() / 2}));
@@ -287,8 +301,8 @@ Scene loadSceneFile(const std::string& path) {
     } else {
       local = transformed(makeSphere(0.5, 32), at({0, 0, size.z() / 2}), size);
     }
-    const Pose T = at(p.getVector3("position"), p.getDouble("yaw_deg") * M_PI / 180.0);
-    SceneObject so{p.getString("name"), transformed(local, T), p.getBool("target")};
+    const Pose T = at(p.position, p.yaw_deg * M_PI / 180.0);
+    SceneObject so{p.name, transformed(local, T), p.target};
     if (so.is_target) {
       ++targets;
       const Box3d b = so.mesh.bounds();

@@ -3,7 +3,9 @@
 // Euclidean distance transform of the obstacle cells over the workspace (Felzenszwalb &
 // Huttenlocher's separable lower-envelope algorithm), so hill climbing and the 65,856-view grid
 // cost one lookup per view.
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <limits>
 #include <vector>
 
@@ -19,26 +21,25 @@ namespace vantage::collision_checker {
 
 class OctomapClearance : public CollisionChecker {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addDouble("clearance_m", -1.0, "minimum distance to any obstacle cell's centre; < 0: uav.radius_m").withUnit("m");
-    s.addBool("unknown_is_occupied", false, "treat never-observed cells as obstacles (conservative)");
-    s.addDouble("occupied_threshold", 0.5, "cells with P above this are obstacles").range(0.5, 1.0);
-    s.addDouble("segment_step_m", 0.0, "sampling of path segments; 0 = half the map resolution").atLeast(0).withUnit("m");
-    return s;
+  static void declareParameters(ParamBinder<OctomapClearance>& p) {
+    p.add("clearance_m", &OctomapClearance::clearance_param_,
+          "minimum distance to any obstacle cell's centre; < 0: uav.radius_m")
+        .withUnit("m");
+    p.add("unknown_is_occupied", &OctomapClearance::unknown_blocks_,
+          "treat never-observed cells as obstacles (conservative)");
+    p.add("occupied_threshold", &OctomapClearance::threshold_, "cells with P above this are obstacles").range(0.5, 1.0);
+    p.add("segment_step_m", &OctomapClearance::step_param_, "sampling of path segments; 0 = half the map resolution")
+        .atLeast(0)
+        .withUnit("m");
   }
-
-  void configure(MissionContext& ctx, const ParamSet& p) override {
+  void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;
-    clearance_ = p.getDouble("clearance_m") < 0 ? ctx.uav.radius_m : p.getDouble("clearance_m");
-    unknown_blocks_ = p.getBool("unknown_is_occupied");
-    threshold_ = p.getDouble("occupied_threshold");
-    step_ = p.getDouble("segment_step_m") > 0 ? p.getDouble("segment_step_m") : 0.5 * ctx.map->resolution();
-    revision_ = std::numeric_limits<std::uint64_t>::max();
+    clearance_ = clearance_param_ < 0 ? ctx.uav().radius_m : clearance_param_;
+    step_ = step_param_ > 0 ? step_param_ : 0.5 * ctx.map().resolution();
   }
 
-  bool isFree(const Eigen::Vector3d& p) override {
-    if (!ctx_->workspace.contains(p)) return false;
+  bool isFree(const Eigen::Vector3d& p) const override {
+    if (!ctx_->workspace().contains(p)) return false;
     refresh();
     int c[3];
     for (int a = 0; a < 3; ++a) {
@@ -49,7 +50,7 @@ class OctomapClearance : public CollisionChecker {
     return d2 * res_ * res_ > clearance_ * clearance_;
   }
 
-  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) override {
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
     const double len = (b - a).norm();
     const int steps = std::max(1, int(std::ceil(len / step_)));
     for (int i = 0; i <= steps; ++i)
@@ -58,14 +59,20 @@ class OctomapClearance : public CollisionChecker {
   }
 
  private:
-  // Rebuilds the distance field when the map changed. Squared distances in cells, between cell
-  // centres; the grid spans the workspace plus the clearance so walls outside still count.
-  void refresh() {
-    const WorldModel& map = *ctx_->map;
-    if (revision_ == map.revision()) return;
-    revision_ = map.revision();
+  // Rebuilds the distance field when the map changed (once, under the lock; queries from other
+  // threads wait). Squared distances in cells, between cell centres; the grid spans the
+  // workspace plus the clearance so walls outside still count.
+  void refresh() const {
+    const WorldModel& map = ctx_->map();
+    if (built_.load(std::memory_order_acquire) == map.revision() + 1) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (built_.load(std::memory_order_relaxed) == map.revision() + 1) return;
+    rebuild(map);
+    built_.store(map.revision() + 1, std::memory_order_release);
+  }
+  void rebuild(const WorldModel& map) const {
     res_ = map.resolution();
-    Box3d region = ctx_->workspace;
+    Box3d region = ctx_->workspace();
     region.extend(region.min() - Eigen::Vector3d::Constant(clearance_ + res_));
     region.extend(region.max() + Eigen::Vector3d::Constant(clearance_ + res_));
     long lo[3];
@@ -102,13 +109,17 @@ class OctomapClearance : public CollisionChecker {
     squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2]);
   }
 
-  MissionContext* ctx_ = nullptr;
-  double clearance_ = 0.2, threshold_ = 0.5, step_ = 0.0125, res_ = 0.025;
+  const PlanningContext* ctx_ = nullptr;
+  double clearance_param_ = -1.0, step_param_ = 0.0;
+  double clearance_ = 0.2, threshold_ = 0.5, step_ = 0.0125;
   bool unknown_blocks_ = false;
-  std::uint64_t revision_ = 0;
-  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
-  int n_[3] = {0, 0, 0};
-  std::vector<float> dist2_;
+  // The distance field, derived from the map at revision built_ - 1 (0: none yet).
+  mutable std::mutex mutex_;
+  mutable std::atomic<std::uint64_t> built_{0};
+  mutable double res_ = 0.025;
+  mutable Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  mutable int n_[3] = {0, 0, 0};
+  mutable std::vector<float> dist2_;
 };
 
 }  // namespace vantage::collision_checker

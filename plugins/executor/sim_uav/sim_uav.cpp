@@ -13,39 +13,39 @@ namespace vantage::executor {
 
 class SimUav : public Executor {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addString("positioning", "gps", "arrival error preset: gps (3 cm, 1 deg), mocap (1 mm, 0.1 deg), none, custom")
+  static void declareParameters(ParamBinder<SimUav>& p) {
+    p.add("positioning", &SimUav::positioning_,
+          "arrival error preset: gps (3 cm, 1 deg), mocap (1 mm, 0.1 deg), none, custom")
         .oneOf({"gps", "mocap", "none", "custom"});
-    s.addDouble("position_sigma_m", 0.03, "per-axis standard deviation of the arrival position (custom)")
-        .range(0, 10).withUnit("m");
-    s.addDouble("yaw_sigma_deg", 1.0, "standard deviation of the arrival yaw (custom)").range(0, 180).withUnit("deg");
-    s.addBool("depth_noise", true, "axial depth noise sigma(z) = a + b (z - c)^2");
-    s.addDouble("noise_a_m", 0.0012, "depth noise a").range(0, 1).withUnit("m");
-    s.addDouble("noise_b_per_m", 0.0019, "depth noise b").range(0, 1).withUnit("1/m");
-    s.addDouble("noise_c_m", 0.4, "depth noise c").range(0, 10).withUnit("m");
-    s.addBool("help_clouds", true, "capture a help cloud at every intermediate waypoint");
-    s.addInt("pixel_step", 1, "capture every N-th pixel (1 = full 640 x 480)").range(1, 64).withUnit("px");
-    return s;
+    p.add("position_sigma_m", &SimUav::custom_position_sigma_m_,
+          "per-axis standard deviation of the arrival position (custom)")
+        .range(0, 10)
+        .withUnit("m");
+    p.add("yaw_sigma_deg", &SimUav::custom_yaw_sigma_deg_, "standard deviation of the arrival yaw (custom)")
+        .range(0, 180)
+        .withUnit("deg");
+    p.add("depth_noise", &SimUav::depth_noise_, "axial depth noise sigma(z) = a + b (z - c)^2");
+    p.add("noise_a_m", &SimUav::noise_a_m_, "depth noise a").range(0, 1).withUnit("m");
+    p.add("noise_b_per_m", &SimUav::noise_b_per_m_, "depth noise b").range(0, 1).withUnit("1/m");
+    p.add("noise_c_m", &SimUav::noise_c_m_, "depth noise c").range(0, 10).withUnit("m");
+    p.add("help_clouds", &SimUav::help_, "capture a help cloud at every intermediate waypoint");
+    p.add("pixel_step", &SimUav::pixel_step_, "capture every N-th pixel (1 = full 640 x 480)").range(1, 64).withUnit("px");
   }
-
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.scene) throw PluginError("sim_uav needs a simulated scene");
+  void configure(const PlanningContext& ctx, const sim::Scene* scene) override {
+    if (!scene) throw PluginError("sim_uav renders its captures from a simulated scene; this mission has none (scene.name: none)");
     ctx_ = &ctx;
-    const std::string preset = p.getString("positioning");
-    if (preset == "gps") pos_sigma_ = 0.03, yaw_sigma_ = deg2rad(1.0);
-    else if (preset == "mocap") pos_sigma_ = 0.001, yaw_sigma_ = deg2rad(0.1);
-    else if (preset == "none") pos_sigma_ = 0.0, yaw_sigma_ = 0.0;
-    else pos_sigma_ = p.getDouble("position_sigma_m"), yaw_sigma_ = deg2rad(p.getDouble("yaw_sigma_deg"));
+    if (positioning_ == "gps") pos_sigma_ = 0.03, yaw_sigma_ = deg2rad(1.0);
+    else if (positioning_ == "mocap") pos_sigma_ = 0.001, yaw_sigma_ = deg2rad(0.1);
+    else if (positioning_ == "none") pos_sigma_ = 0.0, yaw_sigma_ = 0.0;
+    else pos_sigma_ = custom_position_sigma_m_, yaw_sigma_ = deg2rad(custom_yaw_sigma_deg_);
     sim::DepthNoise noise;
-    noise.enabled = p.getBool("depth_noise");
-    noise.a_m = p.getDouble("noise_a_m");
-    noise.b_per_m = p.getDouble("noise_b_per_m");
-    noise.c_m = p.getDouble("noise_c_m");
-    camera_ = std::make_unique<sim::DepthCamera>(*ctx.scene, ctx.camera, noise, int(p.getInt("pixel_step")));
-    help_ = p.getBool("help_clouds");
-    rng_ = ctx.rng("executor");
-    estimated_ = truth_ = ctx.uav.start;
+    noise.enabled = depth_noise_;
+    noise.a_m = noise_a_m_;
+    noise.b_per_m = noise_b_per_m_;
+    noise.c_m = noise_c_m_;
+    camera_ = std::make_unique<sim::DepthCamera>(*scene, ctx.camera(), noise, pixel_step_);
+    rng_ = ctx.rng(*this);
+    estimated_ = truth_ = ctx.uav().start;
   }
 
   View currentView() const override { return estimated_; }
@@ -58,7 +58,9 @@ class SimUav : public Executor {
       const View& w = waypoints[i];
       const double dist = (w.position_m - estimated_.position_m).norm();
       const double dyaw = std::abs(wrapAngle(w.yaw_rad - estimated_.yaw_rad));
-      res.flight_time_s += std::max(dist / ctx_->uav.max_speed_mps, dyaw / ctx_->uav.max_yaw_rate_radps);
+      const double leg_s = std::max(dist / ctx_->uav().max_speed_mps, dyaw / ctx_->uav().max_yaw_rate_radps);
+      res.flight_time_s += leg_s;
+      clock_s_ += leg_s;
       View arrived = w;
       arrived.position_m += pos_sigma_ * Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
       arrived.yaw_rad = wrapAngle(w.yaw_rad + yaw_sigma_ * g(rng_));
@@ -71,18 +73,24 @@ class SimUav : public Executor {
       c.kind = last ? CaptureKind::Main : CaptureKind::Help;
       c.iteration = iteration;
       c.view_commanded = w;
+      c.stamp_s = clock_s_;
       c.T_world_camera_estimated = estimated_.T_world_camera();
-      c.T_world_camera_true = truth_.T_world_camera();
-      c.points_camera = camera_->capture(c.T_world_camera_true, rng_);
+      c.points_camera = camera_->capture(truth_.T_world_camera(), rng_);
       res.captures.push_back(std::move(c));
+      res.true_poses.push_back(truth_.T_world_camera());
     }
     return res;
   }
 
-  void reset() override { estimated_ = truth_ = ctx_->uav.start; }
 
  private:
-  MissionContext* ctx_ = nullptr;
+  const PlanningContext* ctx_ = nullptr;
+  std::string positioning_ = "gps";
+  double custom_position_sigma_m_ = 0.03, custom_yaw_sigma_deg_ = 1.0;
+  bool depth_noise_ = true;
+  double noise_a_m_ = 0.0012, noise_b_per_m_ = 0.0019, noise_c_m_ = 0.4;
+  int pixel_step_ = 1;
+  double clock_s_ = 0.0;  // mission flight clock: the stamps of the captures
   std::unique_ptr<sim::DepthCamera> camera_;
   double pos_sigma_ = 0.03, yaw_sigma_ = 0.0;
   bool help_ = true;

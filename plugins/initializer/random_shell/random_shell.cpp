@@ -12,25 +12,25 @@ namespace vantage::initializer {
 
 class RandomShell : public Initializer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addInt("n", 24, "number of views").range(1, 100000);
-    s.addDouble("min_radius_m", 0.5, "inner radius of the shell").range(0.05, 100).withUnit("m");
-    s.addDouble("max_radius_m", 1.0, "outer radius of the shell").range(0.05, 100).withUnit("m");
-    s.addDouble("min_elevation_deg", 10.0, "lowest elevation above the centre").range(-90, 90).withUnit("deg");
-    s.addDouble("max_elevation_deg", 60.0, "highest elevation").range(-90, 90).withUnit("deg");
-    return s;
+  static void declareParameters(ParamBinder<RandomShell>& p) {
+    p.add("n", &RandomShell::n_, "number of views").range(1, 100000);
+    p.add("min_radius_m", &RandomShell::r0_, "inner radius of the shell").range(0.05, 100).withUnit("m");
+    p.add("max_radius_m", &RandomShell::r1_, "outer radius of the shell").range(0.05, 100).withUnit("m");
+    p.add("min_elevation_deg", &RandomShell::min_elevation_deg_, "lowest elevation above the centre")
+        .range(-90, 90)
+        .withUnit("deg");
+    p.add("max_elevation_deg", &RandomShell::max_elevation_deg_, "highest elevation").range(-90, 90).withUnit("deg");
+    p.require("min_radius_m <= max_radius_m", [](const RandomShell& s) { return s.r0_ <= s.r1_; }, &RandomShell::r0_,
+              &RandomShell::r1_);
+    p.require("min_elevation_deg <= max_elevation_deg",
+              [](const RandomShell& s) { return s.min_elevation_deg_ <= s.max_elevation_deg_; },
+              &RandomShell::min_elevation_deg_, &RandomShell::max_elevation_deg_);
   }
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    centre_ = ctx.target.object().center_m;
-    n_ = int(p.getInt("n"));
-    r0_ = p.getDouble("min_radius_m");
-    r1_ = p.getDouble("max_radius_m");
-    e0_ = std::sin(deg2rad(p.getDouble("min_elevation_deg")));
-    e1_ = std::sin(deg2rad(p.getDouble("max_elevation_deg")));
-    if (r1_ < r0_) throw ConfigError("random_shell: max_radius_m must be at least min_radius_m");
-    if (e1_ < e0_) throw ConfigError("random_shell: max_elevation_deg must be at least min_elevation_deg");
-    seed_rng_ = ctx.rng("initializer.random_shell");
+  void configure(const PlanningContext& ctx) override {
+    centre_ = ctx.target().object().center_m;
+    e0_ = std::sin(deg2rad(min_elevation_deg_));
+    e1_ = std::sin(deg2rad(max_elevation_deg_));
+    seed_rng_ = ctx.rng(*this);
   }
   std::vector<View> initialViews() override {
     std::mt19937_64 rng = seed_rng_;  // the same views on every call
@@ -48,7 +48,7 @@ class RandomShell : public Initializer {
  private:
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   int n_ = 24;
-  double r0_ = 0.5, r1_ = 1.0, e0_ = 0.17, e1_ = 0.87;
+  double r0_ = 0.5, r1_ = 1.0, min_elevation_deg_ = 10.0, max_elevation_deg_ = 60.0, e0_ = 0.17, e1_ = 0.87;
   std::mt19937_64 seed_rng_;
 };
 

@@ -12,22 +12,22 @@ namespace vantage::initializer {
 
 class ViewSphere : public Initializer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addInt("n", 24, "number of views").range(1, 100000);
-    s.addDouble("radius_m", 0.8, "distance from the target's centre").range(0.05, 100).withUnit("m");
-    s.addDouble("min_elevation_deg", 0.0, "lowest elevation above the centre's horizontal plane (-90: full sphere)")
-        .range(-90, 89).withUnit("deg");
-    s.addDouble("max_elevation_deg", 75.0, "highest elevation").range(-89, 90).withUnit("deg");
-    return s;
+  static void declareParameters(ParamBinder<ViewSphere>& p) {
+    p.add("n", &ViewSphere::n_, "number of views").range(1, 100000);
+    p.add("radius_m", &ViewSphere::r_, "distance from the target's centre").range(0.05, 100).withUnit("m");
+    p.add("min_elevation_deg", &ViewSphere::min_elevation_deg_,
+          "lowest elevation above the centre's horizontal plane (-90: full sphere)")
+        .range(-90, 89)
+        .withUnit("deg");
+    p.add("max_elevation_deg", &ViewSphere::max_elevation_deg_, "highest elevation").range(-89, 90).withUnit("deg");
+    p.require("min_elevation_deg < max_elevation_deg",
+              [](const ViewSphere& v) { return v.min_elevation_deg_ < v.max_elevation_deg_; },
+              &ViewSphere::min_elevation_deg_, &ViewSphere::max_elevation_deg_);
   }
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    centre_ = ctx.target.object().center_m;
-    n_ = int(p.getInt("n"));
-    r_ = p.getDouble("radius_m");
-    lo_ = std::sin(deg2rad(p.getDouble("min_elevation_deg")));
-    hi_ = std::sin(deg2rad(p.getDouble("max_elevation_deg")));
-    if (hi_ <= lo_) throw ConfigError("view_sphere: max_elevation_deg must exceed min_elevation_deg");
+  void configure(const PlanningContext& ctx) override {
+    centre_ = ctx.target().object().center_m;
+    lo_ = std::sin(deg2rad(min_elevation_deg_));
+    hi_ = std::sin(deg2rad(max_elevation_deg_));
   }
   std::vector<View> initialViews() override {
     // Uniform in z = sin(elevation) is uniform in area on the sphere (Archimedes).
@@ -45,7 +45,7 @@ class ViewSphere : public Initializer {
  private:
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   int n_ = 24;
-  double r_ = 0.8, lo_ = 0.0, hi_ = 0.97;
+  double r_ = 0.8, min_elevation_deg_ = 0.0, max_elevation_deg_ = 75.0, lo_ = 0.0, hi_ = 0.97;
 };
 
 }  // namespace vantage::initializer

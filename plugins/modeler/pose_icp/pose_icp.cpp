@@ -80,43 +80,38 @@ Eigen::Matrix4d alignToPriors(const std::vector<Pose>& refined, const std::vecto
 
 class PoseIcp : public Modeler {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addString("method", "gicp", "refinement: icp (point-to-point), gicp (generalized), none (pose prior only)")
+  static void declareParameters(ParamBinder<PoseIcp>& p) {
+    p.add("method", &PoseIcp::method_, "refinement: icp (point-to-point), gicp (generalized), none (pose prior only)")
         .oneOf({"icp", "gicp", "none"});
-    s.addBool("use_help_clouds", true, "register and fuse the help clouds too (more overlap between views)");
-    s.addDouble("crop_margin_m", 0.10, "clouds are cropped to the target volume grown by this").range(0, 10).withUnit("m");
-    s.addDouble("registration_voxel_m", 0.005, "voxel size of the clouds ICP aligns").range(1e-4, 1).withUnit("m");
-    s.addDouble("max_correspondence_m", 0.05, "ICP correspondence distance").range(1e-4, 10).withUnit("m");
-    s.addInt("max_iterations", 60, "ICP iterations per cloud").range(1, 10000);
-    s.addDouble("max_correction_m", 0.15, "a correction moving the cloud further than this is rejected (prior kept)")
-        .range(0, 10).withUnit("m");
-    s.addDouble("max_correction_deg", 10.0, "a correction rotating the cloud more than this is rejected (prior kept)")
-        .range(0, 180).withUnit("deg");
-    s.addDouble("model_voxel_m", 0.003, "voxel size of the fused model").range(1e-4, 1).withUnit("m");
-    s.addInt("outlier_neighbours", 16, "statistical outlier removal: neighbours (0 disables)").range(0, 1000);
-    s.addDouble("outlier_stddev", 2.0, "statistical outlier removal: std-dev multiplier").range(0.1, 100);
-    return s;
+    p.add("use_help_clouds", &PoseIcp::use_help_, "register and fuse the help clouds too (more overlap between views)");
+    p.add("crop_margin_m", &PoseIcp::margin_, "clouds are cropped to the target volume grown by this")
+        .range(0, 10)
+        .withUnit("m");
+    p.add("registration_voxel_m", &PoseIcp::reg_voxel_, "voxel size of the clouds ICP aligns").range(1e-4, 1).withUnit("m");
+    p.add("max_correspondence_m", &PoseIcp::max_corr_, "ICP correspondence distance").range(1e-4, 10).withUnit("m");
+    p.add("max_iterations", &PoseIcp::max_iter_, "ICP iterations per cloud").range(1, 10000);
+    p.add("max_correction_m", &PoseIcp::max_corr_m_,
+          "a correction moving the cloud further than this is rejected (prior kept)")
+        .range(0, 10)
+        .withUnit("m");
+    p.add("max_correction_deg", &PoseIcp::max_corr_deg_,
+          "a correction rotating the cloud more than this is rejected (prior kept)")
+        .range(0, 180)
+        .withUnit("deg");
+    p.add("model_voxel_m", &PoseIcp::model_voxel_, "voxel size of the fused model").range(1e-4, 1).withUnit("m");
+    p.add("outlier_neighbours", &PoseIcp::outlier_k_, "statistical outlier removal: neighbours (0 disables)")
+        .range(0, 1000);
+    p.add("outlier_stddev", &PoseIcp::outlier_std_, "statistical outlier removal: std-dev multiplier").range(0.1, 100);
   }
 
-  void configure(MissionContext& ctx, const ParamSet& p) override {
+  void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;
-    method_ = p.getString("method");
-    use_help_ = p.getBool("use_help_clouds");
-    margin_ = p.getDouble("crop_margin_m");
-    reg_voxel_ = float(p.getDouble("registration_voxel_m"));
-    max_corr_ = p.getDouble("max_correspondence_m");
-    max_iter_ = int(p.getInt("max_iterations"));
-    max_corr_m_ = p.getDouble("max_correction_m");
-    max_corr_rad_ = p.getDouble("max_correction_deg") * M_PI / 180.0;
-    model_voxel_ = float(p.getDouble("model_voxel_m"));
-    outlier_k_ = int(p.getInt("outlier_neighbours"));
-    outlier_std_ = p.getDouble("outlier_stddev");
+    max_corr_rad_ = max_corr_deg_ * M_PI / 180.0;
   }
 
   ModelResult build(const std::vector<Capture>& captures, const std::string& out_dir) override {
     ModelResult res;
-    Box3d region = ctx_->target.box();
+    Box3d region = ctx_->target().box();
     region.extend(region.min() - Eigen::Vector3d::Constant(margin_));
     region.extend(region.max() + Eigen::Vector3d::Constant(margin_));
     Cloud::Ptr model(new Cloud), model_ds(new Cloud);
@@ -179,24 +174,16 @@ class PoseIcp : public Modeler {
       progress.advance();
     }
     if (model->empty()) {
-      res.status = ModelResult::Status::Failed;
+      res.status = ModelStatus::Failed;
       res.message = "no captured point lies near the target";
       return res;
     }
     const Eigen::Matrix4d align = alignToPriors(refined_poses, used);
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      CloudRegistration& reg = res.registrations[k];
-      const Pose& truth = used[k]->T_world_camera_true;
-      const Pose& prior = used[k]->T_world_camera_estimated;
-      const Pose refined(Eigen::Matrix4d(align * refined_poses[k].matrix()));
-      reg.prior_error_m = (prior.translation() - truth.translation()).norm();
-      reg.refined_error_m = (refined.translation() - truth.translation()).norm();
-      reg.prior_error_rad = rotationAngle(prior.linear().transpose() * truth.linear());
-      reg.refined_error_rad = rotationAngle(refined.linear().transpose() * truth.linear());
-    }
+    for (std::size_t k = 0; k < used.size(); ++k)
+      res.registrations[k].T_world_camera_refined = Pose(Eigen::Matrix4d(align * refined_poses[k].matrix()));
     Cloud::Ptr aligned_model(new Cloud);
     pcl::transformPointCloud(*model, *aligned_model, Eigen::Matrix4f(align.cast<float>()));
-    Cloud::Ptr fused = crop(voxel(aligned_model, model_voxel_), ctx_->target.box());
+    Cloud::Ptr fused = crop(voxel(aligned_model, model_voxel_), ctx_->target().box());
     if (outlier_k_ > 0 && int(fused->size()) > outlier_k_) {
       Cloud::Ptr clean(new Cloud);
       pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
@@ -226,7 +213,8 @@ class PoseIcp : public Modeler {
     icp.setEuclideanFitnessEpsilon(1e-8);
   }
 
-  MissionContext* ctx_ = nullptr;
+  const PlanningContext* ctx_ = nullptr;
+  double max_corr_deg_ = 10.0;
   std::string method_ = "gicp";
   bool use_help_ = true;
   double margin_ = 0.1, max_corr_ = 0.05, outlier_std_ = 2.0;

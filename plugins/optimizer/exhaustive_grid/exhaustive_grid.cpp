@@ -2,28 +2,22 @@
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/progress.hpp"
-#include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/optimizer.hpp"
-#include "vantage/roles/scorer.hpp"
 
 namespace vantage::optimizer {
 
 class ExhaustiveGrid : public Optimizer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addInt("n", 14, "grid points per axis around each initial view (thesis: 14)").range(1, 200);
-    s.addDouble("step_m", 0.1, "grid spacing (thesis: 0.1)").range(1e-3, 10).withUnit("m");
-    s.addInt("batch", 4096, "views per scorer call (bounds memory; any size gives the same scores)").range(1, 1000000);
-    return s;
+  static void declareParameters(ParamBinder<ExhaustiveGrid>& p) {
+    p.add("n", &ExhaustiveGrid::n_, "grid points per axis around each initial view (thesis: 14)").range(1, 200);
+    p.add("step_m", &ExhaustiveGrid::step_, "grid spacing (thesis: 0.1)").range(1e-3, 10).withUnit("m");
+    p.add("batch", &ExhaustiveGrid::batch_, "views per scorer call (bounds memory; any size gives the same scores)")
+        .range(1, 1000000);
   }
 
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.scorer || !ctx.collision) throw PluginError("exhaustive_grid needs a scorer and a collision checker");
-    ctx_ = &ctx;
-    n_ = int(p.getInt("n"));
-    step_ = p.getDouble("step_m");
-    batch_ = std::size_t(p.getInt("batch"));
+  void configure(const PlanningContext&, Scorer& scorer, const CollisionChecker& collision) override {
+    scorer_ = &scorer;
+    collision_ = &collision;
   }
 
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
@@ -39,7 +33,7 @@ class ExhaustiveGrid : public Optimizer {
           for (int ix = 0; ix < n_; ++ix) {
             View v = initial[k];
             v.position_m += step_ * Eigen::Vector3d(ix - c, iy - c, iz - c);
-            const bool ok = ctx_->collision->isFree(v.position_m);
+            const bool ok = collision_->isFree(v.position_m);
             grid.push_back({v, 0.0, ok ? ViewKind::Grid : ViewKind::Rejected, int(k)});
           }
     std::vector<View> batch;
@@ -48,7 +42,7 @@ class ExhaustiveGrid : public Optimizer {
     Progress progress("exhaustive_grid: scoring", grid.size());
     auto flush = [&] {
       out.assign(batch.size(), 0.0);
-      ctx_->scorer->scoreBatch(batch, out);
+      scorer_->scoreBatch(batch, out);
       for (std::size_t i = 0; i < batch.size(); ++i) grid[index[i]].score = out[i];
       res.evaluations += batch.size();
       progress.advance(batch.size());
@@ -66,7 +60,7 @@ class ExhaustiveGrid : public Optimizer {
     for (const auto& g : grid)
       if (g.kind != ViewKind::Rejected && (!best || g.score > best->score)) best = &g;
     if (!best) {
-      res.status = OptimizerResult::Status::NoValidView;
+      res.status = OptimizerStatus::NoValidView;
       res.message = "every grid view collides";
       int seed = 0;
       for (std::size_t i = 1; i < scores.size(); ++i)
@@ -83,7 +77,8 @@ class ExhaustiveGrid : public Optimizer {
   }
 
  private:
-  MissionContext* ctx_ = nullptr;
+  Scorer* scorer_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
   int n_ = 14;
   double step_ = 0.1;
   std::size_t batch_ = 4096;

@@ -5,28 +5,22 @@
 
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
-#include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/optimizer.hpp"
-#include "vantage/roles/scorer.hpp"
 
 namespace vantage::optimizer {
 
 class HillClimb : public Optimizer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addDouble("step_m", 0.1, "distance to the six adjacent views (thesis: 0.1)").range(1e-3, 10).withUnit("m");
-    s.addInt("max_steps", 200, "upper bound on moves (a safety net; the climb ends at a local maximum)").range(1, 100000);
-    s.addBool("cache", true, "remember every evaluated position and never score it twice (§4.4.1)");
-    return s;
+  static void declareParameters(ParamBinder<HillClimb>& p) {
+    p.add("step_m", &HillClimb::step_, "distance to the six adjacent views (thesis: 0.1)").range(1e-3, 10).withUnit("m");
+    p.add("max_steps", &HillClimb::max_steps_, "upper bound on moves (a safety net; the climb ends at a local maximum)")
+        .range(1, 100000);
+    p.add("cache", &HillClimb::cache_, "remember every evaluated position and never score it twice (§4.4.1)");
   }
 
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.scorer || !ctx.collision) throw PluginError("hill_climb needs a scorer and a collision checker");
-    ctx_ = &ctx;
-    step_ = p.getDouble("step_m");
-    max_steps_ = int(p.getInt("max_steps"));
-    cache_ = p.getBool("cache");
+  void configure(const PlanningContext&, Scorer& scorer, const CollisionChecker& collision) override {
+    scorer_ = &scorer;
+    collision_ = &collision;
   }
 
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
@@ -61,7 +55,7 @@ class HillClimb : public Optimizer {
           continue;
         }
         const View v = viewAt(k);
-        if (!ctx_->collision->isFree(v.position_m)) {
+        if (!collision_->isFree(v.position_m)) {
           known[k] = -1.0;
           res.evaluated.push_back({v, 0.0, ViewKind::Rejected, seed});
           continue;
@@ -70,7 +64,7 @@ class HillClimb : public Optimizer {
         batch.push_back(v);
       }
       std::vector<double> out(batch.size());
-      if (!batch.empty()) ctx_->scorer->scoreBatch(batch, out);
+      if (!batch.empty()) scorer_->scoreBatch(batch, out);
       res.evaluations += batch.size();
       for (std::size_t i = 0; i < batch.size(); ++i) {
         known[keys[i]] = out[i];
@@ -92,7 +86,8 @@ class HillClimb : public Optimizer {
   }
 
  private:
-  MissionContext* ctx_ = nullptr;
+  Scorer* scorer_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
   double step_ = 0.1;
   int max_steps_ = 200;
   bool cache_ = true;

@@ -9,16 +9,15 @@
 
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
-#include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/optimizer.hpp"
-#include "vantage/roles/scorer.hpp"
 
 namespace vantage::optimizer {
 
 namespace {
-const std::map<std::string, nlopt::algorithm> kAlgorithms = {
-    {"cobyla", nlopt::LN_COBYLA},   {"bobyqa", nlopt::LN_BOBYQA},     {"neldermead", nlopt::LN_NELDERMEAD},
-    {"sbplx", nlopt::LN_SBPLX},     {"direct_l", nlopt::GN_DIRECT_L}, {"crs2", nlopt::GN_CRS2_LM}};
+// In the order the docs list them.
+const std::vector<std::pair<std::string, nlopt::algorithm>> kAlgorithms = {
+    {"cobyla", nlopt::LN_COBYLA}, {"bobyqa", nlopt::LN_BOBYQA},     {"neldermead", nlopt::LN_NELDERMEAD},
+    {"sbplx", nlopt::LN_SBPLX},   {"direct_l", nlopt::GN_DIRECT_L}, {"crs2", nlopt::GN_CRS2_LM}};
 
 const char* statusName(nlopt::result r) {
   switch (r) {
@@ -40,33 +39,29 @@ const char* statusName(nlopt::result r) {
 
 class Nlopt : public Optimizer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addString("algorithm", "cobyla", "NLopt algorithm: local cobyla, bobyqa, neldermead, sbplx; global direct_l, crs2")
-        .oneOf({"cobyla", "bobyqa", "neldermead", "sbplx", "direct_l", "crs2"});
-    s.addInt("max_evaluations", 150, "evaluation budget per step").range(1, 1000000);
-    s.addDouble("xtol_rel", 1e-3, "relative tolerance on the variables (0 disables)").range(0, 1);
-    s.addDouble("ftol_rel", 1e-5, "relative tolerance on the score (0 disables)").range(0, 1);
-    s.addDouble("half_extent_m", 0.6, "search box: +- this around the best initial view, per axis").range(1e-3, 100)
+  static void declareParameters(ParamBinder<Nlopt>& p) {
+    std::vector<std::pair<std::string, nlopt::algorithm>> algorithms(kAlgorithms.begin(), kAlgorithms.end());
+    p.choice("algorithm", &Nlopt::algorithm_, algorithms,
+             "NLopt algorithm: local cobyla, bobyqa, neldermead, sbplx; global direct_l, crs2");
+    p.add("max_evaluations", &Nlopt::max_eval_, "evaluation budget per step").range(1, 1000000);
+    p.add("xtol_rel", &Nlopt::xtol_, "relative tolerance on the variables (0 disables)").range(0, 1);
+    p.add("ftol_rel", &Nlopt::ftol_, "relative tolerance on the score (0 disables)").range(0, 1);
+    p.add("half_extent_m", &Nlopt::half_, "search box: +- this around the best initial view, per axis")
+        .range(1e-3, 100)
         .withUnit("m");
-    s.addDouble("initial_step_m", 0.1, "first step of the local algorithms").range(1e-4, 10).withUnit("m");
-    s.addBool("optimize_yaw", false, "also optimise the yaw (4 variables)");
-    s.addDouble("yaw_range_deg", 45.0, "with optimize_yaw: +- this around the seed's yaw").range(0, 180).withUnit("deg");
-    return s;
+    p.add("initial_step_m", &Nlopt::step_, "first step of the local algorithms").range(1e-4, 10).withUnit("m");
+    p.add("optimize_yaw", &Nlopt::yaw_, "also optimise the yaw (4 variables)");
+    p.add("yaw_range_deg", &Nlopt::yaw_range_deg_, "with optimize_yaw: +- this around the seed's yaw")
+        .range(0, 180)
+        .withUnit("deg");
   }
-
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.scorer || !ctx.collision) throw PluginError("nlopt needs a scorer and a collision checker");
-    ctx_ = &ctx;
-    algorithm_name_ = p.getString("algorithm");
-    algorithm_ = kAlgorithms.at(algorithm_name_);
-    max_eval_ = int(p.getInt("max_evaluations"));
-    xtol_ = p.getDouble("xtol_rel");
-    ftol_ = p.getDouble("ftol_rel");
-    half_ = p.getDouble("half_extent_m");
-    step_ = p.getDouble("initial_step_m");
-    yaw_ = p.getBool("optimize_yaw");
-    yaw_range_ = deg2rad(p.getDouble("yaw_range_deg"));
+  void configure(const PlanningContext& ctx, Scorer& scorer, const CollisionChecker& collision) override {
+    scorer_ = &scorer;
+    collision_ = &collision;
+    yaw_range_ = deg2rad(yaw_range_deg_);
+    for (const auto& [name, a] : kAlgorithms)
+      if (a == algorithm_) algorithm_name_ = name;
+    seed_source_ = ctx.seedFor(*this);
   }
 
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
@@ -88,7 +83,9 @@ class Nlopt : public Optimizer {
     if (xtol_ > 0) opt.set_xtol_rel(xtol_);
     if (ftol_ > 0) opt.set_ftol_rel(ftol_);
     opt.set_initial_step(dx);
-    nlopt::srand(ctx_->seed);  // CRS2 draws random points: reproducible from the run's seed
+    // CRS2 draws random points from NLopt's process-wide generator: seeded per step from the
+    // mission's seed and this instance, so every mission (and step) is reproducible.
+    nlopt::srand(seed_source_ + std::uint64_t(steps_++));
     double f = 0.0;
     std::string status;
     try {
@@ -112,18 +109,22 @@ class Nlopt : public Optimizer {
     View v = self->seed_;
     v.position_m += Eigen::Vector3d(x[0], x[1], x[2]);
     if (x.size() > 3) v.yaw_rad = wrapAngle(v.yaw_rad + x[3]);
-    if (!self->ctx_->collision->isFree(v.position_m)) {
+    if (!self->collision_->isFree(v.position_m)) {
       res.evaluated.push_back({v, 0.0, ViewKind::Rejected, res.seed_index});
       return -1.0;  // the penalty: below every feasible score
     }
-    const double s = self->ctx_->scorer->score(v);
+    const double s = self->scorer_->score(v);
     ++res.evaluations;
     res.evaluated.push_back({v, s, ViewKind::Sample, res.seed_index});
     if (s > res.best_score) res.best = v, res.best_score = s;
     return s;
   }
 
-  MissionContext* ctx_ = nullptr;
+  Scorer* scorer_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
+  std::uint64_t seed_source_ = 1;
+  int steps_ = 0;
+  double yaw_range_deg_ = 45.0;
   std::string algorithm_name_ = "cobyla";
   nlopt::algorithm algorithm_ = nlopt::LN_COBYLA;
   int max_eval_ = 150;

@@ -5,8 +5,8 @@ namespace vantage::optimizer {
 
 class None : public Optimizer {
  public:
-  static ParamSchema declareParameters() { return {}; }
-  void configure(MissionContext&, const ParamSet&) override {}
+  static void declareParameters(ParamBinder<None>&) {}
+  void configure(const PlanningContext&, Scorer&, const CollisionChecker&) override {}
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
     OptimizerResult r;
     r.seed_index = bestIndex(scores);

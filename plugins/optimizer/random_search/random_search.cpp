@@ -4,28 +4,26 @@
 
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
-#include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/optimizer.hpp"
-#include "vantage/roles/scorer.hpp"
 
 namespace vantage::optimizer {
 
 class RandomSearch : public Optimizer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addInt("budget", 200, "views sampled per step").range(1, 10000000);
-    s.addDouble("half_extent_m", 0.6, "samples lie within +- this of the seed view per axis").range(0, 100).withUnit("m");
-    s.addDouble("yaw_range_deg", 0.0, "yaw sampled within +- this of the seed's (0: kept)").range(0, 180).withUnit("deg");
-    return s;
+  static void declareParameters(ParamBinder<RandomSearch>& p) {
+    p.add("budget", &RandomSearch::budget_, "views sampled per step").range(1, 10000000);
+    p.add("half_extent_m", &RandomSearch::half_, "samples lie within +- this of the seed view per axis")
+        .range(0, 100)
+        .withUnit("m");
+    p.add("yaw_range_deg", &RandomSearch::yaw_range_deg_, "yaw sampled within +- this of the seed's (0: kept)")
+        .range(0, 180)
+        .withUnit("deg");
   }
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.scorer || !ctx.collision) throw PluginError("random_search needs a scorer and a collision checker");
-    ctx_ = &ctx;
-    budget_ = std::size_t(p.getInt("budget"));
-    half_ = p.getDouble("half_extent_m");
-    yaw_ = deg2rad(p.getDouble("yaw_range_deg"));
-    rng_ = ctx.rng("optimizer.random_search");
+  void configure(const PlanningContext& ctx, Scorer& scorer, const CollisionChecker& collision) override {
+    scorer_ = &scorer;
+    collision_ = &collision;
+    yaw_ = deg2rad(yaw_range_deg_);
+    rng_ = ctx.rng(*this);
   }
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
     OptimizerResult r;
@@ -38,11 +36,11 @@ class RandomSearch : public Optimizer {
       View v = r.best;
       v.position_m += half_ * Eigen::Vector3d(u(rng_), u(rng_), u(rng_));
       v.yaw_rad = wrapAngle(v.yaw_rad + yaw_ * u(rng_));
-      if (ctx_->collision->isFree(v.position_m)) batch.push_back(v);
+      if (collision_->isFree(v.position_m)) batch.push_back(v);
       else r.evaluated.push_back({v, 0.0, ViewKind::Rejected, r.seed_index});
     }
     std::vector<double> out(batch.size());
-    if (!batch.empty()) ctx_->scorer->scoreBatch(batch, out);
+    if (!batch.empty()) scorer_->scoreBatch(batch, out);
     r.evaluations = batch.size();
     for (std::size_t i = 0; i < batch.size(); ++i) {
       r.evaluated.push_back({batch[i], out[i], ViewKind::Sample, r.seed_index});
@@ -52,9 +50,10 @@ class RandomSearch : public Optimizer {
   }
 
  private:
-  MissionContext* ctx_ = nullptr;
+  Scorer* scorer_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
   std::size_t budget_ = 200;
-  double half_ = 0.6, yaw_ = 0.0;
+  double half_ = 0.6, yaw_range_deg_ = 0.0, yaw_ = 0.0;
   std::mt19937_64 rng_;
 };
 

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "vantage/context.hpp"
-#include "vantage/errors.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/path_planner.hpp"
 
@@ -13,19 +12,14 @@ namespace vantage::path_planner {
 
 class CircularWaypoints : public PathPlanner {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addString("on_collision", "skip", "a circle waypoint that collides is skipped, or the plan fails")
-        .oneOf({"skip", "fail"});
-    s.addBool("check_segments", true, "check every straight segment with the collision checker");
-    return s;
+  static void declareParameters(ParamBinder<CircularWaypoints>& p) {
+    p.choice("on_collision", &CircularWaypoints::skip_, {{"skip", true}, {"fail", false}},
+             "a circle waypoint that collides is skipped, or the plan fails");
+    p.add("check_segments", &CircularWaypoints::check_segments_, "check every straight segment with the collision checker");
   }
-
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.collision) throw PluginError("circular_waypoints needs a collision checker");
+  void configure(const PlanningContext& ctx, const CollisionChecker& collision) override {
     ctx_ = &ctx;
-    skip_ = p.getString("on_collision") == "skip";
-    check_segments_ = p.getBool("check_segments");
+    collision_ = &collision;
   }
 
   PlanResult plan(const PlanRequest& req) override {
@@ -38,10 +32,10 @@ class CircularWaypoints : public PathPlanner {
  private:
   PlanResult planImpl(const PlanRequest& req) {
     PlanResult res;
-    const auto& circle = ctx_->initial_views;
-    CollisionChecker& cc = *ctx_->collision;
+    const auto& circle = ctx_->initialViews();
+    const CollisionChecker& cc = *collision_;
     if (!cc.isFree(req.goal.position_m)) {
-      res.status = PlanResult::Status::InvalidGoal;
+      res.status = PlanStatus::InvalidGoal;
       res.message = "the goal view collides or lies outside the workspace";
       return res;
     }
@@ -69,7 +63,7 @@ class CircularWaypoints : public PathPlanner {
                                                               w.position_m));
         if (!ok) {
           if (skip_) continue;
-          res.status = PlanResult::Status::Blocked;
+          res.status = PlanStatus::Blocked;
           res.message = "circle waypoint " + std::to_string(((from + dir * s) % n + n) % n) + " collides or is unreachable";
           return res;
         }
@@ -78,7 +72,7 @@ class CircularWaypoints : public PathPlanner {
     }
     if (check_segments_ &&
         !cc.isSegmentFree(wps.empty() ? req.start.position_m : wps.back().position_m, req.goal.position_m)) {
-      res.status = PlanResult::Status::Blocked;
+      res.status = PlanStatus::Blocked;
       res.message = "the last leg to the goal collides";
       return res;
     }
@@ -88,7 +82,8 @@ class CircularWaypoints : public PathPlanner {
     return res;
   }
 
-  MissionContext* ctx_ = nullptr;
+  const PlanningContext* ctx_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
   bool skip_ = true, check_segments_ = true;
 };
 

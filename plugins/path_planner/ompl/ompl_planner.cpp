@@ -37,7 +37,8 @@ Eigen::Vector3d positionOf(const ob::State* s) {
 // is configured), so an OMPL path passes exactly the check the rest of Vantage applies.
 class CheckerMotionValidator : public ob::MotionValidator {
  public:
-  CheckerMotionValidator(const ob::SpaceInformationPtr& si, CollisionChecker& cc) : ob::MotionValidator(si), cc_(cc) {}
+  CheckerMotionValidator(const ob::SpaceInformationPtr& si, const CollisionChecker& cc)
+      : ob::MotionValidator(si), cc_(cc) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     if (!si_->isValid(b)) {
       ++invalid_;
@@ -64,59 +65,59 @@ class CheckerMotionValidator : public ob::MotionValidator {
   }
 
  private:
-  CollisionChecker& cc_;
+  const CollisionChecker& cc_;
 };
+
+// OMPL seeds every generator it creates from one process-wide seed generator. Re-seeding it
+// before each plan makes every plan a function of the mission's seed, whatever ran before in the
+// process (OMPL logs an error when re-seeded after first use; it is expected here, so muted).
+void seedOmpl(std::uint64_t seed) {
+  const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291ULL) + 1);
+  ompl::msg::setLogLevel(level);
+}
 }  // namespace
 
 class Ompl : public PathPlanner {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addString("planner", "rrt_connect", "OMPL planner")
+  static void declareParameters(ParamBinder<Ompl>& p) {
+    p.add("planner", &Ompl::planner_, "OMPL planner")
         .oneOf({"rrt", "rrt_connect", "rrt_star", "prm_star", "bit_star", "informed_rrt_star"});
-    s.addDouble("time_limit_s", 1.0, "planning time limit").range(1e-3, 600).withUnit("s");
-    s.addBool("stop_at_first_solution", true, "stop when a path is found (reproducible); false: optimise until the limit");
-    s.addDouble("range_m", 0.0, "extension step of the tree planners; 0 = OMPL's default").atLeast(0).withUnit("m");
-    s.addDouble("check_resolution_m", 0.02, "OMPL's state sampling resolution along motions (the collision checker "
-                                            "decides each motion)").range(1e-4, 10).withUnit("m");
-    s.addBool("simplify", true, "shortcut and smooth the path (OMPL's PathSimplifier)");
-    s.addDouble("yaw_weight_m", 0.1, "metres of path one radian of turning counts as").range(1e-4, 100).withUnit("m/rad");
-    return s;
+    p.add("time_limit_s", &Ompl::time_, "planning time limit").range(1e-3, 600).withUnit("s");
+    p.add("stop_at_first_solution", &Ompl::first_,
+          "stop when a path is found (reproducible); false: optimise until the limit");
+    p.add("range_m", &Ompl::range_, "extension step of the tree planners; 0 = OMPL's default").atLeast(0).withUnit("m");
+    p.add("check_resolution_m", &Ompl::check_,
+          "OMPL's state sampling resolution along motions (the collision checker decides each motion)")
+        .range(1e-4, 10)
+        .withUnit("m");
+    p.add("simplify", &Ompl::simplify_, "shortcut and smooth the path (OMPL's PathSimplifier)");
+    p.add("yaw_weight_m", &Ompl::yaw_w_, "metres of path one radian of turning counts as")
+        .range(1e-4, 100)
+        .withUnit("m/rad");
   }
-
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.collision) throw PluginError("ompl needs a collision checker");
-    if (ctx.workspace.isEmpty()) throw PluginError("ompl needs a workspace");
+  void configure(const PlanningContext& ctx, const CollisionChecker& collision) override {
+    if (ctx.workspace().isEmpty()) throw PluginError("ompl needs a workspace");
     ctx_ = &ctx;
-    planner_ = p.getString("planner");
-    time_ = p.getDouble("time_limit_s");
-    first_ = p.getBool("stop_at_first_solution");
-    range_ = p.getDouble("range_m");
-    check_ = p.getDouble("check_resolution_m");
-    simplify_ = p.getBool("simplify");
-    yaw_w_ = p.getDouble("yaw_weight_m");
+    collision_ = &collision;
+    seed_ = ctx.seedFor(*this);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    // OMPL seeds every planner from one process-wide generator that can be seeded only before its
-    // first use: the first mission of a process is reproducible, later ones in it are not.
-    static bool seeded = false;
-    if (!seeded) {
-      ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(ctx.seed ? ctx.seed : 1));
-      seeded = true;
-    }
   }
 
   PlanResult plan(const PlanRequest& req) override {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult r;
-    CollisionChecker& cc = *ctx_->collision;
+    const CollisionChecker& cc = *collision_;
+    seedOmpl(seed_ + plans_++);
     if (!cc.isFree(req.goal.position_m)) {
-      r.status = PlanResult::Status::InvalidGoal;
+      r.status = PlanStatus::InvalidGoal;
       r.message = "the goal view collides or lies outside the workspace";
       return r;
     }
     auto space = std::make_shared<ob::RealVectorStateSpace>(4);
     ob::RealVectorBounds bounds(4);
-    for (int a = 0; a < 3; ++a) bounds.setLow(a, ctx_->workspace.min()[a]), bounds.setHigh(a, ctx_->workspace.max()[a]);
+    for (int a = 0; a < 3; ++a) bounds.setLow(a, ctx_->workspace().min()[a]), bounds.setHigh(a, ctx_->workspace().max()[a]);
     bounds.setLow(3, -kPi * yaw_w_);
     bounds.setHigh(3, kPi * yaw_w_);
     space->setBounds(bounds);
@@ -155,15 +156,15 @@ class Ompl : public PathPlanner {
     try {
       status = ss.solve(ptc);
     } catch (const std::exception& e) {
-      r.status = PlanResult::Status::Blocked;
+      r.status = PlanStatus::Blocked;
       r.message = std::string("OMPL ") + planner_ + " failed: " + e.what();
       return r;
     }
     r.message = std::string("OMPL ") + planner_ + ": " + status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       r.status = status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
-                     ? PlanResult::Status::Timeout
-                     : PlanResult::Status::Blocked;
+                     ? PlanStatus::Timeout
+                     : PlanStatus::Blocked;
       r.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return r;
     }
@@ -182,7 +183,9 @@ class Ompl : public PathPlanner {
   }
 
  private:
-  MissionContext* ctx_ = nullptr;
+  const PlanningContext* ctx_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
+  std::uint64_t seed_ = 1, plans_ = 0;
   std::string planner_ = "rrt_connect";
   double time_ = 1.0, range_ = 0.0, check_ = 0.02, yaw_w_ = 0.1;
   bool first_ = true, simplify_ = true;

@@ -2,7 +2,6 @@
 #include <chrono>
 
 #include "vantage/context.hpp"
-#include "vantage/errors.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/path_planner.hpp"
 
@@ -10,19 +9,16 @@ namespace vantage::path_planner {
 
 class StraightLine : public PathPlanner {
  public:
-  static ParamSchema declareParameters() { return {}; }
-  void configure(MissionContext& ctx, const ParamSet&) override {
-    if (!ctx.collision) throw PluginError("straight_line needs a collision checker");
-    ctx_ = &ctx;
-  }
+  static void declareParameters(ParamBinder<StraightLine>&) {}
+  void configure(const PlanningContext&, const CollisionChecker& collision) override { collision_ = &collision; }
   PlanResult plan(const PlanRequest& req) override {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult r;
-    if (!ctx_->collision->isFree(req.goal.position_m)) {
-      r.status = PlanResult::Status::InvalidGoal;
+    if (!collision_->isFree(req.goal.position_m)) {
+      r.status = PlanStatus::InvalidGoal;
       r.message = "the goal view collides or lies outside the workspace";
-    } else if (!ctx_->collision->isSegmentFree(req.start.position_m, req.goal.position_m)) {
-      r.status = PlanResult::Status::Blocked;
+    } else if (!collision_->isSegmentFree(req.start.position_m, req.goal.position_m)) {
+      r.status = PlanStatus::Blocked;
       r.message = "the straight segment to the goal collides";
     } else {
       r.waypoints = {req.goal};
@@ -33,7 +29,7 @@ class StraightLine : public PathPlanner {
   }
 
  private:
-  MissionContext* ctx_ = nullptr;
+  const CollisionChecker* collision_ = nullptr;
 };
 
 }  // namespace vantage::path_planner

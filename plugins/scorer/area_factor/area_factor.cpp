@@ -16,23 +16,21 @@ double areaFactor(double x, double alpha) {
 
 class AreaFactor : public RayCastingScorer<AreaFactor> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addDouble("occupied_share", 0.2, "desired share of rays that reach visible known surface (alpha_occ)").range(0.01, 0.99);
-    s.addDouble("occplane_share", 0.8, "desired share of rays that reach the unknown boundary (alpha_occplane)")
+  static void declareParameters(ParamBinder<AreaFactor>& p) {
+    p.add("occupied_share", &AreaFactor::a_occ_, "desired share of rays that reach visible known surface (alpha_occ)")
         .range(0.01, 0.99);
-    s.addDouble("occplane_distance_m", 0.0, "unknown cells this close to an occupied one form the boundary; 0 = one "
-                                            "cell diagonal").range(0, 10).withUnit("m");
-    declareSurfaceThreshold(s);
-    declareRayParameters(s);
-    return s;
+    p.add("occplane_share", &AreaFactor::a_plane_,
+          "desired share of rays that reach the unknown boundary (alpha_occplane)")
+        .range(0.01, 0.99);
+    p.add("occplane_distance_m", &AreaFactor::occplane_distance_m_,
+          "unknown cells this close to an occupied one form the boundary; 0 = one cell diagonal")
+        .range(0, 10)
+        .withUnit("m");
+    declareSurfaceThreshold(p);
+    declareRayParameters(p);
   }
-  void configureKernel(MissionContext& ctx, const ParamSet& p) {
-    a_occ_ = p.getDouble("occupied_share");
-    surface_ = surfaceThreshold(p);
-    a_plane_ = p.getDouble("occplane_share");
-    plane_d_ = float(p.getDouble("occplane_distance_m") > 0 ? p.getDouble("occplane_distance_m")
-                                                            : std::sqrt(3.0) * ctx.map->resolution() + 1e-6);
+  void configureKernel(const PlanningContext& ctx) {
+    plane_d_ = float(occplane_distance_m_ > 0 ? occplane_distance_m_ : std::sqrt(3.0) * ctx.map().resolution() + 1e-6);
   }
   void prepare(const OccupancyGrid& grid) { dist_ = distanceToOccupied(grid, surface_); }
 
@@ -67,8 +65,8 @@ class AreaFactor : public RayCastingScorer<AreaFactor> {
   Kernel kernel() const { return {surface_, plane_d_, dist_.data(), a_occ_, a_plane_}; }
 
  private:
-  double a_occ_ = 0.2, a_plane_ = 0.8;
-  float plane_d_ = 0.05f, surface_ = 0.5f;
+  double a_occ_ = 0.2, a_plane_ = 0.8, occplane_distance_m_ = 0.0;
+  float plane_d_ = 0.05f;
   std::vector<float> dist_;
 };
 

@@ -5,14 +5,10 @@ namespace vantage::scorer {
 
 class AverageEntropy : public RayCastingScorer<AverageEntropy> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    declareSurfaceThreshold(s);
-    declareRayParameters(s);
-    return s;
+  static void declareParameters(ParamBinder<AverageEntropy>& p) {
+    declareSurfaceThreshold(p);
+    declareRayParameters(p);
   }
-  void configureKernel(MissionContext&, const ParamSet& p) { surface_ = surfaceThreshold(p); }
-
   struct Kernel {
     float surface;
     double ray_h = 0.0, total_h = 0.0;
@@ -32,9 +28,6 @@ class AverageEntropy : public RayCastingScorer<AverageEntropy> {
     double finishView(double) { return total_n ? total_h / double(total_n) : 0.0; }
   };
   Kernel kernel() const { return {surface_}; }
-
- private:
-  float surface_ = 0.5f;
 };
 
 }  // namespace vantage::scorer

@@ -5,12 +5,7 @@ namespace vantage::scorer {
 
 class Entropy : public RayCastingScorer<Entropy> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    declareRayParameters(s);
-    return s;
-  }
-  void configureKernel(MissionContext&, const ParamSet&) {}
+  static void declareParameters(ParamBinder<Entropy>& p) { declareRayParameters(p); }
   auto kernel() const { return voxelKernel([](float p) { return occupancyEntropy(p); }); }
 };
 

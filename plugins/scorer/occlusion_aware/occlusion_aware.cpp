@@ -3,32 +3,19 @@
 
 namespace vantage::scorer {
 
-class OcclusionAware : public RayCastingScorer<OcclusionAware> {
+class OcclusionAware : public VisibilityScorer<OcclusionAware> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    declareVisibility(s);
-    declareRayParameters(s);
-    return s;
+  static void declareParameters(ParamBinder<OcclusionAware>& p) {
+    declareVisibility(p);
+    declareRayParameters(p);
   }
-  void configureKernel(MissionContext&, const ParamSet& p) { legacy_ = legacyVisibility(p); }
-
-  struct Kernel {
-    bool legacy;
-    double vis = 1.0;
-    void beginRay() { vis = 1.0; }
-    double cell(std::size_t, float p, bool counted) {
-      const double g = counted ? vis * occupancyEntropy(p) : 0.0;
-      vis *= visibilityFactor(p, legacy);
-      return g;
+  struct Gain {
+    void beginRay() {}
+    double operator()(std::size_t, float p, bool counted, double vis) const {
+      return counted ? vis * occupancyEntropy(p) : 0.0;
     }
-    double endRay(bool) { return 0.0; }
-    double finishView(double s) { return s; }
   };
-  Kernel kernel() const { return {legacy_}; }
-
- private:
-  bool legacy_ = false;
+  Gain gain() const { return {}; }
 };
 
 }  // namespace vantage::scorer

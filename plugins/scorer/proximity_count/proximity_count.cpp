@@ -4,44 +4,30 @@
 
 namespace vantage::scorer {
 
-class ProximityCount : public RayCastingScorer<ProximityCount> {
+class ProximityCount : public VisibilityScorer<ProximityCount> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addDouble("max_distance_m", 0.1, "unknown cells farther than this from any occupied cell count nothing")
-        .range(1e-3, 10).withUnit("m");
-    declareVisibility(s);
-    declareSurfaceThreshold(s);
-    declareRayParameters(s);
-    return s;
-  }
-  void configureKernel(MissionContext&, const ParamSet& p) {
-    legacy_ = legacyVisibility(p);
-    d_max_ = float(p.getDouble("max_distance_m"));
-    surface_ = surfaceThreshold(p);
+  static void declareParameters(ParamBinder<ProximityCount>& p) {
+    p.add("max_distance_m", &ProximityCount::d_max_, "unknown cells farther than this from any occupied cell count nothing")
+        .range(1e-3, 10)
+        .withUnit("m");
+    declareVisibility(p);
+    declareSurfaceThreshold(p);
+    declareRayParameters(p);
   }
   void prepare(const OccupancyGrid& grid) { dist_ = distanceToOccupied(grid, surface_); }
-
-  struct Kernel {
-    bool legacy;
+  struct Gain {
     float d_max;
     const float* dist;
-    double vis = 1.0;
-    void beginRay() { vis = 1.0; }
-    double cell(std::size_t idx, float p, bool counted) {
-      double g = 0.0;
-      if (counted && isUnknown(p) && idx != kNoCell && dist[idx] < d_max) g = vis * (1.0 - dist[idx] / d_max);
-      vis *= visibilityFactor(p, legacy);
-      return g;
+    void beginRay() {}
+    double operator()(std::size_t idx, float p, bool counted, double vis) const {
+      if (counted && isUnknown(p) && idx != kNoCell && dist[idx] < d_max) return vis * (1.0 - dist[idx] / d_max);
+      return 0.0;
     }
-    double endRay(bool) { return 0.0; }
-    double finishView(double s) { return s; }
   };
-  Kernel kernel() const { return {legacy_, d_max_, dist_.data()}; }
+  Gain gain() const { return {d_max_, dist_.data()}; }
 
  private:
-  bool legacy_ = false;
-  float d_max_ = 0.1f, surface_ = 0.5f;
+  float d_max_ = 0.1f;
   std::vector<float> dist_;
 };
 

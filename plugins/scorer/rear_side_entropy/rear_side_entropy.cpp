@@ -4,41 +4,26 @@
 
 namespace vantage::scorer {
 
-class RearSideEntropy : public RayCastingScorer<RearSideEntropy> {
+class RearSideEntropy : public VisibilityScorer<RearSideEntropy> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    declareVisibility(s);
-    declareSurfaceThreshold(s);
-    declareRayParameters(s);
-    return s;
+  static void declareParameters(ParamBinder<RearSideEntropy>& p) {
+    declareVisibility(p);
+    declareSurfaceThreshold(p);
+    declareRayParameters(p);
   }
-  void configureKernel(MissionContext&, const ParamSet& p) {
-    legacy_ = legacyVisibility(p);
-    surface_ = surfaceThreshold(p);
-  }
-
-  struct Kernel {
-    bool legacy;
+  struct Gain {
     float surface;
-    double vis = 1.0, run = 0.0;  // entropy of the current run of unknown counted cells
-    void beginRay() { vis = 1.0, run = 0.0; }
-    double cell(std::size_t, float p, bool counted) {
+    double run = 0.0;  // entropy of the current run of unknown counted cells
+    void beginRay() { run = 0.0; }
+    double operator()(std::size_t, float p, bool counted, double vis) {
       double g = 0.0;
-      if (p > surface) g = run, run = 0.0;                // the run ends on a surface: it counts
+      if (p > surface) g = run, run = 0.0;  // the run ends on a surface: it counts
       else if (counted && isUnknown(p)) run += vis * occupancyEntropy(p);
-      else run = 0.0;                                     // a known cell breaks the run
-      vis *= visibilityFactor(p, legacy);
+      else run = 0.0;  // a known cell breaks the run
       return g;
     }
-    double endRay(bool) { return 0.0; }
-    double finishView(double s) { return s; }
   };
-  Kernel kernel() const { return {legacy_, surface_}; }
-
- private:
-  bool legacy_ = false;
-  float surface_ = 0.5f;
+  Gain gain() const { return {surface_}; }
 };
 
 }  // namespace vantage::scorer

@@ -4,41 +4,26 @@
 
 namespace vantage::scorer {
 
-class RearSideVoxel : public RayCastingScorer<RearSideVoxel> {
+class RearSideVoxel : public VisibilityScorer<RearSideVoxel> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    declareVisibility(s);
-    declareSurfaceThreshold(s);
-    declareRayParameters(s);
-    return s;
+  static void declareParameters(ParamBinder<RearSideVoxel>& p) {
+    declareVisibility(p);
+    declareSurfaceThreshold(p);
+    declareRayParameters(p);
   }
-  void configureKernel(MissionContext&, const ParamSet& p) {
-    legacy_ = legacyVisibility(p);
-    surface_ = surfaceThreshold(p);
-  }
-
-  struct Kernel {
-    bool legacy;
+  struct Gain {
     float surface;
-    double vis = 1.0, prev_vis = 0.0;
+    double prev_vis = 0.0;
     bool prev_unknown = false;  // the previous cell was unknown and counted
-    void beginRay() { vis = 1.0, prev_unknown = false; }
-    double cell(std::size_t, float p, bool counted) {
+    void beginRay() { prev_unknown = false; }
+    double operator()(std::size_t, float p, bool counted, double vis) {
       const double g = (p > surface && prev_unknown) ? prev_vis : 0.0;
       prev_unknown = counted && isUnknown(p);
       prev_vis = vis;
-      vis *= visibilityFactor(p, legacy);
       return g;
     }
-    double endRay(bool) { return 0.0; }
-    double finishView(double s) { return s; }
   };
-  Kernel kernel() const { return {legacy_, surface_}; }
-
- private:
-  bool legacy_ = false;
-  float surface_ = 0.5f;
+  Gain gain() const { return {surface_}; }
 };
 
 }  // namespace vantage::scorer

@@ -3,43 +3,36 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vantage/context.hpp"
 #include "vantage/errors.hpp"
-#include "vantage/registry.hpp"
-#include "vantage/roles/executor.hpp"
 #include "vantage/roles/scorer.hpp"
 
 namespace vantage::scorer {
 
 class Robust : public Scorer {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    s.addPlugin("inner", int(Role::Scorer), "gaussian", "the scorer to make robust, with its parameters");
-    s.addInt("samples", 8, "pose samples K per view (the same K offsets for every view)").range(1, 1000);
-    s.addString("statistic", "mean", "mean of the K scores, or their quantile").oneOf({"mean", "quantile"});
-    s.addDouble("quantile", 0.2, "with statistic: quantile, e.g. 0.2 = a score 80 % of arrivals beat").range(0, 1);
-    s.addDouble("position_sigma_m", -1.0, "per-axis position error; < 0: the executor's error model").withUnit("m");
-    s.addDouble("yaw_sigma_deg", -1.0, "yaw error; < 0: the executor's error model").withUnit("deg");
-    return s;
+  static void declareParameters(ParamBinder<Robust>& p) {
+    p.plugin("inner", &Robust::inner_, "gaussian", "the scorer to make robust, with its parameters");
+    p.add("samples", &Robust::samples_, "pose samples K per view (the same K offsets for every view)").range(1, 1000);
+    p.choice("statistic", &Robust::use_quantile_, {{"mean", false}, {"quantile", true}},
+             "mean of the K scores, or their quantile");
+    p.add("quantile", &Robust::quantile_, "with statistic: quantile, e.g. 0.2 = a score 80 % of arrivals beat")
+        .range(0, 1);
+    p.add("position_sigma_m", &Robust::position_sigma_m_, "per-axis position error; < 0: the executor's error model")
+        .withUnit("m");
+    p.add("yaw_sigma_deg", &Robust::yaw_sigma_deg_, "yaw error; < 0: the executor's error model").withUnit("deg");
   }
 
-  void configure(MissionContext& ctx, const ParamSet& p) override {
-    if (!ctx.registry) throw PluginError("robust needs the plugin registry to build its inner scorer");
-    const NestedPlugin& inner = p.getPlugin("inner");
-    if (inner.type == "robust") throw ConfigError("robust: the inner scorer cannot be robust itself");
-    inner_ = ctx.registry->create<Scorer>(Role::Scorer, inner.type);
-    configurePlugin(*inner_, Role::Scorer, ctx, inner.params);
-    PoseErrorModel model = ctx.executor ? ctx.executor->poseErrorModel() : PoseErrorModel{};
-    if (p.getDouble("position_sigma_m") >= 0) model.position_sigma_m = p.getDouble("position_sigma_m");
-    if (p.getDouble("yaw_sigma_deg") >= 0) model.yaw_sigma_rad = deg2rad(p.getDouble("yaw_sigma_deg"));
-    quantile_ = p.getString("statistic") == "quantile" ? p.getDouble("quantile") : -1.0;
+  void configure(const PlanningContext& ctx) override {
+    if (inner_->type() == "robust") throw ConfigError("robust: the inner scorer cannot be robust itself");
+    PoseErrorModel model = ctx.poseErrorModel();
+    if (position_sigma_m_ >= 0) model.position_sigma_m = position_sigma_m_;
+    if (yaw_sigma_deg_ >= 0) model.yaw_sigma_rad = deg2rad(yaw_sigma_deg_);
     // Common random numbers: one set of K offsets from the run's seed, applied to every view, so
     // that scores of different views compare the same arrivals and do not depend on the batch.
-    std::mt19937_64 rng = ctx.rng("scorer.robust");
+    std::mt19937_64 rng = ctx.rng(*this);
     std::normal_distribution<double> g(0.0, 1.0);
     offsets_.clear();
-    for (long long k = 0; k < p.getInt("samples"); ++k) {
+    for (int k = 0; k < samples_; ++k) {
       const Eigen::Vector3d d(g(rng), g(rng), g(rng));
       offsets_.push_back({model.position_sigma_m * d, model.yaw_sigma_rad * g(rng)});
     }
@@ -61,7 +54,7 @@ class Robust : public Scorer {
     std::vector<double> k_scores(K);
     for (std::size_t i = 0; i < views.size(); ++i) {
       std::copy(out.begin() + i * K, out.begin() + (i + 1) * K, k_scores.begin());
-      if (quantile_ < 0) {
+      if (!use_quantile_) {
         double sum = 0;
         for (double s : k_scores) sum += s;
         scores[i] = sum / double(K);
@@ -81,8 +74,10 @@ class Robust : public Scorer {
     double yaw;
   };
   std::shared_ptr<Scorer> inner_;
+  int samples_ = 8;
+  bool use_quantile_ = false;
+  double quantile_ = 0.2, position_sigma_m_ = -1.0, yaw_sigma_deg_ = -1.0;
   std::vector<Offset> offsets_;
-  double quantile_ = -1.0;
 };
 
 }  // namespace vantage::scorer

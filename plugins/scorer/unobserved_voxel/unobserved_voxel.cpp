@@ -3,32 +3,19 @@
 
 namespace vantage::scorer {
 
-class UnobservedVoxel : public RayCastingScorer<UnobservedVoxel> {
+class UnobservedVoxel : public VisibilityScorer<UnobservedVoxel> {
  public:
-  static ParamSchema declareParameters() {
-    ParamSchema s;
-    declareVisibility(s);
-    declareRayParameters(s);
-    return s;
+  static void declareParameters(ParamBinder<UnobservedVoxel>& p) {
+    declareVisibility(p);
+    declareRayParameters(p);
   }
-  void configureKernel(MissionContext&, const ParamSet& p) { legacy_ = legacyVisibility(p); }
-
-  struct Kernel {
-    bool legacy;
-    double vis = 1.0;
-    void beginRay() { vis = 1.0; }
-    double cell(std::size_t, float p, bool counted) {
-      const double g = counted && isUnknown(p) ? vis : 0.0;
-      vis *= visibilityFactor(p, legacy);
-      return g;
+  struct Gain {
+    void beginRay() {}
+    double operator()(std::size_t, float p, bool counted, double vis) const {
+      return counted && isUnknown(p) ? vis : 0.0;
     }
-    double endRay(bool) { return 0.0; }
-    double finishView(double s) { return s; }
   };
-  Kernel kernel() const { return {legacy_}; }
-
- private:
-  bool legacy_ = false;
+  Gain gain() const { return {}; }
 };
 
 }  // namespace vantage::scorer

@@ -12,8 +12,8 @@ TEST(OctomapClearance, RejectsAViewInsideAnObstacle) {
   const Eigen::Vector3d obstacle(0.5125, 0.5125, 1.0125);  // a cell centre
   map.setCell(obstacle, 0.9);
   map.finishEdits();
-  MissionContext ctx = test::makeContext(map);
-  auto cc = test::makePlugin<CollisionChecker>(Role::CollisionChecker, "octomap_clearance", ctx, "{clearance_m: 0.2}");
+  const PlanningContext ctx = test::makeContext(map);
+  auto cc = test::makeCollisionChecker(ctx, "octomap_clearance", "{clearance_m: 0.2}");
   EXPECT_FALSE(cc->isFree(obstacle));
   EXPECT_FALSE(cc->isFree(obstacle + Eigen::Vector3d(0.15, 0, 0)));  // closer than the clearance
   EXPECT_TRUE(cc->isFree(obstacle + Eigen::Vector3d(0.25, 0, 0)));
@@ -25,13 +25,13 @@ TEST(OctomapClearance, RejectsAViewInsideAnObstacle) {
 
 TEST(OctomapClearance, FollowsTheMapAndCanTreatUnknownAsOccupied) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
-  auto cc = test::makePlugin<CollisionChecker>(Role::CollisionChecker, "octomap_clearance", ctx, "{clearance_m: 0.1}");
+  const PlanningContext ctx = test::makeContext(map);
+  auto cc = test::makeCollisionChecker(ctx, "octomap_clearance", "{clearance_m: 0.1}");
   EXPECT_TRUE(cc->isFree({1, 1, 1}));
   map.setCell({1, 1, 1}, 0.95);
   map.finishEdits();  // new revision: the checker rebuilds its distance field
   EXPECT_FALSE(cc->isFree({1, 1, 1}));
-  auto cautious = test::makePlugin<CollisionChecker>(Role::CollisionChecker, "octomap_clearance", ctx,
+  auto cautious = test::makeCollisionChecker(ctx, "octomap_clearance",
                                                      "{clearance_m: 0.1, unknown_is_occupied: true}");
   EXPECT_FALSE(cautious->isFree({-1, -1, 1}));  // never observed
   // Carve a free corridor: a cell observed free with a known-free neighbourhood is free.
@@ -57,8 +57,8 @@ TEST(OctomapClearance, DistanceFieldMatchesBruteForce) {
     occupied.push_back(p);
   }
   map.finishEdits();
-  MissionContext ctx = test::makeContext(map);
-  auto cc = test::makePlugin<CollisionChecker>(Role::CollisionChecker, "octomap_clearance", ctx, "{clearance_m: 0.17}");
+  const PlanningContext ctx = test::makeContext(map);
+  auto cc = test::makeCollisionChecker(ctx, "octomap_clearance", "{clearance_m: 0.17}");
   int disagreements = 0;
   for (int k = 0; k < 3000; ++k) {
     // Query at cell centres inside the workspace (z >= 0.1): the field is exact there.

@@ -12,20 +12,19 @@ namespace {
 struct SimFixture {
   WorldModel map;
   sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
-  MissionContext ctx;
-  SimFixture() {
-    ctx = test::makeContext(map);
-    ctx.scene = &scene;
-    ctx.uav.start = View({1, 0, 1.3}, kPi, deg2rad(30));
-    ctx.uav.max_speed_mps = 0.5;
-    ctx.uav.max_yaw_rate_radps = deg2rad(30);
-  }
+  PlanningContext ctx = [this] {
+    test::ContextSpec spec;
+    spec.uav.start = View({1, 0, 1.3}, kPi, deg2rad(30));
+    spec.uav.max_speed_mps = 0.5;
+    spec.uav.max_yaw_rate_radps = deg2rad(30);
+    return spec.make(map);
+  }();
 };
 }  // namespace
 
 TEST(SimUav, FlightTimeFollowsSpeedAndYawRate) {
   SimFixture f;
-  auto ex = test::makePlugin<Executor>(Role::Executor, "sim_uav", f.ctx, "{positioning: none, pixel_step: 8}");
+  auto ex = test::makeExecutor(f.ctx, "sim_uav", &f.scene, "{positioning: none, pixel_step: 8}");
   // 1 m at 0.5 m/s = 2 s; then a 90 deg turn in place at 30 deg/s = 3 s.
   const View a({0, 1, 1.3}, kPi, deg2rad(30));
   View b = a;
@@ -43,8 +42,8 @@ TEST(SimUav, FlightTimeFollowsSpeedAndYawRate) {
 
 TEST(SimUav, PositioningErrorHasTheConfiguredSpread) {
   SimFixture f;
-  auto ex = test::makePlugin<Executor>(Role::Executor, "sim_uav", f.ctx,
-                                       "{positioning: custom, position_sigma_m: 0.02, yaw_sigma_deg: 2, "
+  auto ex = test::makeExecutor(f.ctx, "sim_uav", &f.scene,
+                               "{positioning: custom, position_sigma_m: 0.02, yaw_sigma_deg: 2, "
                                        "help_clouds: false, pixel_step: 64}");
   double sq = 0, yaw_sq = 0;
   const int n = 400;
@@ -52,10 +51,12 @@ TEST(SimUav, PositioningErrorHasTheConfiguredSpread) {
     const View goal({std::cos(i * 0.1), std::sin(i * 0.1), 1.3}, i * 0.1 + kPi, deg2rad(30));
     const ExecutionResult r = ex->execute({goal}, i);
     const Capture& c = r.captures.back();
+    ASSERT_EQ(r.true_poses.size(), r.captures.size());
+    const Pose& truth = r.true_poses.back();
     // The UAV believes it is at the goal; the truth differs by the drawn error.
     EXPECT_TRUE(c.T_world_camera_estimated.translation().isApprox(goal.position_m));
-    sq += (c.T_world_camera_true.translation() - goal.position_m).squaredNorm();
-    const Eigen::Vector3d fe = c.T_world_camera_estimated.linear().col(2), ft = c.T_world_camera_true.linear().col(2);
+    sq += (truth.translation() - goal.position_m).squaredNorm();
+    const Eigen::Vector3d fe = c.T_world_camera_estimated.linear().col(2), ft = truth.linear().col(2);
     const double dyaw = std::atan2(ft.y(), ft.x()) - std::atan2(fe.y(), fe.x());
     yaw_sq += std::pow(wrapAngle(dyaw), 2);
   }
@@ -65,11 +66,11 @@ TEST(SimUav, PositioningErrorHasTheConfiguredSpread) {
 
 TEST(SimUav, SameSeedSameClouds) {
   SimFixture f;
-  auto a = test::makePlugin<Executor>(Role::Executor, "sim_uav", f.ctx, "{pixel_step: 16}");
-  auto b = test::makePlugin<Executor>(Role::Executor, "sim_uav", f.ctx, "{pixel_step: 16}");
+  auto a = test::makeExecutor(f.ctx, "sim_uav", &f.scene, "{pixel_step: 16}");
+  auto b = test::makeExecutor(f.ctx, "sim_uav", &f.scene, "{pixel_step: 16}");
   const View goal({0, -0.6, 1.3}, kPi / 2, deg2rad(30));
   const auto ra = a->execute({goal}, 0), rb = b->execute({goal}, 0);
   ASSERT_EQ(ra.captures.back().points_camera.size(), rb.captures.back().points_camera.size());
-  EXPECT_TRUE(ra.captures.back().T_world_camera_true.isApprox(rb.captures.back().T_world_camera_true));
+  EXPECT_TRUE(ra.true_poses.back().isApprox(rb.true_poses.back()));
   EXPECT_EQ(ra.captures.back().points_camera[10], rb.captures.back().points_camera[10]);
 }

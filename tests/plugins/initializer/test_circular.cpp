@@ -19,11 +19,12 @@ class CircularGeometry : public ::testing::TestWithParam<CircleCase> {};
 TEST_P(CircularGeometry, FrustumEdgesTouchTheCylinder) {
   const CircleCase c = GetParam();
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
-  ctx.target = TargetVolume({{0.3, -0.2, 1.0}, c.r, c.h}, 1.5, TargetVolume::Shape::Cube);
+  test::ContextSpec spec;
+  spec.target = TargetVolume({{0.3, -0.2, 1.0}, c.r, c.h}, 1.5, TargetVolume::Shape::Cube);
+  const PlanningContext ctx = spec.make(map);
   char yaml[200];
   std::snprintf(yaml, sizeof yaml, "{n: 8, alpha_deg: %g, beta_deg: %g, tau_deg: %g}", c.alpha_deg, c.beta_deg, c.tau_deg);
-  auto init = test::makePlugin<Initializer>(Role::Initializer, "circular", ctx, yaml);
+  auto init = test::makeInitializer(ctx, "circular", yaml);
   const auto views = init->initialViews();
   ASSERT_EQ(views.size(), 8u);
   const Eigen::Vector3d axis(0.3, -0.2, 0);
@@ -58,8 +59,8 @@ TEST(Circular, ThesisNumbers) {
   // Z = 0.93251509 * (0.2 * 0.32491970 + 0.2) / (0.93251509 - 0.32491970) = 0.40668762,
   // R = 0.40668762 / 0.93251509 + 0.1 = 0.53611907.
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
-  auto init = test::makePlugin<Initializer>(Role::Initializer, "circular", ctx);
+  const PlanningContext ctx = test::makeContext(map);
+  auto init = test::makeInitializer(ctx, "circular");
   const auto v = init->initialViews();
   ASSERT_EQ(v.size(), 24u);
   EXPECT_NEAR(v[0].position_m.x(), 0.53611907, 1e-7);

@@ -10,7 +10,7 @@ using namespace vantage;
 namespace {
 class Peak : public Scorer {
  public:
-  void configure(MissionContext&, const ParamSet&) override {}
+  void configure(const PlanningContext&) override {}
   void scoreBatch(const std::vector<View>& v, std::vector<double>& s) override {
     for (std::size_t i = 0; i < v.size(); ++i) s[i] = std::max(0.0, 1.0 - (v[i].position_m - peak).norm());
     calls += v.size();
@@ -20,20 +20,18 @@ class Peak : public Scorer {
 };
 class HalfSpace : public CollisionChecker {
  public:
-  void configure(MissionContext&, const ParamSet&) override {}
-  bool isFree(const Eigen::Vector3d& p) override { return p.z() < 1.2; }
-  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) override { return isFree(a) && isFree(b); }
+  void configure(const PlanningContext&) override {}
+  bool isFree(const Eigen::Vector3d& p) const override { return p.z() < 1.2; }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override { return isFree(a) && isFree(b); }
 };
 }  // namespace
 
 TEST(ExhaustiveGrid, ScoresTheWholeGridAndKeepsTheBest) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  const PlanningContext ctx = test::makeContext(map);
   Peak peak;
   HalfSpace below;
-  ctx.scorer = &peak;
-  ctx.collision = &below;
-  auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "exhaustive_grid", ctx, "{n: 4, step_m: 0.1, batch: 7}");
+  auto opt = test::makeOptimizer(ctx, "exhaustive_grid", peak, below, "{n: 4, step_m: 0.1, batch: 7}");
   const std::vector<View> initial = {View({0, 0, 1}, 0.5, 0.1), View({1, 1, 1}, 2.0, 0.1)};
   const auto r = opt->optimize(initial, {0, 0});
   // 2 x 4^3 = 128 grid views at offsets {-0.2, -0.1, 0, 0.1}; the highest is z = 1.1 < 1.2, so
@@ -50,12 +48,10 @@ TEST(ExhaustiveGrid, ScoresTheWholeGridAndKeepsTheBest) {
 
 TEST(ExhaustiveGrid, RejectedViewsAreNotScored) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  const PlanningContext ctx = test::makeContext(map);
   Peak peak;
   HalfSpace below;
-  ctx.scorer = &peak;
-  ctx.collision = &below;
-  auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "exhaustive_grid", ctx, "{n: 3, step_m: 0.1}");
+  auto opt = test::makeOptimizer(ctx, "exhaustive_grid", peak, below, "{n: 3, step_m: 0.1}");
   const auto r = opt->optimize({View({0, 0, 1.1}, 0, 0)}, {0});
   // Offsets {-0.1, 0, 0.1}: the layer at z = 1.2 collides (9 views).
   std::size_t rejected = 0;

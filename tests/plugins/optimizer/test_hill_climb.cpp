@@ -14,8 +14,7 @@ namespace {
 // A known score field: a paraboloid peaking at `peak`; counts how often each position is scored.
 class FieldScorer : public Scorer {
  public:
-  static ParamSchema declareParameters() { return {}; }
-  void configure(MissionContext&, const ParamSet&) override {}
+  void configure(const PlanningContext&) override {}
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
     for (std::size_t i = 0; i < views.size(); ++i) {
       const Eigen::Vector3d& p = views[i].position_m;
@@ -29,22 +28,19 @@ class FieldScorer : public Scorer {
 
 class BoxObstacle : public CollisionChecker {
  public:
-  static ParamSchema declareParameters() { return {}; }
-  void configure(MissionContext&, const ParamSet&) override {}
-  bool isFree(const Eigen::Vector3d& p) override { return !blocked.contains(p); }
-  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) override { return isFree(a) && isFree(b); }
+  void configure(const PlanningContext&) override {}
+  bool isFree(const Eigen::Vector3d& p) const override { return !blocked.contains(p); }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override { return isFree(a) && isFree(b); }
   Box3d blocked;  // empty: nothing blocked
 };
 }  // namespace
 
 TEST(HillClimb, ReachesTheLocalMaximumAndNeverScoresAViewTwice) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  const PlanningContext ctx = test::makeContext(map);
   FieldScorer field;
   BoxObstacle free;
-  ctx.scorer = &field;
-  ctx.collision = &free;
-  auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "hill_climb", ctx);
+  auto opt = test::makeOptimizer(ctx, "hill_climb", field, free);
   const std::vector<View> initial = {View({-0.5, 0.5, 1.0}, 0, 0), View({0.0, 0.0, 1.0}, 1.0, 0.2)};
   std::vector<double> scores = {0, 0};
   field.scoreBatch(initial, scores);
@@ -63,16 +59,14 @@ TEST(HillClimb, ReachesTheLocalMaximumAndNeverScoresAViewTwice) {
 
 TEST(HillClimb, WithoutTheCacheItScoresMore) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  const PlanningContext ctx = test::makeContext(map);
   FieldScorer field;
   BoxObstacle free;
-  ctx.scorer = &field;
-  ctx.collision = &free;
   const std::vector<View> initial = {View({0.0, 0.0, 1.0}, 0, 0)};
   std::vector<double> scores(1);
   field.scoreBatch(initial, scores);
-  auto cached = test::makePlugin<Optimizer>(Role::Optimizer, "hill_climb", ctx);
-  auto uncached = test::makePlugin<Optimizer>(Role::Optimizer, "hill_climb", ctx, "{cache: false}");
+  auto cached = test::makeOptimizer(ctx, "hill_climb", field, free);
+  auto uncached = test::makeOptimizer(ctx, "hill_climb", field, free, "{cache: false}");
   const auto a = cached->optimize(initial, scores);
   const auto b = uncached->optimize(initial, scores);
   EXPECT_TRUE(a.best.position_m.isApprox(b.best.position_m));
@@ -81,13 +75,11 @@ TEST(HillClimb, WithoutTheCacheItScoresMore) {
 
 TEST(HillClimb, SkipsCollidingNeighbours) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  const PlanningContext ctx = test::makeContext(map);
   FieldScorer field;
   BoxObstacle wall;
   wall.blocked = Box3d(Eigen::Vector3d(0.15, -1, 0), Eigen::Vector3d(0.25, 1, 3));  // the plane x = 0.2
-  ctx.scorer = &field;
-  ctx.collision = &wall;
-  auto opt = test::makePlugin<Optimizer>(Role::Optimizer, "hill_climb", ctx);
+  auto opt = test::makeOptimizer(ctx, "hill_climb", field, wall);
   const std::vector<View> initial = {View({0.0, 0.0, 1.0}, 0, 0)};
   std::vector<double> scores(1);
   field.scoreBatch(initial, scores);

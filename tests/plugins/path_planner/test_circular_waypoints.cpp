@@ -9,9 +9,9 @@ using namespace vantage;
 namespace {
 class Blocker : public CollisionChecker {
  public:
-  void configure(MissionContext&, const ParamSet&) override {}
-  bool isFree(const Eigen::Vector3d& p) override { return !blocked.contains(p); }
-  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) override {
+  void configure(const PlanningContext&) override {}
+  bool isFree(const Eigen::Vector3d& p) const override { return !blocked.contains(p); }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
     for (int i = 0; i <= 100; ++i)
       if (!isFree(a + (b - a) * (i / 100.0))) return false;
     return true;
@@ -31,23 +31,22 @@ std::vector<View> ring(int n) {
 
 TEST(CircularWaypoints, FollowsTheShorterArcThenTheGoal) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  PlanningContext ctx = test::makeContext(map);
   Blocker none;
-  ctx.collision = &none;
-  ctx.initial_views = ring(8);
-  auto planner = test::makePlugin<PathPlanner>(Role::PathPlanner, "circular_waypoints", ctx);
+  ctx.setInitialViews(ring(8));
+  auto planner = test::makePathPlanner(ctx, "circular_waypoints", none);
   const View goal(Eigen::Vector3d(0.0, -0.8, 1.4), kPi / 2, 0.5);
   // From view 1 to the goal grown from view 6: 1 -> 0 -> 7 -> 6 (3 steps) beats 1 -> 2 ... -> 6.
-  const PlanResult r = planner->plan({ctx.initial_views[1], goal, 6});
-  ASSERT_EQ(r.status, PlanResult::Status::Success) << r.message;
+  const PlanResult r = planner->plan({ctx.initialViews()[1], goal, 6});
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
   ASSERT_EQ(r.waypoints.size(), 4u);
-  EXPECT_TRUE(r.waypoints[0].position_m.isApprox(ctx.initial_views[0].position_m));
-  EXPECT_TRUE(r.waypoints[1].position_m.isApprox(ctx.initial_views[7].position_m));
-  EXPECT_TRUE(r.waypoints[2].position_m.isApprox(ctx.initial_views[6].position_m));
+  EXPECT_TRUE(r.waypoints[0].position_m.isApprox(ctx.initialViews()[0].position_m));
+  EXPECT_TRUE(r.waypoints[1].position_m.isApprox(ctx.initialViews()[7].position_m));
+  EXPECT_TRUE(r.waypoints[2].position_m.isApprox(ctx.initialViews()[6].position_m));
   EXPECT_TRUE(r.waypoints[3].position_m.isApprox(goal.position_m));
   // Three chords of the 45-degree ring (2 sin 22.5 = 0.76537 each) and the last leg.
   const double chord = 2 * std::sin(kPi / 8);
-  EXPECT_NEAR(r.length_m, 3 * chord + (goal.position_m - ctx.initial_views[6].position_m).norm(), 1e-9);
+  EXPECT_NEAR(r.length_m, 3 * chord + (goal.position_m - ctx.initialViews()[6].position_m).norm(), 1e-9);
   // Every circle waypoint faces the axis: the object stays in view.
   for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
     EXPECT_LT(r.waypoints[i].forward().head<2>().dot(-r.waypoints[i].position_m.head<2>().normalized()) - 1.0, 1e-9);
@@ -55,20 +54,19 @@ TEST(CircularWaypoints, FollowsTheShorterArcThenTheGoal) {
 
 TEST(CircularWaypoints, SkipsOrFailsOnCollidingWaypoints) {
   WorldModel map;
-  MissionContext ctx = test::makeContext(map);
+  PlanningContext ctx = test::makeContext(map);
   Blocker blocker;
   blocker.blocked = Box3d(Eigen::Vector3d(0.9, -0.1, 1.2), Eigen::Vector3d(1.1, 0.1, 1.4));  // around view 0
-  ctx.collision = &blocker;
-  ctx.initial_views = ring(8);
+  ctx.setInitialViews(ring(8));
   const View goal(Eigen::Vector3d(0.5, -0.5, 1.3), 0, 0.5);
-  auto skip = test::makePlugin<PathPlanner>(Role::PathPlanner, "circular_waypoints", ctx, "{check_segments: false}");
-  const PlanResult a = skip->plan({ctx.initial_views[1], goal, 7});
-  ASSERT_EQ(a.status, PlanResult::Status::Success);
+  auto skip = test::makePathPlanner(ctx, "circular_waypoints", blocker, "{check_segments: false}");
+  const PlanResult a = skip->plan({ctx.initialViews()[1], goal, 7});
+  ASSERT_EQ(a.status, PlanStatus::Success);
   EXPECT_EQ(a.waypoints.size(), 2u);  // view 0 skipped: 7, goal
-  auto fail = test::makePlugin<PathPlanner>(Role::PathPlanner, "circular_waypoints", ctx, "{on_collision: fail}");
-  const PlanResult b = fail->plan({ctx.initial_views[1], goal, 7});
-  EXPECT_EQ(b.status, PlanResult::Status::Blocked);
+  auto fail = test::makePathPlanner(ctx, "circular_waypoints", blocker, "{on_collision: fail}");
+  const PlanResult b = fail->plan({ctx.initialViews()[1], goal, 7});
+  EXPECT_EQ(b.status, PlanStatus::Blocked);
   EXPECT_NE(b.message.find("circle waypoint 0 collides"), std::string::npos) << b.message;
   blocker.blocked = Box3d(goal.position_m - Eigen::Vector3d::Constant(0.05), goal.position_m + Eigen::Vector3d::Constant(0.05));
-  EXPECT_EQ(skip->plan({ctx.initial_views[1], goal, 7}).status, PlanResult::Status::InvalidGoal);
+  EXPECT_EQ(skip->plan({ctx.initialViews()[1], goal, 7}).status, PlanStatus::InvalidGoal);
 }

@@ -9,14 +9,14 @@ using namespace vantage;
 
 namespace {
 // A one-ray camera: a 1 x 1 image whose ray is the optical axis.
-MissionContext oneRayContext(WorldModel& map) {
-  MissionContext ctx = test::makeContext(map);
-  ctx.camera = CameraModel::fromFov(10, 10, 1, 1, 0.1, 3.0);
-  ctx.camera.ray_step_px = 1;
+test::ContextSpec oneRay() {
+  test::ContextSpec spec;
+  spec.camera = CameraModel::fromFov(10, 10, 1, 1, 0.1, 3.0);
+  spec.camera.ray_step_px = 1;
   // Target box x in [1.0, 1.1], y in [-0.05, 0.05], z in [0.95, 1.05]: the ray along +x at
   // y = 0.0125, z = 1.0125 crosses exactly 4 of its cells, through their centres.
-  ctx.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
-  return ctx;
+  spec.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
+  return spec;
 }
 const View kView({0.0, 0.0125, 1.0125}, 0.0, 0.0);
 // g(x) = 1/sqrt(2 pi 0.1^2) exp(-(x - 0.5)^2 / (2 0.1^2)).
@@ -27,8 +27,9 @@ const double kG09 = 3.989422804 * 3.3546e-4;  // g(0.9) = g(0.5) e^-8
 
 TEST(Gaussian, UnknownCellsSumToHandValue) {
   WorldModel map;
-  MissionContext ctx = oneRayContext(map);
-  auto s = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  test::ContextSpec spec = oneRay();
+  const PlanningContext ctx = spec.make(map);
+  auto s = test::makeScorer(ctx, "gaussian");
   EXPECT_NEAR(s->score(kView), 4 * kG05, 1e-6);  // 15.957691
 }
 
@@ -37,8 +38,9 @@ TEST(Gaussian, RayStopsAtAnOccupiedCellInTheTarget) {
   map.setCell({1.0625, 0.0125, 1.0125}, 0.9);  // third cell of the ray
   map.setCell({1.0125, 0.0125, 1.0125}, 0.4);  // first cell: observed free once
   map.finishEdits();
-  MissionContext ctx = oneRayContext(map);
-  auto s = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  test::ContextSpec spec = oneRay();
+  const PlanningContext ctx = spec.make(map);
+  auto s = test::makeScorer(ctx, "gaussian");
   // g(0.4) + g(0.5) + g(0.9), then the ray ends: the fourth cell is hidden.
   EXPECT_NEAR(s->score(kView), kG04 + kG05 + kG09, 1e-4);
 }
@@ -47,27 +49,31 @@ TEST(Gaussian, OcclusionOutsideTheTargetStopsTheRay) {
   WorldModel map;
   map.setCell({0.5125, 0.0125, 1.0125}, 0.95);  // an obstacle between camera and target
   map.finishEdits();
-  MissionContext ctx = oneRayContext(map);
-  auto s = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  test::ContextSpec spec = oneRay();
+  const PlanningContext ctx = spec.make(map);
+  auto s = test::makeScorer(ctx, "gaussian");
   EXPECT_DOUBLE_EQ(s->score(kView), 0.0);
   // Below the threshold T = 0.8 the cell does not stop the ray.
-  auto lenient = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx, "{occupied_threshold: 0.96}");
+  auto lenient = test::makeScorer(ctx, "gaussian", "{occupied_threshold: 0.96}");
   EXPECT_NEAR(lenient->score(kView), 4 * kG05, 1e-6);
 }
 
 TEST(Gaussian, ParametersShapeTheKernelAndRangeLimitsRays) {
   WorldModel map;
-  MissionContext ctx = oneRayContext(map);
+  test::ContextSpec spec = oneRay();
+  const PlanningContext ctx = spec.make(map);
   // k scales, sigma widens: g(0.5) = k / sqrt(2 pi sigma^2).
-  auto s = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx, "{k: 2.0, sigma: 0.2}");
+  auto s = test::makeScorer(ctx, "gaussian", "{k: 2.0, sigma: 0.2}");
   EXPECT_NEAR(s->score(kView), 4 * 2.0 / std::sqrt(2 * kPi * 0.04), 1e-6);
   // A target beyond far_m contributes nothing; one nearer than near_m neither.
-  ctx.camera.far_m = 1.05;  // only the first 2 cells (x < 1.05) lie in range
-  auto near_far = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  spec.camera.far_m = 1.05;  // only the first 2 cells (x < 1.05) lie in range
+  const PlanningContext near_ctx = spec.make(map);
+  auto near_far = test::makeScorer(near_ctx, "gaussian");
   EXPECT_NEAR(near_far->score(kView), 2 * kG05, 1e-6);
-  ctx.camera.far_m = 3.0;
-  ctx.camera.near_m = 1.2;
-  auto too_close = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  spec.camera.far_m = 3.0;
+  spec.camera.near_m = 1.2;
+  const PlanningContext close_ctx = spec.make(map);
+  auto too_close = test::makeScorer(close_ctx, "gaussian");
   EXPECT_DOUBLE_EQ(too_close->score(kView), 0.0);
 }
 
@@ -75,18 +81,20 @@ TEST(Gaussian, BatchesAreIndependentOfThreads) {
   WorldModel map;
   for (int i = 0; i < 50; ++i) map.setCell({0.05 * (i % 7) - 0.15, 0.04 * (i % 5) - 0.1, 0.9 + 0.01 * i}, i % 3 ? 0.9 : 0.3);
   map.finishEdits();
-  MissionContext ctx = test::makeContext(map);
+  test::ContextSpec spec;
   std::vector<View> views;
   for (int i = 0; i < 40; ++i) {
     const double a = 0.157 * i;
     views.emplace_back(Eigen::Vector3d(0.6 * std::cos(a), 0.6 * std::sin(a), 1.3), a + kPi, deg2rad(30));
   }
-  ctx.threads = 1;
-  auto one = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  spec.threads = 1;
+  const PlanningContext ctx1 = spec.make(map);
+  auto one = test::makeScorer(ctx1, "gaussian");
   std::vector<double> s1(views.size()), s2(views.size());
   one->scoreBatch(views, s1);
-  ctx.threads = 2;
-  auto two = test::makePlugin<Scorer>(Role::Scorer, "gaussian", ctx);
+  spec.threads = 2;
+  const PlanningContext ctx2 = spec.make(map);
+  auto two = test::makeScorer(ctx2, "gaussian");
   two->scoreBatch(views, s2);
   EXPECT_EQ(s1, s2);
   for (double v : s1) EXPECT_GT(v, 0.0);

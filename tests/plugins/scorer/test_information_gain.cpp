@@ -19,20 +19,22 @@ using namespace vantage;
 namespace {
 struct OneRay {
   WorldModel map;
-  MissionContext ctx;
+  test::ContextSpec spec;
   const View view{Eigen::Vector3d(0.9, 0.0125, 1.0125), 0.0, 0.0};
   OneRay() {
     for (int i = 0; i < 4; ++i) map.setCell({0.9125 + 0.025 * i, 0.0125, 1.0125}, 0.2);
     map.setCell({1.0125, 0.0125, 1.0125}, 0.2);
     map.setCell({1.0625, 0.0125, 1.0125}, 0.9);
     map.finishEdits();
-    ctx = test::makeContext(map);
-    ctx.camera = CameraModel::fromFov(10, 10, 1, 1, 0.1, 3.0);
-    ctx.camera.ray_step_px = 1;
-    ctx.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
+    spec.camera = CameraModel::fromFov(10, 10, 1, 1, 0.1, 3.0);
+    spec.camera.ray_step_px = 1;
+    spec.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
   }
-  double score(const std::string& name, const std::string& yaml = "{}") {
-    return test::makePlugin<Scorer>(Role::Scorer, name, ctx, yaml)->score(view);
+  /// The score of `view` with the UAV at `uav_at` (where travel costs are measured from).
+  double score(const std::string& name, const std::string& yaml = "{}", const View& uav_at = View()) {
+    PlanningContext ctx = spec.make(map);
+    ctx.setUavView(uav_at);
+    return test::makeScorer(ctx, name, yaml)->score(view);
   }
 };
 const double H02 = 0.7219280949, H09 = 0.4689955936;
@@ -92,12 +94,13 @@ TEST(InformationGain, AreaFactor) {
   map.setCell({1.0625, 0.0125, 1.0125}, 0.9);
   map.setCell({1.0125, 0.0125, 0.9875}, 0.9);   // lower row: c1 surface
   map.finishEdits();
-  MissionContext ctx = test::makeContext(map);
-  ctx.camera = CameraModel::fromFov(10, 10, 1, 2, 0.1, 3.0);
-  ctx.camera.fy = 1e4;  // rays at v = 0.5 and 1.5: directions -1e-4 and +1e-4 in y (image down)
-  ctx.camera.ray_step_px = 1;
-  ctx.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
-  auto s = test::makePlugin<Scorer>(Role::Scorer, "area_factor", ctx);
+  test::ContextSpec spec;
+  spec.camera = CameraModel::fromFov(10, 10, 1, 2, 0.1, 3.0);
+  spec.camera.fy = 1e4;  // rays at v = 0.5 and 1.5: directions -1e-4 and +1e-4 in y (image down)
+  spec.camera.ray_step_px = 1;
+  spec.target = TargetVolume({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
+  const PlanningContext ctx = spec.make(map);
+  auto s = test::makeScorer(ctx, "area_factor");
   const double f = 0.68359375;
   EXPECT_NEAR(s->score(View({0.9, 0.0125, 1.0}, 0.0, 0.0)), 2 * f, 1e-9);
 }
@@ -121,14 +124,8 @@ TEST(Robust, ZeroErrorEqualsTheInnerScorerAndQuantilesOrder) {
 
 TEST(TravelCost, DifferenceAndExponential) {
   OneRay w;
-  class Still : public Executor {
-   public:
-    void configure(MissionContext&, const ParamSet&) override {}
-    View currentView() const override { return View({0.9, 2.0125, 1.0125}, 0, 0); }  // 2 m from the view
-    ExecutionResult execute(const std::vector<View>&, int) override { return {}; }
-  } still;
-  w.ctx.executor = &still;
+  const View uav({0.9, 2.0125, 1.0125}, 0, 0);  // 2 m from the view
   const double gain = w.score("gaussian");
-  EXPECT_NEAR(w.score("travel_cost", "{form: difference, lambda: 0.5}"), gain - 0.5 * 2.0, 1e-9);
-  EXPECT_NEAR(w.score("travel_cost", "{form: exponential, lambda: 0.5}"), gain * std::exp(-1.0), 1e-9);
+  EXPECT_NEAR(w.score("travel_cost", "{form: difference, lambda: 0.5}", uav), gain - 0.5 * 2.0, 1e-9);
+  EXPECT_NEAR(w.score("travel_cost", "{form: exponential, lambda: 0.5}", uav), gain * std::exp(-1.0), 1e-9);
 }

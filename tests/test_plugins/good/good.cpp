@@ -4,12 +4,10 @@
 namespace {
 class Constant : public vantage::Scorer {
  public:
-  static vantage::ParamSchema declareParameters() {
-    vantage::ParamSchema s;
-    s.addDouble("value", 1.0, "score of every view").range(0, 100);
-    return s;
+  static void declareParameters(vantage::ParamBinder<Constant>& p) {
+    p.add("value", &Constant::value_, "score of every view").range(0, 100);
   }
-  void configure(vantage::MissionContext&, const vantage::ParamSet& p) override { value_ = p.getDouble("value"); }
+  void configure(const vantage::PlanningContext&) override {}
   void scoreBatch(const std::vector<vantage::View>& views, std::vector<double>& scores) override {
     for (std::size_t i = 0; i < views.size(); ++i) scores[i] = value_;
   }

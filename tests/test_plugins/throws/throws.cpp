@@ -6,10 +6,8 @@
 namespace {
 class Throws : public vantage::Scorer {
  public:
-  static vantage::ParamSchema declareParameters() { return {}; }
-  void configure(vantage::MissionContext&, const vantage::ParamSet&) override {
-    throw std::runtime_error("calibration file missing");
-  }
+  static void declareParameters(vantage::ParamBinder<Throws>&) {}
+  void configure(const vantage::PlanningContext&) override { throw std::runtime_error("calibration file missing"); }
   void scoreBatch(const std::vector<vantage::View>&, std::vector<double>&) override {}
 };
 }  // namespace

@@ -7,8 +7,8 @@
 namespace {
 class Old : public vantage::Scorer {
  public:
-  static vantage::ParamSchema declareParameters() { return {}; }
-  void configure(vantage::MissionContext&, const vantage::ParamSet&) override {}
+  static void declareParameters(vantage::ParamBinder<Old>&) {}
+  void configure(const vantage::PlanningContext&) override {}
   void scoreBatch(const std::vector<vantage::View>&, std::vector<double>&) override {}
 };
 }  // namespace

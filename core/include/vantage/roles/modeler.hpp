@@ -5,23 +5,22 @@
 #include <Eigen/Core>
 
 #include "vantage/capture.hpp"
+#include "vantage/context.hpp"
 #include "vantage/plugin.hpp"
+#include "vantage/status.hpp"
 
 namespace vantage {
 
+/// How the modeller placed one cloud: the camera pose it settled on (the prior when it kept it).
 struct CloudRegistration {
-  int index = 0;
+  int index = 0;  ///< into the captures handed to build()
   CaptureKind kind = CaptureKind::Main;
-  double prior_error_m = 0.0;    ///< |t_estimated - t_true| of the camera
-  double refined_error_m = 0.0;  ///< after registration
-  double prior_error_rad = 0.0;
-  double refined_error_rad = 0.0;
-  bool converged = false;
+  Pose T_world_camera_refined = Pose::Identity();
+  bool converged = false;  ///< a correction was accepted
 };
 
 struct ModelResult {
-  enum class Status { Success, Failed };
-  Status status = Status::Success;
+  ModelStatus status = ModelStatus::Success;
   std::string message;
   std::vector<Eigen::Vector3f> points_world;  ///< the fused model
   std::vector<CloudRegistration> registrations;
@@ -32,8 +31,13 @@ struct ModelResult {
 class Modeler : public Plugin {
  public:
   ~Modeler() override;
-  /// Writes its model file(s) into `out_dir` atomically.
+  virtual void configure(const PlanningContext& context) = 0;
+  /// Writes its model file(s) into `out_dir` atomically ("" = write nothing).
   virtual ModelResult build(const std::vector<Capture>& captures, const std::string& out_dir) = 0;
+};
+template <>
+struct RoleOf<Modeler> {
+  static constexpr Role value = Role::Modeler;
 };
 
 }  // namespace vantage

@@ -2,8 +2,12 @@
 #include <string>
 #include <vector>
 
+#include "vantage/context.hpp"
 #include "vantage/geometry.hpp"
 #include "vantage/plugin.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/scorer.hpp"
+#include "vantage/status.hpp"
 
 namespace vantage {
 
@@ -19,12 +23,11 @@ struct EvaluatedView {
 };
 
 struct OptimizerResult {
-  enum class Status { Success, NoValidView };
-  Status status = Status::Success;
+  OptimizerStatus status = OptimizerStatus::Success;
   std::string message;
   View best;
   double best_score = 0.0;
-  int seed_index = -1;  ///< the initial view the best one grew from (path planners use it)
+  int seed_index = -1;                   ///< the initial view the best one grew from (planners use it)
   std::vector<EvaluatedView> evaluated;  ///< every view scored or rejected, initial views excluded
   std::size_t evaluations = 0;           ///< scorer calls (views) made by the optimizer
   std::size_t cache_hits = 0;            ///< evaluations saved by remembering scores
@@ -38,12 +41,18 @@ inline int bestIndex(const std::vector<double>& scores) {
   return best;
 }
 
-/// Improves on the scored initial views (thesis §4.4). Uses MissionContext::scorer and ::collision.
+/// Improves on the scored initial views (thesis §4.4).
 class Optimizer : public Plugin {
  public:
   ~Optimizer() override;
+  /// `scorer` and `collision` are the mission's (they outlive the plugin).
+  virtual void configure(const PlanningContext& context, Scorer& scorer, const CollisionChecker& collision) = 0;
   /// Precondition: initial.size() == initial_scores.size() > 0.
   virtual OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& initial_scores) = 0;
+};
+template <>
+struct RoleOf<Optimizer> {
+  static constexpr Role value = Role::Optimizer;
 };
 
 }  // namespace vantage

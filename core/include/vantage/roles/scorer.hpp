@@ -1,6 +1,7 @@
 #pragma once
 #include <vector>
 
+#include "vantage/context.hpp"
 #include "vantage/geometry.hpp"
 #include "vantage/plugin.hpp"
 
@@ -11,6 +12,8 @@ namespace vantage {
 class Scorer : public Plugin {
  public:
   ~Scorer() override;
+  /// All set-up; the parameters are already in the bound members. `context` outlives the plugin.
+  virtual void configure(const PlanningContext& context) = 0;
   /// Precondition: scores.size() == views.size(). Scores are >= 0 and only their relative value
   /// matters. Deterministic: the same map and views give the same scores whatever the threads.
   virtual void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) = 0;
@@ -20,6 +23,10 @@ class Scorer : public Plugin {
     scoreBatch({view}, s);
     return s[0];
   }
+};
+template <>
+struct RoleOf<Scorer> {
+  static constexpr Role value = Role::Scorer;
 };
 
 }  // namespace vantage

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "vantage/geometry.hpp"
+#include "vantage/parameters.hpp"
 #include "vantage/target_volume.hpp"
 
 namespace vantage::sim {
@@ -78,5 +79,26 @@ Scene makeBuiltinScene(const std::string& name, const std::string& object = "", 
                        bool object_mesh_y_up = false);
 /// A scene file (YAML): workspace, objects with shape or mesh, pose, scale, and which is the target.
 Scene loadSceneFile(const std::string& path);
+
+/// The top level of a scene file (besides `objects`).
+struct SceneFileConfig {
+  Eigen::Vector3d workspace_min{-1.5, -1.5, 0.1};
+  Eigen::Vector3d workspace_max{1.5, 1.5, 2.9};
+  bool floor = true;
+  static void declareParameters(ParamBinder<SceneFileConfig>& p);
+};
+/// One entry of a scene file's `objects`.
+struct SceneObjectConfig {
+  std::string name = "object";
+  std::string shape = "mesh";
+  std::string mesh;
+  bool y_up = false;
+  Eigen::Vector3d size{0.2, 0.2, 0.2};
+  double scale = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw_deg = 0.0;
+  bool target = false;
+  static void declareParameters(ParamBinder<SceneObjectConfig>& p);
+};
 
 }  // namespace vantage::sim

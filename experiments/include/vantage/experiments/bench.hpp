@@ -1,8 +1,10 @@
 #pragma once
 // `vantage bench eval`: the view-evaluation benchmark of docs/performance.md.
+#include <cstdint>
 #include <string>
 
-namespace vantage {
+
+namespace vantage::experiments {
 
 struct BenchEvalOptions {
   int threads = 0;               ///< 0 = all cores; both engines use the same count
@@ -32,4 +34,4 @@ BenchEvalResult benchEval(const BenchEvalOptions& options);
 std::string toJson(const BenchEvalResult& r);
 std::string toText(const BenchEvalResult& r);
 
-}  // namespace vantage
+}  // namespace vantage::experiments

@@ -1,4 +1,4 @@
-#include "vantage/bench.hpp"
+#include "vantage/experiments/bench.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,6 +9,7 @@
 #include <octomap/OcTree.h>
 
 #include "vantage/capture.hpp"
+#include "vantage/information.hpp"
 #include "vantage/parallel.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/scene.hpp"
@@ -16,7 +17,7 @@
 #include "vantage/view_ray_caster.hpp"
 #include "vantage/world_model.hpp"
 
-namespace vantage {
+namespace vantage::experiments {
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -34,25 +35,8 @@ std::vector<View> initialViews() {
   return v;
 }
 
-// The Gaussian kernel of the thesis scorer (mu 0.5, sigma 0.1, k 1), with the plugin's memo.
-struct Gaussian {
-  static constexpr bool kCountedOnly = true;
-  float last_p = -1.0f;
-  double last_g = 0.0;
-  void beginRay() {}
-  double cell(std::size_t, float p, bool counted) {
-    if (!counted) return 0.0;
-    if (p != last_p) {
-      const double d = double(p) - 0.5;
-      last_p = p;
-      last_g = 3.989422804014327 * std::exp(-d * d * 50.0);
-    }
-    return last_g;
-  }
-  double endRay(bool) { return 0.0; }
-  double finishView(double sum) { return sum; }
-};
-Gaussian gaussian() { return {}; }
+// The kernel the thesis scorer ships (plugins/scorer/gaussian): mu 0.5, sigma 0.1, k 1.
+GaussianKernel gaussian() { return GaussianKernel::make(0.5, 0.1, 1.0); }
 
 bool sameMap(const WorldModel& a, const WorldModel& b) {
   for (auto it = a.octree().begin_leafs(), end = a.octree().end_leafs(); it != end; ++it) {
@@ -191,4 +175,4 @@ std::string toText(const BenchEvalResult& r) {
   return buf;
 }
 
-}  // namespace vantage
+}  // namespace vantage::experiments

@@ -11,20 +11,29 @@
 #include <spdlog/spdlog.h>
 
 #include "vantage/errors.hpp"
+#include "vantage/experiments/report.hpp"
 #include "vantage/io.hpp"
-#include "vantage/sweep.hpp"
+#include "vantage/outputs.hpp"
 
 namespace fs = std::filesystem;
 
-namespace vantage {
+namespace vantage::experiments {
 
 namespace {
 
 struct RunRow {
   std::string id, group;
-  std::map<std::string, double> metrics;
+  std::map<std::string, double> metrics;  // NaN where not measured (no ground truth)
   std::vector<std::array<double, 4>> curve;  // per view: unknown_after, coverage, cumulative path, views
 };
+
+// The metrics of the report: the output table's report fields (by column), then coverage_auc.
+std::vector<std::string> reportColumns() {
+  std::vector<std::string> c;
+  for (const auto& f : summaryFields())
+    if (f.report) c.push_back(columnName(f.name));
+  return c;
+}
 
 // Student's t quantile t_{0.975, df} for the 95 % confidence interval of a mean.
 double t975(int df) {
@@ -69,10 +78,9 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     for (const auto& a : nlohmann::json::parse(reinterpret_cast<const char*>(sqlite3_column_text(st, 0))))
       if (std::find(axes.begin(), axes.end(), a.get<std::string>()) == axes.end()) axes.push_back(a.get<std::string>());
   sqlite3_finalize(st);
-  const char* cols[] = {"coverage", "unknown_final", "chamfer_m", "path_length_m", "flight_time_s", "views_evaluated",
-                        "wall_s"};
+  const std::vector<std::string> cols = reportColumns();
   std::string sql = "SELECT run_id, params";
-  for (const char* c : cols) sql += std::string(", ") + c;
+  for (const auto& c : cols) sql += ", \"" + c + "\"";
   sql += " FROM runs WHERE status = 'success'";
   if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
     throw IoError("'" + path + "' is not a Vantage sweep database: " + sqlite3_errmsg(db));
@@ -80,7 +88,9 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     RunRow r;
     r.id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     r.group = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
-    for (int c = 0; c < 7; ++c) r.metrics[cols[c]] = sqlite3_column_double(st, c + 2);
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      r.metrics[cols[c]] = sqlite3_column_type(st, int(c) + 2) == SQLITE_NULL ? std::nan("")
+                                                                            : sqlite3_column_double(st, int(c) + 2);
     runs[r.id] = r;  // a run recorded in two files (a rerun shard) counts once
   }
   sqlite3_finalize(st);
@@ -94,7 +104,8 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     const std::string id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     travelled[id] += sqlite3_column_double(st, 3);
     auto& c = curves[id];
-    c.push_back({sqlite3_column_double(st, 1), sqlite3_column_double(st, 2), travelled[id], double(c.size() + 1)});
+    const double coverage = sqlite3_column_type(st, 2) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(st, 2);
+    c.push_back({sqlite3_column_double(st, 1), coverage, travelled[id], double(c.size() + 1)});
   }
   sqlite3_finalize(st);
   sqlite3_close(db);
@@ -122,8 +133,8 @@ std::string writeReport(const std::string& dir, bool plots) {
   // Groups: the swept values without the seed.
   std::map<std::string, std::vector<const RunRow*>> groups;
   for (const auto& [id, r] : runs) groups[r.group].push_back(&r);
-  const std::vector<std::string> metrics = {"coverage", "coverage_auc", "unknown_final", "chamfer_m", "path_length_m",
-                                            "flight_time_s", "views_evaluated"};
+  std::vector<std::string> metrics = reportColumns();
+  metrics.push_back("coverage_auc");
   std::ostringstream md, csv, curves;
   csv.precision(12);
   curves.precision(12);
@@ -156,13 +167,19 @@ std::string writeReport(const std::string& dir, bool plots) {
         if (m == "coverage_auc") {
           // Area under coverage-vs-views, normalised by the views: the mean coverage over them.
           double a = 0;
-          for (const auto& c : r->curve) a += std::max(0.0, c[1]);
-          v.push_back(r->curve.empty() ? 0.0 : a / double(r->curve.size()));
-        } else {
+          bool measured = !r->curve.empty();
+          for (const auto& c : r->curve) measured = measured && !std::isnan(c[1]), a += c[1];
+          if (measured) v.push_back(a / double(r->curve.size()));
+        } else if (!std::isnan(r->metrics.at(m))) {
           v.push_back(r->metrics.at(m));
         }
       }
       const Stat s = stat(v);
+      if (s.n == 0) {  // not measured (no ground truth)
+        md << "n/a | ";
+        csv << ",,,";
+        continue;
+      }
       md << fmt(s.mean) << " ± " << fmt(s.sd) << " [" << fmt(s.mean - s.ci) << ", " << fmt(s.mean + s.ci) << "] | ";
       csv << ',' << s.mean << ',' << s.sd << ',' << s.ci;
     }
@@ -173,7 +190,11 @@ std::string writeReport(const std::string& dir, bool plots) {
     for (std::size_t k = 0; k < views; ++k) {
       std::vector<double> unk, cov, path;
       for (const RunRow* r : members)
-        if (k < r->curve.size()) unk.push_back(r->curve[k][0]), cov.push_back(r->curve[k][1]), path.push_back(r->curve[k][2]);
+        if (k < r->curve.size()) {
+          unk.push_back(r->curve[k][0]);
+          path.push_back(r->curve[k][2]);
+          if (!std::isnan(r->curve[k][1])) cov.push_back(r->curve[k][1]);
+        }
       const Stat su = stat(unk), sc = stat(cov), sp = stat(path);
       curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',' << sc.mean << ',' << sc.sd << ',' << sp.mean
              << ',' << su.n << '\n';
@@ -218,4 +239,4 @@ std::string writeReport(const std::string& dir, bool plots) {
   return table;
 }
 
-}  // namespace vantage
+}  // namespace vantage::experiments

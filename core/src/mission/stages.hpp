@@ -1,0 +1,97 @@
+#pragma once
+// The stages of runMission (mission.cpp), each a function a reader can hold in their head. Not a
+// public interface: docs/architecture.md points here.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/config.hpp"
+#include "vantage/context.hpp"
+#include "vantage/mission.hpp"
+#include "vantage/plugin_factory.hpp"
+#include "vantage/sim/scene.hpp"
+#include "vantage/world_model.hpp"
+
+namespace vantage::mission {
+
+/// Stage 1 (world.cpp): what the mission plans in. The scene is the ground truth and exists only
+/// when the config has one; everything else comes from the config, the scene filling gaps.
+struct World {
+  std::unique_ptr<sim::Scene> scene;
+  CameraModel camera;
+  TargetVolume target;
+  Box3d workspace;
+  UavModel uav;
+  std::unique_ptr<WorldModel> map;  ///< with its prior (the environment) inserted
+};
+World buildWorld(const MissionConfig& config);
+
+/// Stage 2 (roles.cpp): every role, created and configured in dependency order
+/// (configureOrder()). Members are declared in that order, so dependents are destroyed first.
+struct Roles {
+  std::shared_ptr<CollisionChecker> collision;
+  std::shared_ptr<Executor> executor;
+  std::shared_ptr<Scorer> scorer;
+  std::shared_ptr<Initializer> initializer;
+  std::shared_ptr<Optimizer> optimizer;
+  std::shared_ptr<PathPlanner> planner;
+  std::shared_ptr<Modeler> modeler;
+};
+Roles createRoles(const MissionConfig& config, const PluginRegistry& registry, PlanningContext& context,
+                  const sim::Scene* ground_truth);
+
+/// A view evaluated in a step (a row of views.csv).
+struct ViewRow {
+  int iteration;
+  EvaluatedView v;
+};
+
+/// What one step did.
+struct StepResult {
+  IterationRecord record;
+  ExecutionResult execution;    ///< empty when the step did not fly
+  Termination stop = Termination::None;  ///< None: go on
+  std::string reason;
+};
+
+/// Stage 3 (step.cpp): one next-best-view step: score the initial views, optimize, plan (with
+/// fallback), fly, and insert the main cloud into the map at the estimated pose.
+StepResult runStep(int iteration, Roles& roles, PlanningContext& context, WorldModel& map,
+                   const TerminationConfig& termination, std::vector<ViewRow>& views);
+
+/// Stage 3b (step.cpp): a path to the best view; when none reaches it, to the next candidates in
+/// score order (termination.plan_attempts in all). Updates the record's chosen view.
+PlanResult planWithFallback(Roles& roles, const PlanningContext& context, const OptimizerResult& best,
+                            const std::vector<double>& initial_scores, int attempts, IterationRecord& record);
+
+/// Stage 4 (evaluate.cpp): metrics against the ground truth. Coverage accumulates as clouds come.
+class GroundTruthEvaluation {
+ public:
+  GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m);
+  /// Adds captured clouds at their true poses; returns the surface coverage so far.
+  double addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses);
+  /// Model accuracy, completeness and Chamfer distance into `summary`.
+  void modelMetrics(const std::vector<Eigen::Vector3f>& model, MissionSummary& summary) const;
+  bool empty() const { return samples_.empty(); }
+
+ private:
+  const sim::Scene& scene_;
+  Box3d near_target_;
+  double resolution_m_;
+  std::vector<Eigen::Vector3f> samples_, seen_;
+};
+/// Per cloud: the modeller's outcome and, where the true pose is known, the translation and
+/// rotation errors of the prior and of the refined pose.
+std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, const std::vector<Capture>& captures,
+                                                    const std::vector<std::optional<Pose>>& true_poses);
+
+/// Stage 5 (outputs.cpp): the run folder's files, each written atomically.
+void writeResolvedConfig(const std::string& dir, const MissionConfig& config);
+void writeCaptures(const std::string& dir, const std::vector<Capture>& captures,
+                   const std::vector<std::optional<Pose>>& true_poses);
+void writeViews(const std::string& dir, const std::vector<ViewRow>& rows);
+void writeIterations(const std::string& dir, const std::vector<IterationRecord>& rows);
+void writeSummary(const std::string& dir, const MissionSummary& summary);
+
+}  // namespace vantage::mission

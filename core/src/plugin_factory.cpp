@@ -1,0 +1,158 @@
+#include "vantage/plugin_factory.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+
+#include "vantage/errors.hpp"
+
+namespace vantage {
+
+namespace {
+// Runs a plugin's configure(), rethrowing any exception as PluginError naming the plugin.
+template <class Fn>
+void configureNamed(const Plugin& p, Role role, Fn&& configure) {
+  try {
+    configure();
+  } catch (const std::exception& e) {
+    std::string who = std::string(toString(role)) + " '" + p.type() + "'";
+    if (p.name() != toString(role)) who += " (" + p.name() + ")";
+    throw PluginError(who + " failed to configure: " + e.what());
+  }
+}
+
+template <class R>
+std::shared_ptr<R> as(std::shared_ptr<Plugin> p) {
+  auto r = std::dynamic_pointer_cast<R>(p);
+  // The export macro checks the base class at compile time; this guards hand-made descriptors.
+  if (!r) throw PluginError("plugin '" + p->type() + "' does not implement the role it is registered for");
+  return r;
+}
+}  // namespace
+
+const std::vector<Role>& roleDependencies(Role role) {
+  static const std::vector<Role> kNone;
+  static const std::vector<Role> kScorer = {Role::Executor};
+  static const std::vector<Role> kOptimizer = {Role::Scorer, Role::CollisionChecker};
+  static const std::vector<Role> kPlanner = {Role::CollisionChecker};
+  switch (role) {
+    case Role::Scorer: return kScorer;
+    case Role::Optimizer: return kOptimizer;
+    case Role::PathPlanner: return kPlanner;
+    default: return kNone;
+  }
+}
+
+std::vector<Role> configureOrder() {
+  std::vector<Role> order;
+  std::vector<bool> done(kRoleCount, false);
+  while (int(order.size()) < kRoleCount) {
+    bool progressed = false;
+    for (int r = 0; r < kRoleCount; ++r) {
+      if (done[r]) continue;
+      bool ready = true;
+      for (Role d : roleDependencies(static_cast<Role>(r))) ready = ready && done[static_cast<int>(d)];
+      if (!ready) continue;
+      order.push_back(static_cast<Role>(r));
+      done[r] = progressed = true;
+      break;  // restart: ties go in declaration order
+    }
+    if (!progressed) throw std::logic_error("the role dependencies have a cycle");
+  }
+  return order;
+}
+
+PluginFactory::PluginFactory(const PluginRegistry& registry, const PlanningContext& context)
+    : registry_(registry), context_(context) {}
+
+std::shared_ptr<Plugin> PluginFactory::prepare(Role role, const PluginConfig& config, const std::string& name) const {
+  const PluginInfo& info = config.info ? *config.info : registry_.find(role, config.type);
+  if (info.role != role)
+    throw PluginError("plugin '" + config.type + "' is a " + toString(info.role) + ", not a " + toString(role));
+  std::shared_ptr<Plugin> p = registry_.instantiate(info);
+  p->name_ = name;
+  configureNamed(*p, role, [&] {
+    info.schema.apply(*p, config.params, [&](const std::string& key, const PluginConfig& inner) {
+      return nested(name, key, inner);
+    });
+  });
+  return p;
+}
+
+std::shared_ptr<Plugin> PluginFactory::nested(const std::string& owner, const std::string& key,
+                                              const PluginConfig& config) const {
+  const std::string name = owner + "." + key;
+  const Role role = config.info ? config.info->role : Role::Scorer;
+  switch (role) {
+    case Role::Scorer: return scorer(config, name);
+    case Role::Initializer: return initializer(config, name);
+    case Role::CollisionChecker: return collisionChecker(config, name);
+    case Role::Modeler: return modeler(config, name);
+    default:
+      throw PluginError(name + ": a nested " + std::string(toString(role)) +
+                        " is not supported (it needs roles only the mission can hand it)");
+  }
+}
+
+std::shared_ptr<Initializer> PluginFactory::initializer(const PluginConfig& c, const std::string& name) const {
+  auto p = as<Initializer>(prepare(Role::Initializer, c, name));
+  configureNamed(*p, Role::Initializer, [&] { p->configure(context_); });
+  return p;
+}
+
+std::shared_ptr<Scorer> PluginFactory::scorer(const PluginConfig& c, const std::string& name) const {
+  auto p = as<Scorer>(prepare(Role::Scorer, c, name));
+  configureNamed(*p, Role::Scorer, [&] { p->configure(context_); });
+  return p;
+}
+
+std::shared_ptr<CollisionChecker> PluginFactory::collisionChecker(const PluginConfig& c, const std::string& name) const {
+  auto p = as<CollisionChecker>(prepare(Role::CollisionChecker, c, name));
+  configureNamed(*p, Role::CollisionChecker, [&] { p->configure(context_); });
+  return p;
+}
+
+std::shared_ptr<Optimizer> PluginFactory::optimizer(const PluginConfig& c, Scorer& scorer,
+                                                    const CollisionChecker& collision, const std::string& name) const {
+  auto p = as<Optimizer>(prepare(Role::Optimizer, c, name));
+  configureNamed(*p, Role::Optimizer, [&] { p->configure(context_, scorer, collision); });
+  return p;
+}
+
+std::shared_ptr<PathPlanner> PluginFactory::pathPlanner(const PluginConfig& c, const CollisionChecker& collision,
+                                                        const std::string& name) const {
+  auto p = as<PathPlanner>(prepare(Role::PathPlanner, c, name));
+  configureNamed(*p, Role::PathPlanner, [&] { p->configure(context_, collision); });
+  return p;
+}
+
+std::shared_ptr<Executor> PluginFactory::executor(const PluginConfig& c, const sim::Scene* ground_truth,
+                                                  const std::string& name) const {
+  auto p = as<Executor>(prepare(Role::Executor, c, name));
+  configureNamed(*p, Role::Executor, [&] { p->configure(context_, ground_truth); });
+  return p;
+}
+
+std::shared_ptr<Modeler> PluginFactory::modeler(const PluginConfig& c, const std::string& name) const {
+  auto p = as<Modeler>(prepare(Role::Modeler, c, name));
+  configureNamed(*p, Role::Modeler, [&] { p->configure(context_); });
+  return p;
+}
+
+PluginConfig PluginFactory::config(Role role, const std::string& type, const std::string& yaml) const {
+  const PluginInfo& info = registry_.find(role, type);
+  PluginConfig c;
+  c.type = type;
+  c.info = &info;
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(std::string(toString(role)) + " parameters: YAML syntax error: " + e.msg);
+  }
+  c.params = validateParams(info.schema, node, "<" + std::string(toString(role)) + " " + type + ">", toString(role),
+                            {"type"}, &registry_);
+  return c;
+}
+
+}  // namespace vantage

@@ -1,0 +1,28 @@
+#pragma once
+// Runs a plan's missions as child `vantage run` processes, `jobs` at a time, into a database.
+#include <string>
+
+#include "vantage/experiments/sweep_plan.hpp"
+
+namespace vantage::experiments {
+
+struct SweepOptions {
+  std::string out_dir;
+  int jobs = 0;               ///< concurrent missions; 0 = the cores
+  int shard = 0, shards = 1;  ///< run only runs with index % shards == shard
+  bool retry_failed = false;
+  bool quiet = false;  ///< no progress line
+};
+
+struct SweepOutcome {
+  std::size_t total = 0, skipped = 0, succeeded = 0, failed = 0;
+  bool interrupted = false;
+  std::string database;
+};
+
+/// Runs the plan's runs that the database does not hold yet, each as a child `vantage run` in
+/// out_dir/runs/<id>/, and records each finished run in one transaction. SIGINT/SIGTERM stop it
+/// cleanly: runs in flight are lost, nothing is half-recorded.
+SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options);
+
+}  // namespace vantage::experiments

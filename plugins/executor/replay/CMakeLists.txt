@@ -1,0 +1,1 @@
+vantage_add_plugin(executor replay SOURCES replay.cpp)

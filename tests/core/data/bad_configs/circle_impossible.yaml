@@ -1,0 +1,3 @@
+initializer:
+  alpha_deg: 20
+  beta_deg: 15

@@ -1,0 +1,4 @@
+camera:
+  width: 8
+  height: 8
+  ray_step_px: 10
