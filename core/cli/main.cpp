@@ -1,12 +1,12 @@
 // The `vantage` command: run, validate, plugins, describe.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
@@ -34,8 +34,8 @@ nlohmann::json schemaJson(const ParamSchema& schema) {
   for (const auto& s : schema.specs()) {
     nlohmann::json p{{"name", s.name}, {"type", toString(s.type)}, {"unit", s.unit}, {"doc", s.doc}};
     p["default"] = s.type == ParamType::Plugin ? s.plugin_default
-                   : s.default_value            ? formatValue(*s.default_value)
-                                                : std::string("(unset)");
+                   : s.default_value           ? formatValue(*s.default_value)
+                                               : std::string("(unset)");
     if (s.plugin_role) p["role"] = toString(*s.plugin_role);
     if (s.min) p["min"] = *s.min;
     if (s.max) p["max"] = *s.max;
@@ -58,8 +58,8 @@ void printSchemaTable(const ParamSchema& schema) {
   }
   for (const auto& s : schema.specs()) {
     std::string def = s.type == ParamType::Plugin ? "{type: " + s.plugin_default + "}"
-                      : s.default_value            ? formatValue(*s.default_value)
-                                                   : "(unset)";
+                      : s.default_value           ? formatValue(*s.default_value)
+                                                  : "(unset)";
     std::cout << "  " << s.name << " (" << toString(s.type) << (s.unit.empty() ? "" : ", " + s.unit) << ") = " << def;
     const std::string c = s.constraint();
     if (!c.empty()) std::cout << "  [" << c << "]";
@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
         } catch (const std::exception&) {
           throw ConfigError("--shard " + shard_text + ": expected i/N, e.g. 0/4");
         }
-        if (slash == std::string::npos || sweep_opt.shards < 1 || sweep_opt.shard < 0 || sweep_opt.shard >= sweep_opt.shards)
+        if (slash == std::string::npos || sweep_opt.shards < 1 || sweep_opt.shard < 0 ||
+            sweep_opt.shard >= sweep_opt.shards)
           throw ConfigError("--shard " + shard_text + ": expected i/N with 0 <= i < N");
       }
       if (slurm || slurm_dry) {
@@ -211,8 +212,11 @@ int main(int argc, char** argv) {
         for (int r = 0; r < kRoleCount; ++r) {
           nlohmann::json arr = nlohmann::json::array();
           for (const auto* p : registry.plugins(static_cast<Role>(r)))
-            arr.push_back({{"name", p->name}, {"summary", p->summary}, {"library", p->library},
-                           {"parameters", schemaJson(p->schema)}, {"constraints", constraintsJson(p->schema)}});
+            arr.push_back({{"name", p->name},
+                           {"summary", p->summary},
+                           {"library", p->library},
+                           {"parameters", schemaJson(p->schema)},
+                           {"constraints", constraintsJson(p->schema)}});
           j[toString(static_cast<Role>(r))] = arr;
         }
         nlohmann::json broken = nlohmann::json::array();
@@ -280,14 +284,16 @@ int main(int argc, char** argv) {
     std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
     std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
                 s.target_cells);
-    if (s.surface_coverage) std::printf("  surface coverage     : %.1f %%\n", 100.0 * *s.surface_coverage);
-    else std::printf("  ground truth         : none (%s)\n", s.no_ground_truth.c_str());
+    if (s.surface_coverage)
+      std::printf("  surface coverage     : %.1f %%\n", 100.0 * *s.surface_coverage);
+    else
+      std::printf("  ground truth         : none (%s)\n", s.no_ground_truth.c_str());
     std::printf("  main / help clouds   : %zu / %zu\n", s.main_clouds, s.help_clouds);
     std::printf("  views evaluated      : %zu\n", s.views_evaluated);
     std::printf("  path / flight time   : %.2f m / %.1f s\n", s.path_length_m, s.flight_time_s);
     if (s.model_chamfer_m)
-      std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n", 1000 * *s.model_chamfer_m,
-                  1000 * *s.model_accuracy_m, 1000 * *s.model_completeness_m);
+      std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n",
+                  1000 * *s.model_chamfer_m, 1000 * *s.model_accuracy_m, 1000 * *s.model_completeness_m);
     std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
     return 0;
   } catch (const Error& e) {

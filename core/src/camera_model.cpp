@@ -7,8 +7,7 @@
 
 namespace vantage {
 
-CameraModel CameraModel::fromFov(double hfov_deg, double vfov_deg, int width, int height, double near_m,
-                                 double far_m) {
+CameraModel CameraModel::fromFov(double hfov_deg, double vfov_deg, int width, int height, double near_m, double far_m) {
   CameraModel c;
   c.width = width;
   c.height = height;

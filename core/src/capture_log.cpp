@@ -50,8 +50,10 @@ void writeCaptureLog(const std::string& dir, const std::vector<Capture>& capture
       const Capture& c = captures[i];
       o << names[i] << ',' << toString(c.kind) << ',' << c.iteration << ',' << c.stamp_s;
       writePose(o, c.T_world_camera_estimated);
-      if (i < truth.size() && truth[i]) writePose(o, *truth[i]);
-      else o << ",,,,,,,";
+      if (i < truth.size() && truth[i])
+        writePose(o, *truth[i]);
+      else
+        o << ",,,,,,,";
       o << ',' << c.view_commanded.position_m.x() << ',' << c.view_commanded.position_m.y() << ','
         << c.view_commanded.position_m.z() << ',' << c.view_commanded.yaw_rad << ',' << c.view_commanded.tilt_rad
         << '\n';
@@ -87,8 +89,8 @@ std::vector<RecordedCapture> readCaptureLog(const std::string& run_dir) {
       r.capture.stamp_s = std::stod(f[3]);
       r.capture.T_world_camera_estimated = poseFrom(f, 4);
       if (!f[11].empty()) r.T_world_camera_true = poseFrom(f, 11);
-      r.capture.view_commanded =
-          View(Eigen::Vector3d(std::stod(f[18]), std::stod(f[19]), std::stod(f[20])), std::stod(f[21]), std::stod(f[22]));
+      r.capture.view_commanded = View(Eigen::Vector3d(std::stod(f[18]), std::stod(f[19]), std::stod(f[20])),
+                                      std::stod(f[21]), std::stod(f[22]));
     } catch (const std::exception& e) {
       throw IoError(where + ": " + e.what());
     }

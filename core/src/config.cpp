@@ -17,7 +17,7 @@ namespace {
 
 struct Source {
   std::string file;
-  std::set<std::string> overridden;  // dotted keys set by --set
+  std::set<std::string> overridden;          // dotted keys set by --set
   const PluginRegistry* registry = nullptr;  // for Plugin-typed parameters
 
   std::string where(const YAML::Node& node, const std::string& key) const {
@@ -63,12 +63,18 @@ std::string scalarText(const YAML::Node& n) {
 
 const char* expectedText(ParamType t) {
   switch (t) {
-    case ParamType::Bool: return "a bool (true/false)";
-    case ParamType::Int: return "an integer";
-    case ParamType::Double: return "a number";
-    case ParamType::String: return "a string";
-    case ParamType::Vector3: return "a list of 3 numbers [x, y, z]";
-    case ParamType::Plugin: return "a plugin: a name or {type: NAME, ...parameters}";
+    case ParamType::Bool:
+      return "a bool (true/false)";
+    case ParamType::Int:
+      return "an integer";
+    case ParamType::Double:
+      return "a number";
+    case ParamType::String:
+      return "a string";
+    case ParamType::Vector3:
+      return "a list of 3 numbers [x, y, z]";
+    case ParamType::Plugin:
+      return "a plugin: a name or {type: NAME, ...parameters}";
   }
   return "?";
 }
@@ -102,7 +108,8 @@ PluginConfigPtr nestedPlugin(const ParamSpec& spec, const YAML::Node& v, const S
       names.push_back(p->name);
     }
     fail(src, v ? v : YAML::Node(), key + ".type",
-         "unknown " + std::string(toString(role)) + " '" + type + "'" + suggestion(type, names) + "; available: " + avail);
+         "unknown " + std::string(toString(role)) + " '" + type + "'" + suggestion(type, names) +
+             "; available: " + avail);
   }
   auto np = std::make_shared<PluginConfig>();
   np->type = type;
@@ -117,12 +124,18 @@ ParamValue convert(const ParamSpec& spec, const YAML::Node& v, const Source& src
   try {
     if (shape_ok) {
       switch (spec.type) {
-        case ParamType::Bool: return v.as<bool>();
-        case ParamType::Int: return v.as<long long>();
-        case ParamType::Double: return v.as<double>();
-        case ParamType::String: return v.Scalar();
-        case ParamType::Vector3: return Eigen::Vector3d(v[0].as<double>(), v[1].as<double>(), v[2].as<double>());
-        case ParamType::Plugin: break;
+        case ParamType::Bool:
+          return v.as<bool>();
+        case ParamType::Int:
+          return v.as<long long>();
+        case ParamType::Double:
+          return v.as<double>();
+        case ParamType::String:
+          return v.Scalar();
+        case ParamType::Vector3:
+          return Eigen::Vector3d(v[0].as<double>(), v[1].as<double>(), v[2].as<double>());
+        case ParamType::Plugin:
+          break;
       }
     }
   } catch (const YAML::BadConversion&) {
@@ -170,7 +183,8 @@ ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Sourc
         std::string accepted = schema.names();
         for (const auto& s : skip) accepted += ", " + s;
         names.insert(names.end(), skip.begin(), skip.end());
-        fail(src, kv.first, key, "unknown key '" + key + "'" + suggestion(k, names) + " (" + owner + " accepts: " + accepted + ")");
+        fail(src, kv.first, key,
+             "unknown key '" + key + "'" + suggestion(k, names) + " (" + owner + " accepts: " + accepted + ")");
       }
       ParamValue value = convert(*spec, kv.second, src, key);
       const std::string violated = spec->check(value);
@@ -188,8 +202,8 @@ ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Sourc
   return set;
 }
 
-const std::vector<std::string> kSectionNames = {"scene",     "target", "camera",     "uav", "map",
-                                               "workspace", "output", "termination"};
+const std::vector<std::string> kSectionNames = {"scene", "target",    "camera", "uav",
+                                                "map",   "workspace", "output", "termination"};
 const std::vector<std::string> kScalarKeys = {"name", "seed", "threads"};
 
 }  // namespace
@@ -218,8 +232,9 @@ void SceneConfig::declareParameters(ParamBinder<SceneConfig>& p) {
   p.choice("object_mesh_up", &SceneConfig::object_mesh_y_up, {{"z", false}, {"y", true}},
            "the mesh file's up axis (the Stanford bunny and dragon are y-up)");
   p.add("file", &SceneConfig::file, "scene file (YAML) when name is 'file'; relative to the config's folder");
-  p.require("name = file needs a file", [](const SceneConfig& s) { return s.name != "file" || !s.file.empty(); },
-            &SceneConfig::name, &SceneConfig::file);
+  p.require(
+      "name = file needs a file", [](const SceneConfig& s) { return s.name != "file" || !s.file.empty(); },
+      &SceneConfig::name, &SceneConfig::file);
 }
 
 void TargetConfig::declareParameters(ParamBinder<TargetConfig>& p) {
@@ -231,7 +246,8 @@ void TargetConfig::declareParameters(ParamBinder<TargetConfig>& p) {
   p.add("height_m", &TargetConfig::height_m, "rough height of the object; default: the scene's target")
       .range(0.001, 10)
       .withUnit("m");
-  p.add("scale", &TargetConfig::scale, "target volume = scale x the object's rough size (thesis: 1.5)").range(1.0, 10.0);
+  p.add("scale", &TargetConfig::scale, "target volume = scale x the object's rough size (thesis: 1.5)")
+      .range(1.0, 10.0);
   p.choice("shape", &TargetConfig::shape,
            {{"cube", TargetVolume::Shape::Cube}, {"per_axis", TargetVolume::Shape::PerAxis}},
            "cube: edge scale*max(2r, h); per_axis: scale*(2r, 2r, h)");
@@ -243,15 +259,19 @@ void CameraConfig::declareParameters(ParamBinder<CameraConfig>& p) {
   p.add("width", &CameraConfig::width, "image width").range(1, 10000).withUnit("px");
   p.add("height", &CameraConfig::height, "image height").range(1, 10000).withUnit("px");
   p.add("near_m", &CameraConfig::near_m, "no depth return closer than this").range(0.01, 100).withUnit("m");
-  p.add("far_m", &CameraConfig::far_m, "no depth return beyond this; scorer rays stop here").range(0.02, 100).withUnit("m");
+  p.add("far_m", &CameraConfig::far_m, "no depth return beyond this; scorer rays stop here")
+      .range(0.02, 100)
+      .withUnit("m");
   p.add("ray_step_px", &CameraConfig::ray_step_px, "scorers cast one ray per ray_step_px x ray_step_px pixels")
       .range(1, 1000)
       .withUnit("px");
-  p.require("far_m > near_m", [](const CameraConfig& c) { return c.far_m > c.near_m; }, &CameraConfig::far_m,
-            &CameraConfig::near_m);
-  p.require("ray_step_px <= min(width, height)",
-            [](const CameraConfig& c) { return c.ray_step_px <= std::min(c.width, c.height); },
-            &CameraConfig::ray_step_px, &CameraConfig::width, &CameraConfig::height);
+  p.require(
+      "far_m > near_m", [](const CameraConfig& c) { return c.far_m > c.near_m; }, &CameraConfig::far_m,
+      &CameraConfig::near_m);
+  p.require(
+      "ray_step_px <= min(width, height)",
+      [](const CameraConfig& c) { return c.ray_step_px <= std::min(c.width, c.height); }, &CameraConfig::ray_step_px,
+      &CameraConfig::width, &CameraConfig::height);
 }
 
 CameraModel CameraConfig::model() const {
@@ -280,8 +300,9 @@ void MapConfig::declareParameters(ParamBinder<MapConfig>& p) {
   p.add("max_range_m", &MapConfig::max_range_m, "insertion range limit; < 0: the camera's far_m").withUnit("m");
   p.choice("prior", &MapConfig::prior, {{"none", MapPrior::None}, {"environment", MapPrior::Environment}},
            "initial map: none, or environment (the scene without the target, as occupied cells)");
-  p.require("clamp_min < clamp_max", [](const MapConfig& m) { return m.clamp_min < m.clamp_max; },
-            &MapConfig::clamp_min, &MapConfig::clamp_max);
+  p.require(
+      "clamp_min < clamp_max", [](const MapConfig& m) { return m.clamp_min < m.clamp_max; }, &MapConfig::clamp_min,
+      &MapConfig::clamp_max);
 }
 
 MapOptions MapConfig::options(double camera_far_m) const {
@@ -299,11 +320,13 @@ void WorkspaceConfig::declareParameters(ParamBinder<WorkspaceConfig>& p) {
   p.add("min", &WorkspaceConfig::min, "lowest corner of the box the UAV may fly in; default: the scene's")
       .withUnit("m");
   p.add("max", &WorkspaceConfig::max, "highest corner; default: the scene's").withUnit("m");
-  p.require("min and max are given together", [](const WorkspaceConfig& w) { return bool(w.min) == bool(w.max); },
-            &WorkspaceConfig::min, &WorkspaceConfig::max);
-  p.require("min < max on every axis",
-            [](const WorkspaceConfig& w) { return !w.min || !w.max || (w.min->array() < w.max->array()).all(); },
-            &WorkspaceConfig::min, &WorkspaceConfig::max);
+  p.require(
+      "min and max are given together", [](const WorkspaceConfig& w) { return bool(w.min) == bool(w.max); },
+      &WorkspaceConfig::min, &WorkspaceConfig::max);
+  p.require(
+      "min < max on every axis",
+      [](const WorkspaceConfig& w) { return !w.min || !w.max || (w.min->array() < w.max->array()).all(); },
+      &WorkspaceConfig::min, &WorkspaceConfig::max);
 }
 
 void OutputConfig::declareParameters(ParamBinder<OutputConfig>& p) {
@@ -334,13 +357,20 @@ void TopLevelConfig::declareParameters(ParamBinder<TopLevelConfig>& p) {
 
 const char* defaultPluginType(Role role) {
   switch (role) {
-    case Role::Initializer: return "circular";
-    case Role::Scorer: return "gaussian";
-    case Role::Optimizer: return "hill_climb";
-    case Role::PathPlanner: return "circular_waypoints";
-    case Role::CollisionChecker: return "octomap_clearance";
-    case Role::Executor: return "sim_uav";
-    case Role::Modeler: return "pose_icp";
+    case Role::Initializer:
+      return "circular";
+    case Role::Scorer:
+      return "gaussian";
+    case Role::Optimizer:
+      return "hill_climb";
+    case Role::PathPlanner:
+      return "circular_waypoints";
+    case Role::CollisionChecker:
+      return "octomap_clearance";
+    case Role::Executor:
+      return "sim_uav";
+    case Role::Modeler:
+      return "pose_icp";
   }
   return "";
 }
@@ -440,7 +470,8 @@ MissionConfig build(YAML::Node root, const Source& src, const PluginRegistry& re
   if (cfg.scene.none()) {
     const YAML::Node at = root["scene"] ? root["scene"] : root;
     if (!cfg.workspace.min)
-      fail(src, at, "workspace", "scene.name = none needs workspace.min and workspace.max (no scene to take them from)");
+      fail(src, at, "workspace",
+           "scene.name = none needs workspace.min and workspace.max (no scene to take them from)");
     if (!cfg.target.center || !cfg.target.radius_m || !cfg.target.height_m)
       fail(src, at, "target",
            "scene.name = none needs target.center, target.radius_m and target.height_m (no scene to take them from)");
@@ -507,7 +538,8 @@ MissionConfig parseConfig(const std::string& text, const std::string& source_nam
   return build(root, src, registry);
 }
 
-MissionConfig loadConfig(const std::string& path, const PluginRegistry& registry, const std::vector<Override>& overrides) {
+MissionConfig loadConfig(const std::string& path, const PluginRegistry& registry,
+                         const std::vector<Override>& overrides) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open config file (no such file or not readable)");
   std::stringstream ss;

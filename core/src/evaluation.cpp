@@ -1,9 +1,8 @@
 #include "vantage/evaluation.hpp"
 
 #include <algorithm>
-#include <random>
-
 #include <nanoflann.hpp>
+#include <random>
 
 #include "vantage/sim/scene.hpp"
 
@@ -15,12 +14,15 @@ struct Cloud {
   std::size_t kdtree_get_point_count() const { return pts.size(); }
   float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3>;
 
 // Distance from each query to its nearest point of `cloud` (infinity when the cloud is empty).
-std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries, const std::vector<Eigen::Vector3f>& cloud) {
+std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries,
+                                     const std::vector<Eigen::Vector3f>& cloud) {
   std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
   if (cloud.empty()) return out;
   Cloud adaptor{cloud};
@@ -44,7 +46,8 @@ std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t co
   double total = 0;
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const auto& t = mesh.triangles[i];
-    const Eigen::Vector3f n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const Eigen::Vector3f n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     const double a = 0.5 * n.norm();
     if (a <= 0 || n.z() / n.norm() < -0.99f) continue;
     total += a;

@@ -1,9 +1,10 @@
-#include "vantage/capture.hpp"
 #include "vantage/geometry.hpp"
-#include "vantage/target_volume.hpp"
-#include "vantage/errors.hpp"
 
 #include <cmath>
+
+#include "vantage/capture.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/target_volume.hpp"
 
 namespace vantage {
 

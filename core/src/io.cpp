@@ -1,8 +1,9 @@
 #include "vantage/io.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "vantage/errors.hpp"
 
@@ -10,9 +11,7 @@ namespace fs = std::filesystem;
 
 namespace vantage {
 
-static std::string tempSibling(const std::string& path) {
-  return path + ".tmp." + std::to_string(::getpid());
-}
+static std::string tempSibling(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
 
 void writeFileAtomicallyVia(const std::string& path, const std::function<void(const std::string&)>& write) {
   const std::string tmp = tempSibling(path);
@@ -56,7 +55,8 @@ void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, 
   writeFileAtomically(path, [&](std::ostream& out) {
     const Eigen::Quaterniond q(vp.linear());
     const Eigen::Vector3d t = vp.translation();
-    out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+    out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 "
+           "1\n"
         << "WIDTH " << pts.size() << "\nHEIGHT 1\nVIEWPOINT " << t.x() << " " << t.y() << " " << t.z() << " " << q.w()
         << " " << q.x() << " " << q.y() << " " << q.z() << "\nPOINTS " << pts.size() << "\nDATA binary\n";
     for (const auto& p : pts) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));

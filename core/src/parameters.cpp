@@ -1,12 +1,12 @@
 #include "vantage/parameters.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
-
-#include <yaml-cpp/yaml.h>
 
 #include "vantage/registry.hpp"
 
@@ -14,12 +14,18 @@ namespace vantage {
 
 const char* toString(ParamType type) {
   switch (type) {
-    case ParamType::Bool: return "bool";
-    case ParamType::Int: return "int";
-    case ParamType::Double: return "double";
-    case ParamType::String: return "string";
-    case ParamType::Vector3: return "vector3";
-    case ParamType::Plugin: return "plugin";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Double:
+      return "double";
+    case ParamType::String:
+      return "string";
+    case ParamType::Vector3:
+      return "vector3";
+    case ParamType::Plugin:
+      return "plugin";
   }
   return "?";
 }
@@ -73,8 +79,10 @@ std::string ParamSpec::constraint() const {
 
 std::string ParamSpec::check(const ParamValue& value) const {
   double v = 0;
-  if (auto* i = std::get_if<long long>(&value)) v = static_cast<double>(*i);
-  else if (auto* d = std::get_if<double>(&value)) v = *d;
+  if (auto* i = std::get_if<long long>(&value))
+    v = static_cast<double>(*i);
+  else if (auto* d = std::get_if<double>(&value))
+    v = *d;
   else if (auto* s = std::get_if<std::string>(&value)) {
     if (choices.empty()) return "";
     for (const auto& c : choices)
@@ -86,7 +94,8 @@ std::string ParamSpec::check(const ParamValue& value) const {
   if (!std::isfinite(v)) return "a finite number";
   if ((min && v < *min) || (max && v > *max)) return constraint();
   if (type == ParamType::Int && (v < representable_min || v > representable_max))
-    return "in [" + formatNumber(representable_min) + ", " + formatNumber(representable_max) + "] (what the parameter can hold)";
+    return "in [" + formatNumber(representable_min) + ", " + formatNumber(representable_max) +
+           "] (what the parameter can hold)";
   return "";
 }
 
@@ -139,8 +148,8 @@ std::string markdownTable(const ParamSchema& schema) {
   if (schema.specs().empty()) return t + "| (none) | | | | | |\n";
   for (const auto& s : schema.specs()) {
     const std::string def = s.type == ParamType::Plugin ? "{type: " + s.plugin_default + "}"
-                            : s.default_value                ? formatValue(*s.default_value)
-                                                             : "(unset)";
+                            : s.default_value           ? formatValue(*s.default_value)
+                                                        : "(unset)";
     t += "| `" + s.name + "` | " + toString(s.type) + " | `" + def + "` | " + s.constraint() + " | " + s.unit + " | " +
          s.doc + " |\n";
   }
@@ -194,10 +203,14 @@ YAML::Node ParamSet::toYaml(const ParamSchema& schema) const {
     auto it = values_.find(spec.name);
     if (it == values_.end()) continue;
     const ParamValue& v = it->second;
-    if (auto* b = std::get_if<bool>(&v)) node[spec.name] = *b;
-    else if (auto* i = std::get_if<long long>(&v)) node[spec.name] = *i;
-    else if (auto* d = std::get_if<double>(&v)) node[spec.name] = *d;
-    else if (auto* s = std::get_if<std::string>(&v)) node[spec.name] = *s;
+    if (auto* b = std::get_if<bool>(&v))
+      node[spec.name] = *b;
+    else if (auto* i = std::get_if<long long>(&v))
+      node[spec.name] = *i;
+    else if (auto* d = std::get_if<double>(&v))
+      node[spec.name] = *d;
+    else if (auto* s = std::get_if<std::string>(&v))
+      node[spec.name] = *s;
     else if (auto* e = std::get_if<Eigen::Vector3d>(&v)) {
       YAML::Node seq(YAML::NodeType::Sequence);
       for (int k = 0; k < 3; ++k) seq.push_back((*e)[k]);

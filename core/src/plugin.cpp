@@ -25,7 +25,7 @@ CollisionChecker::~CollisionChecker() = default;
 Executor::~Executor() = default;
 Modeler::~Modeler() = default;
 
-static const char* kRoleNames[kRoleCount] = {"initializer", "scorer", "optimizer", "path_planner",
+static const char* kRoleNames[kRoleCount] = {"initializer",       "scorer",   "optimizer", "path_planner",
                                              "collision_checker", "executor", "modeler"};
 
 const char* toString(Role role) { return kRoleNames[static_cast<int>(role)]; }
@@ -41,11 +41,16 @@ bool parseRole(const std::string& s, Role& role) {
 
 const char* toString(ViewKind kind) {
   switch (kind) {
-    case ViewKind::Initial: return "initial";
-    case ViewKind::Climb: return "climb";
-    case ViewKind::Grid: return "grid";
-    case ViewKind::Sample: return "sample";
-    case ViewKind::Rejected: return "rejected";
+    case ViewKind::Initial:
+      return "initial";
+    case ViewKind::Climb:
+      return "climb";
+    case ViewKind::Grid:
+      return "grid";
+    case ViewKind::Sample:
+      return "sample";
+    case ViewKind::Rejected:
+      return "rejected";
   }
   return "?";
 }

@@ -36,10 +36,14 @@ const std::vector<Role>& roleDependencies(Role role) {
   static const std::vector<Role> kOptimizer = {Role::Scorer, Role::CollisionChecker};
   static const std::vector<Role> kPlanner = {Role::CollisionChecker};
   switch (role) {
-    case Role::Scorer: return kScorer;
-    case Role::Optimizer: return kOptimizer;
-    case Role::PathPlanner: return kPlanner;
-    default: return kNone;
+    case Role::Scorer:
+      return kScorer;
+    case Role::Optimizer:
+      return kOptimizer;
+    case Role::PathPlanner:
+      return kPlanner;
+    default:
+      return kNone;
   }
 }
 
@@ -72,9 +76,8 @@ std::shared_ptr<Plugin> PluginFactory::prepare(Role role, const PluginConfig& co
   std::shared_ptr<Plugin> p = registry_.instantiate(info);
   p->name_ = name;
   configureNamed(*p, role, [&] {
-    info.schema.apply(*p, config.params, [&](const std::string& key, const PluginConfig& inner) {
-      return nested(name, key, inner);
-    });
+    info.schema.apply(*p, config.params,
+                      [&](const std::string& key, const PluginConfig& inner) { return nested(name, key, inner); });
   });
   return p;
 }
@@ -84,10 +87,14 @@ std::shared_ptr<Plugin> PluginFactory::nested(const std::string& owner, const st
   const std::string name = owner + "." + key;
   const Role role = config.info ? config.info->role : Role::Scorer;
   switch (role) {
-    case Role::Scorer: return scorer(config, name);
-    case Role::Initializer: return initializer(config, name);
-    case Role::CollisionChecker: return collisionChecker(config, name);
-    case Role::Modeler: return modeler(config, name);
+    case Role::Scorer:
+      return scorer(config, name);
+    case Role::Initializer:
+      return initializer(config, name);
+    case Role::CollisionChecker:
+      return collisionChecker(config, name);
+    case Role::Modeler:
+      return modeler(config, name);
     default:
       throw PluginError(name + ": a nested " + std::string(toString(role)) +
                         " is not supported (it needs roles only the mission can hand it)");
@@ -106,7 +113,8 @@ std::shared_ptr<Scorer> PluginFactory::scorer(const PluginConfig& c, const std::
   return p;
 }
 
-std::shared_ptr<CollisionChecker> PluginFactory::collisionChecker(const PluginConfig& c, const std::string& name) const {
+std::shared_ptr<CollisionChecker> PluginFactory::collisionChecker(const PluginConfig& c,
+                                                                  const std::string& name) const {
   auto p = as<CollisionChecker>(prepare(Role::CollisionChecker, c, name));
   configureNamed(*p, Role::CollisionChecker, [&] { p->configure(context_); });
   return p;

@@ -1,13 +1,12 @@
 #include "vantage/registry.hpp"
 
 #include <algorithm>
-#include <cstdlib>
-#include <filesystem>
-#include <sstream>
-
 #include <boost/dll/library_info.hpp>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
 
 #include "vantage/errors.hpp"
 #include "vantage/version.hpp"
@@ -60,9 +59,10 @@ void PluginRegistry::scanLibrary(const std::string& file) {
     return problem(std::string("cannot read plugin library: ") + e.what());
   }
   if (symbols.empty())
-    return problem(std::string("exports no Vantage plugin (no symbols in section '") +
-                   BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION) +
-                   "'); was it built with a VANTAGE_EXPORT_* macro? Remove it from the plugin path.");
+    return problem(
+        std::string("exports no Vantage plugin (no symbols in section '") +
+        BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION) +
+                           "'); was it built with a VANTAGE_EXPORT_* macro? Remove it from the plugin path.");
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
@@ -140,8 +140,8 @@ const PluginInfo& PluginRegistry::find(Role role, const std::string& name) const
   if (const PluginInfo* p = tryFind(role, name)) return *p;
   std::string avail;
   for (const auto* p : plugins(role)) avail += (avail.empty() ? "" : ", ") + p->name;
-  std::string msg = std::string("unknown ") + toString(role) + " '" + name + "'; available: " +
-                    (avail.empty() ? "(none)" : avail);
+  std::string msg =
+      std::string("unknown ") + toString(role) + " '" + name + "'; available: " + (avail.empty() ? "(none)" : avail);
   const std::string why = whyMissing(role, name);
   if (!why.empty()) msg += " (" + why + ")";
   if (directories_.empty()) msg += " (no plugin directory found; set VANTAGE_PLUGIN_PATH)";

@@ -12,9 +12,9 @@ constexpr std::array<const char*, 4> kPlan = {"success", "blocked", "timeout", "
 constexpr std::array<const char*, 3> kExecution = {"success", "aborted", "interrupted"};
 constexpr std::array<const char*, 2> kModel = {"success", "failed"};
 constexpr std::array<const char*, 3> kMission = {"success", "failed", "interrupted"};
-constexpr std::array<const char*, 8> kTermination = {"none",        "max_views",   "min_gain",
-                                                     "min_unknown_change", "no_valid_view", "plan_failed",
-                                                     "execution_aborted",  "interrupted"};
+constexpr std::array<const char*, 8> kTermination = {
+    "none",          "max_views",   "min_gain",          "min_unknown_change",
+    "no_valid_view", "plan_failed", "execution_aborted", "interrupted"};
 
 template <class E, std::size_t N>
 const char* word(const std::array<const char*, N>& words, E e) {

@@ -1,16 +1,16 @@
 #include "vantage/world_model.hpp"
 
+#include <octomap/OcTree.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 
-#include <octomap/OcTree.h>
-
+#include "vantage/distance_transform.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/io.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/parallel.hpp"
-#include "vantage/distance_transform.hpp"
 
 namespace vantage {
 
@@ -45,22 +45,22 @@ void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const E
   std::vector<octomap::KeySet> free_sets(workers), occupied_sets(workers);
   const std::size_t chunk = (points.size() + workers - 1) / workers;
   parallelFor(workers, int(workers), [&](std::size_t w0, std::size_t w1) {
-   for (std::size_t w = w0; w < w1; ++w) {
-    octomap::KeySet& free_cells = free_sets[w];
-    octomap::KeySet& occupied_cells = occupied_sets[w];
-    octomap::KeyRay ray;
-    for (std::size_t i = w * chunk; i < std::min(points.size(), (w + 1) * chunk); ++i) {
-      const octomap::point3d p(points[i].x(), points[i].y(), points[i].z());
-      if (maxrange < 0.0 || (p - o).norm() <= maxrange) {
-        if (tree_->computeRayKeys(o, p, ray)) free_cells.insert(ray.begin(), ray.end());
-        octomap::OcTreeKey key;
-        if (tree_->coordToKeyChecked(p, key)) occupied_cells.insert(key);
-      } else {
-        const octomap::point3d end = o + (p - o).normalized() * float(maxrange);
-        if (tree_->computeRayKeys(o, end, ray)) free_cells.insert(ray.begin(), ray.end());
+    for (std::size_t w = w0; w < w1; ++w) {
+      octomap::KeySet& free_cells = free_sets[w];
+      octomap::KeySet& occupied_cells = occupied_sets[w];
+      octomap::KeyRay ray;
+      for (std::size_t i = w * chunk; i < std::min(points.size(), (w + 1) * chunk); ++i) {
+        const octomap::point3d p(points[i].x(), points[i].y(), points[i].z());
+        if (maxrange < 0.0 || (p - o).norm() <= maxrange) {
+          if (tree_->computeRayKeys(o, p, ray)) free_cells.insert(ray.begin(), ray.end());
+          octomap::OcTreeKey key;
+          if (tree_->coordToKeyChecked(p, key)) occupied_cells.insert(key);
+        } else {
+          const octomap::point3d end = o + (p - o).normalized() * float(maxrange);
+          if (tree_->computeRayKeys(o, end, ray)) free_cells.insert(ray.begin(), ray.end());
+        }
       }
     }
-   }
   });
   octomap::KeySet& free_cells = free_sets[0];
   octomap::KeySet& occupied_cells = occupied_sets[0];

@@ -1,10 +1,10 @@
 // Google Benchmark of the pieces of view evaluation (docs/performance.md):
 //   build/bin/vantage_bench_pieces --benchmark_min_time=0.5
 // Ratios are meaningful only within one run on one machine.
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <random>
-
-#include <benchmark/benchmark.h>
 
 #include "vantage/capture.hpp"
 #include "vantage/information.hpp"
@@ -30,7 +30,8 @@ struct Fixture {
     o.max_range_m = 3.0;
     map = WorldModel(o);
     std::mt19937_64 rng(1);
-    cloud = toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(first.T_world_camera(), rng), first.T_world_camera());
+    cloud =
+        toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(first.T_world_camera(), rng), first.T_world_camera());
     map.insertCloud(cloud, first.position_m, 1);
     for (int i = 0; i < 24; ++i)
       for (int k = 0; k < 40; ++k) {
@@ -71,7 +72,8 @@ static void BM_RayTraversal(benchmark::State& s) {
                   });
     benchmark::DoNotOptimize(sum);
   }
-  s.counters["ns_per_voxel"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  s.counters["ns_per_voxel"] =
+      benchmark::Counter(double(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_RayTraversal);
 
@@ -89,7 +91,8 @@ static void BM_OctoMapKeyRay(benchmark::State& s) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  s.counters["ns_per_voxel"] = benchmark::Counter(double(lookups), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  s.counters["ns_per_voxel"] =
+      benchmark::Counter(double(lookups), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_OctoMapKeyRay);
 
@@ -103,17 +106,29 @@ static void BM_ScoreBatch(benchmark::State& s) {
   for (auto _ : s) caster.scoreBatch(f.map, views, scores, int(s.range(1)), gaussian());
   s.SetItemsProcessed(std::int64_t(s.iterations()) * std::int64_t(views.size()));  // views/s
 }
-BENCHMARK(BM_ScoreBatch)->ArgsProduct({{0, 1}, {1, 2}})->ArgNames({"fast", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ScoreBatch)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"fast", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 static void BM_MapUpdate(benchmark::State& s) {
   Fixture& f = fixture();
   for (auto _ : s) {
     WorldModel m(f.map.options());
-    if (s.range(0) == 0) m.insertCloudReference(f.cloud, f.first.position_m);
-    else m.insertCloud(f.cloud, f.first.position_m, int(s.range(0)));
+    if (s.range(0) == 0)
+      m.insertCloudReference(f.cloud, f.first.position_m);
+    else
+      m.insertCloud(f.cloud, f.first.position_m, int(s.range(0)));
     benchmark::DoNotOptimize(m.revision());
   }
 }
-BENCHMARK(BM_MapUpdate)->Arg(0)->Arg(1)->Arg(2)->ArgName("threads_0_is_octomap")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MapUpdate)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads_0_is_octomap")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

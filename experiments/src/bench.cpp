@@ -1,12 +1,12 @@
 #include "vantage/experiments/bench.hpp"
 
+#include <octomap/OcTree.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
-
 #include <nlohmann/json.hpp>
-#include <octomap/OcTree.h>
+#include <random>
 
 #include "vantage/capture.hpp"
 #include "vantage/information.hpp"
@@ -141,20 +141,24 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
 }
 
 std::string toJson(const BenchEvalResult& r) {
-  nlohmann::json j{{"reference_s_per_view", r.reference_s_per_view},
-                   {"fast_s_per_view", r.fast_s_per_view},
-                   {"ratio", r.ratio},
-                   {"sweep_s", r.sweep_s},
-                   {"sweep_views", r.sweep_views},
-                   {"reference_sweep_s", r.reference_sweep_s},
-                   {"one_view", {{"reference_s", r.one_view_reference_s}, {"fast_s", r.one_view_fast_s},
-                                 {"ratio", r.one_view_ratio}}},
-                   {"threads", r.threads},
-                   {"rays_per_s", r.rays_per_s},
-                   {"voxel_steps_per_s", r.voxel_steps_per_s},
-                   {"max_rel_diff", r.max_rel_diff},
-                   {"map_update", {{"points", r.cloud_points}, {"octomap_s", r.map_update_octomap_s},
-                                   {"vantage_s", r.map_update_s}, {"same_map", r.map_update_same}}}};
+  nlohmann::json j{
+      {"reference_s_per_view", r.reference_s_per_view},
+      {"fast_s_per_view", r.fast_s_per_view},
+      {"ratio", r.ratio},
+      {"sweep_s", r.sweep_s},
+      {"sweep_views", r.sweep_views},
+      {"reference_sweep_s", r.reference_sweep_s},
+      {"one_view",
+       {{"reference_s", r.one_view_reference_s}, {"fast_s", r.one_view_fast_s}, {"ratio", r.one_view_ratio}}},
+      {"threads", r.threads},
+      {"rays_per_s", r.rays_per_s},
+      {"voxel_steps_per_s", r.voxel_steps_per_s},
+      {"max_rel_diff", r.max_rel_diff},
+      {"map_update",
+       {{"points", r.cloud_points},
+        {"octomap_s", r.map_update_octomap_s},
+        {"vantage_s", r.map_update_s},
+        {"same_map", r.map_update_same}}}};
   return j.dump(2);
 }
 
@@ -169,9 +173,9 @@ std::string toText(const BenchEvalResult& r) {
                 "  largest score difference fast vs reference: %.2e (relative)\n"
                 "  map update    : %zu points, OctoMap insertPointCloud %.3f s, Vantage %.3f s (%.1fx), same map: %s\n",
                 r.threads, 1e3 * r.one_view_reference_s, 1e3 * r.one_view_fast_s, r.one_view_ratio, r.sweep_views,
-                r.sweep_s, r.reference_sweep_s, r.ratio, 1e3 * r.reference_s_per_view, 1e3 * r.fast_s_per_view, r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff,
-                r.cloud_points, r.map_update_octomap_s, r.map_update_s, r.map_update_octomap_s / r.map_update_s,
-                r.map_update_same ? "yes" : "NO");
+                r.sweep_s, r.reference_sweep_s, r.ratio, 1e3 * r.reference_s_per_view, 1e3 * r.fast_s_per_view,
+                r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff, r.cloud_points, r.map_update_octomap_s,
+                r.map_update_s, r.map_update_octomap_s / r.map_update_s, r.map_update_same ? "yes" : "NO");
   return buf;
 }
 

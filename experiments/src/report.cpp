@@ -1,17 +1,18 @@
+#include "vantage/experiments/report.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sqlite3.h>
+
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <boost/dll/runtime_symbol_info.hpp>
-#include <nlohmann/json.hpp>
-#include <sqlite3.h>
-#include <spdlog/spdlog.h>
-
 #include "vantage/errors.hpp"
-#include "vantage/experiments/report.hpp"
 #include "vantage/io.hpp"
 #include "vantage/outputs.hpp"
 
@@ -23,7 +24,7 @@ namespace {
 
 struct RunRow {
   std::string id, group;
-  std::map<std::string, double> metrics;  // NaN where not measured (no ground truth)
+  std::map<std::string, double> metrics;     // NaN where not measured (no ground truth)
   std::vector<std::array<double, 4>> curve;  // per view: unknown_after, coverage, cumulative path, views
 };
 
@@ -89,8 +90,8 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     r.id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     r.group = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
     for (std::size_t c = 0; c < cols.size(); ++c)
-      r.metrics[cols[c]] = sqlite3_column_type(st, int(c) + 2) == SQLITE_NULL ? std::nan("")
-                                                                            : sqlite3_column_double(st, int(c) + 2);
+      r.metrics[cols[c]] =
+          sqlite3_column_type(st, int(c) + 2) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(st, int(c) + 2);
     runs[r.id] = r;  // a run recorded in two files (a rerun shard) counts once
   }
   sqlite3_finalize(st);
@@ -143,7 +144,8 @@ std::string writeReport(const std::string& dir, bool plots) {
   for (const auto& a : axes) md << a << " | ", csv << ',' << a;
   md << "runs | ";
   csv << ",runs";
-  for (const auto& m : metrics) md << m << " (mean ± sd [95% CI]) | ", csv << ',' << m << "_mean," << m << "_sd," << m << "_ci95";
+  for (const auto& m : metrics)
+    md << m << " (mean ± sd [95% CI]) | ", csv << ',' << m << "_mean," << m << "_sd," << m << "_ci95";
   md << "\n|";
   for (std::size_t i = 0; i < axes.size() + 1 + metrics.size(); ++i) md << "---|";
   md << "\n";
@@ -196,15 +198,16 @@ std::string writeReport(const std::string& dir, bool plots) {
           if (!std::isnan(r->curve[k][1])) cov.push_back(r->curve[k][1]);
         }
       const Stat su = stat(unk), sc = stat(cov), sp = stat(path);
-      curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',' << sc.mean << ',' << sc.sd << ',' << sp.mean
-             << ',' << su.n << '\n';
+      curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',' << sc.mean << ',' << sc.sd << ','
+             << sp.mean << ',' << su.n << '\n';
     }
   }
   const std::string out = dir + "/report";
   ensureDirectory(out);
-  const std::string table = md.str();
+  std::string table = md.str();
   writeFileAtomically(out + "/summary.md", [&](std::ostream& o) {
-    o << "# Sweep report\n\n" << runs.size() << " successful runs from " << files.size()
+    o << "# Sweep report\n\n"
+      << runs.size() << " successful runs from " << files.size()
       << " database(s), grouped by their swept values (seeds pooled). coverage_auc: the mean surface coverage over "
          "the views flown (the area under coverage-vs-views, normalised).\n\n"
       << table << "\nGroups (for the plots): ";

@@ -1,8 +1,7 @@
 #include "vantage/experiments/slurm.hpp"
 
-#include <filesystem>
-
 #include <boost/dll/runtime_symbol_info.hpp>
+#include <filesystem>
 
 #include "vantage/io.hpp"
 #include "vantage/version.hpp"
@@ -13,7 +12,7 @@ namespace vantage::experiments {
 
 std::string writeSlurmScript(const SweepPlan& plan, const std::string& out_dir, int shards, int cpus) {
   ensureDirectory(out_dir + "/slurm");
-  const std::string path = out_dir + "/slurm/sweep.sbatch";
+  std::string path = out_dir + "/slurm/sweep.sbatch";
   const std::string exe = boost::dll::program_location().string();
   const std::string file = fs::absolute(plan.file).string(), dir = fs::absolute(out_dir).string();
   writeFileAtomically(path, [&](std::ostream& o) {

@@ -1,9 +1,9 @@
 #include "vantage/experiments/sweep_database.hpp"
 
-#include <algorithm>
-
-#include <nlohmann/json.hpp>
 #include <sqlite3.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "vantage/errors.hpp"
 #include "vantage/outputs.hpp"
@@ -25,11 +25,16 @@ class Statement {
   ~Statement() { sqlite3_finalize(st_); }
   void text(int i, const std::string& v) { sqlite3_bind_text(st_, i, v.c_str(), -1, SQLITE_TRANSIENT); }
   void value(int i, const nlohmann::json* v, FieldType type) {
-    if (!v || v->is_null()) sqlite3_bind_null(st_, i);
-    else if (type == FieldType::Text) text(i, v->is_string() ? v->get<std::string>() : v->dump());
-    else if (type == FieldType::Int && v->is_number_integer()) sqlite3_bind_int64(st_, i, v->get<sqlite3_int64>());
-    else if (v->is_number()) sqlite3_bind_double(st_, i, v->get<double>());
-    else text(i, v->dump());
+    if (!v || v->is_null())
+      sqlite3_bind_null(st_, i);
+    else if (type == FieldType::Text)
+      text(i, v->is_string() ? v->get<std::string>() : v->dump());
+    else if (type == FieldType::Int && v->is_number_integer())
+      sqlite3_bind_int64(st_, i, v->get<sqlite3_int64>());
+    else if (v->is_number())
+      sqlite3_bind_double(st_, i, v->get<double>());
+    else
+      text(i, v->dump());
   }
   bool step() { return sqlite3_step(st_) == SQLITE_ROW; }
   int done() { return sqlite3_step(st_); }
@@ -142,7 +147,7 @@ std::string SweepDatabase::record(const SweepPlan& plan, const SweepRun& run, co
         error = "summary.json has no field '" + f.name + "' (written by another Vantage version?)";
         break;
       }
-  const std::string status = ok ? "success" : "failed";
+  std::string status = ok ? "success" : "failed";
   if (recorded_error) *recorded_error = ok ? "" : error;
 
   nlohmann::json params = nlohmann::json::object();
@@ -163,9 +168,12 @@ std::string SweepDatabase::record(const SweepPlan& plan, const SweepRun& run, co
     sqlite3_bind_double(st.raw(), i++, wall_s);
     for (const auto& f : summaryFields()) {
       // The sweep knows a run's status and seed even when the run wrote no summary.
-      if (f.name == "status") st.text(i++, status);
-      else if (f.name == "seed") sqlite3_bind_int64(st.raw(), i++, static_cast<sqlite3_int64>(run.seed));
-      else st.value(i++, at(s, f.name), f.type);
+      if (f.name == "status")
+        st.text(i++, status);
+      else if (f.name == "seed")
+        sqlite3_bind_int64(st.raw(), i++, static_cast<sqlite3_int64>(run.seed));
+      else
+        st.value(i++, at(s, f.name), f.type);
     }
     for (const auto& kv : run.values) st.text(i++, kv.second);
     if (st.done() != SQLITE_DONE) throw IoError("cannot record run " + run.id + ": " + sqlite3_errmsg(db_));
@@ -180,7 +188,8 @@ std::string SweepDatabase::record(const SweepPlan& plan, const SweepRun& run, co
         it.text(1, run.id);
         int c = 2;
         for (const auto& f : iterationFields()) it.value(c++, at(row, f.name), f.type);
-        if (it.done() != SQLITE_DONE) throw IoError("cannot record the steps of run " + run.id + ": " + sqlite3_errmsg(db_));
+        if (it.done() != SQLITE_DONE)
+          throw IoError("cannot record the steps of run " + run.id + ": " + sqlite3_errmsg(db_));
         it.reset();
       }
     exec("COMMIT");

@@ -60,8 +60,9 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
   static const std::set<std::string> known = {"name", "base", "set", "seeds", "mode", "axes", "variants", "exclude"};
   for (const auto& kv : root)
     if (!known.count(kv.first.as<std::string>()))
-      sweepError(file, kv.first, "unknown key '" + kv.first.as<std::string>() +
-                                     "' (a sweep accepts: name, base, set, seeds, mode, axes, variants, exclude)");
+      sweepError(file, kv.first,
+                 "unknown key '" + kv.first.as<std::string>() +
+                     "' (a sweep accepts: name, base, set, seeds, mode, axes, variants, exclude)");
   SweepPlan plan;
   plan.file = file;
   plan.name = root["name"] ? root["name"].as<std::string>() : fs::path(file).stem().string();
@@ -88,7 +89,8 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
   }
   if (seeds.empty()) seeds.push_back(1);
   const std::string mode = root["mode"] ? root["mode"].as<std::string>() : "grid";
-  if (mode != "grid" && mode != "zip") sweepError(file, root["mode"], "mode = " + mode + ". Violated constraint: one of {grid, zip}");
+  if (mode != "grid" && mode != "zip")
+    sweepError(file, root["mode"], "mode = " + mode + ". Violated constraint: one of {grid, zip}");
 
   // Axes: dotted key -> list of values.
   std::vector<std::pair<std::string, std::vector<std::string>>> axes;
@@ -123,8 +125,10 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
       variants.push_back(var);
     }
   }
-  if (variants.empty()) variants.push_back({"", {}});
-  else plan.axes.push_back("variant");
+  if (variants.empty())
+    variants.push_back({"", {}});
+  else
+    plan.axes.push_back("variant");
   for (const auto& ax : axes) plan.axes.push_back(ax.first);
 
   // Combinations of axis values.
@@ -132,7 +136,8 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
   if (axes.empty()) {
     combos.push_back({});
   } else if (mode == "zip") {
-    for (std::size_t i = 0; i < axes.front().second.size(); ++i) combos.push_back(std::vector<std::size_t>(axes.size(), i));
+    for (std::size_t i = 0; i < axes.front().second.size(); ++i)
+      combos.push_back(std::vector<std::size_t>(axes.size(), i));
   } else {
     // Odometer order: the last axis varies fastest.
     std::vector<std::size_t> idx(axes.size(), 0);
@@ -176,9 +181,9 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
       bool excluded = false;
       for (const auto& ex : excludes) {
         bool all = true;
-        for (const auto& [k, v] : ex) {
-          auto it = std::find_if(values.begin(), values.end(), [&](const auto& p) { return p.first == k; });
-          all &= it != values.end() && it->second == v;
+        for (const auto& kv : ex) {
+          auto it = std::find_if(values.begin(), values.end(), [&](const auto& p) { return p.first == kv.first; });
+          all &= it != values.end() && it->second == kv.second;
         }
         excluded |= all;
       }

@@ -1,5 +1,11 @@
 #include "vantage/experiments/sweep_runner.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -8,13 +14,6 @@
 #include <map>
 #include <sstream>
 #include <thread>
-
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <boost/dll/runtime_symbol_info.hpp>
 
 #include "vantage/errors.hpp"
 #include "vantage/experiments/sweep_database.hpp"
@@ -47,7 +46,6 @@ std::string clock(double s) {
 
 }  // namespace
 
-
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   SweepOutcome out;
   ensureDirectory(opt.out_dir);
@@ -55,7 +53,8 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   std::string db_path = opt.out_dir + "/results.sqlite";
   if (opt.shards > 1) {
     ensureDirectory(opt.out_dir + "/shards");
-    db_path = opt.out_dir + "/shards/shard-" + std::to_string(opt.shard) + "-of-" + std::to_string(opt.shards) + ".sqlite";
+    db_path =
+        opt.out_dir + "/shards/shard-" + std::to_string(opt.shard) + "-of-" + std::to_string(opt.shards) + ".sqlite";
   }
   out.database = db_path;
   SweepDatabase db(db_path, plan);
@@ -64,8 +63,10 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     if (int(i % std::size_t(opt.shards)) != opt.shard) continue;
     ++out.total;
-    if (done.count(plan.runs[i].id)) ++out.skipped;
-    else todo.push_back(&plan.runs[i]);
+    if (done.count(plan.runs[i].id))
+      ++out.skipped;
+    else
+      todo.push_back(&plan.runs[i]);
   }
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
@@ -102,8 +103,9 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       const SweepRun& run = *todo[next++];
       const std::string dir = opt.out_dir + "/runs/" + run.id;
       ensureDirectory(dir);
-      std::vector<std::string> args = {exe, "--log-level", "warn", "run", plan.base, "--out", dir,
-                                       "--set", "threads=" + std::to_string(threads_per_run)};
+      std::vector<std::string> args = {exe,   "--log-level", "warn",
+                                       "run", plan.base,     "--out",
+                                       dir,   "--set",       "threads=" + std::to_string(threads_per_run)};
       for (const auto& o : run.overrides) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
@@ -153,7 +155,8 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
     const bool process_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     if (!process_ok) {
       error = lastLine(dir + "/stdout.txt");
-      if (WIFSIGNALED(status)) error = "killed by signal " + std::to_string(WTERMSIG(status)) + (error.empty() ? "" : ": " + error);
+      if (WIFSIGNALED(status))
+        error = "killed by signal " + std::to_string(WTERMSIG(status)) + (error.empty() ? "" : ": " + error);
     }
     if (g_stop && WIFSIGNALED(status)) continue;  // interrupted by us: not a result, rerun later
     const bool ok = db.record(plan, run, summary_text, process_ok, error, wall, &error) == "success";

@@ -49,8 +49,8 @@ std::string schemaDefaultsAreValid(Role role, const std::string& name) {
 std::string nameOf(const ::testing::TestParamInfo<std::string>& i) { return i.param; }
 }  // namespace
 
-#define VANTAGE_CONFORMANCE_SUITE(SUITE, ROLE)                                                          \
-  class SUITE : public ::testing::TestWithParam<std::string> {};                                        \
+#define VANTAGE_CONFORMANCE_SUITE(SUITE, ROLE)                                                                  \
+  class SUITE : public ::testing::TestWithParam<std::string> {}; /* NOLINT(bugprone-macro-parentheses) */       \
   TEST_P(SUITE, DeclaresDocumentedValidParameters) { EXPECT_EQ(schemaDefaultsAreValid(ROLE, GetParam()), ""); } \
   INSTANTIATE_TEST_SUITE_P(All, SUITE, ::testing::ValuesIn(namesOf(ROLE)), nameOf)
 

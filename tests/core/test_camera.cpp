@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "vantage/camera_model.hpp"
 #include "vantage/geometry.hpp"
@@ -35,9 +35,9 @@ TEST(CameraModel, FrustumStandardForm) {
   EXPECT_NEAR(s.x_min, -300.0 / o.fx, 1e-12);
   EXPECT_NEAR(s.x_max, 340.0 / o.fx, 1e-12);
   EXPECT_TRUE(c.inFrustum({0, 0, 1}));
-  EXPECT_FALSE(c.inFrustum({0, 0, 0.3}));   // nearer than near
-  EXPECT_FALSE(c.inFrustum({0, 0, 3.2}));   // beyond far
-  EXPECT_TRUE(c.inFrustum({0.5, 0, 1}));    // tan(27) = 0.5095
+  EXPECT_FALSE(c.inFrustum({0, 0, 0.3}));  // nearer than near
+  EXPECT_FALSE(c.inFrustum({0, 0, 3.2}));  // beyond far
+  EXPECT_TRUE(c.inFrustum({0.5, 0, 1}));   // tan(27) = 0.5095
   EXPECT_FALSE(c.inFrustum({0.52, 0, 1}));
   EXPECT_FALSE(c.inFrustum({0, 0.42, 1}));  // tan(22.5) = 0.4142
 }

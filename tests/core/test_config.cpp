@@ -1,6 +1,6 @@
-#include <fstream>
-
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "test_support.hpp"
 #include "vantage/config.hpp"
@@ -48,27 +48,34 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"wrong_type_int.yaml", ":3:6", "initializer.n = '2.5': expected an integer"},
         BadConfig{"wrong_type_bool.yaml", ":2:13", "output.save_map = 'perhaps': expected a bool"},
         BadConfig{"wrong_vector.yaml", ":2:11", "target.center = a list: expected a list of 3 numbers"},
-        BadConfig{"far_before_near.yaml", ":3:10", "camera.far_m = 1, camera.near_m = 2. Violated constraint: far_m > near_m"},
+        BadConfig{"far_before_near.yaml", ":3:10",
+                  "camera.far_m = 1, camera.near_m = 2. Violated constraint: far_m > near_m"},
         BadConfig{"prob_out_of_range.yaml", ":4:13", "map.prob_hit = 1.5. Violated constraint: in [0.5001, 0.9999]"},
-        BadConfig{"unknown_scene.yaml", ":2:9", "scene.name = moon. Violated constraint: one of {thesis_validation, cage, file, none}"},
-        BadConfig{"bad_choice.yaml", ":3:16", "executor.positioning = laser. Violated constraint: one of {gps, mocap, none, custom}"},
+        BadConfig{"unknown_scene.yaml", ":2:9",
+                  "scene.name = moon. Violated constraint: one of {thesis_validation, cage, file, none}"},
+        BadConfig{"bad_choice.yaml", ":3:16",
+                  "executor.positioning = laser. Violated constraint: one of {gps, mocap, none, custom}"},
         BadConfig{"not_a_mapping.yaml", ":1:1", "the config must be a mapping"},
         BadConfig{"section_not_mapping.yaml", ":1:9", "camera = '42': expected a mapping of parameters"},
         BadConfig{"zero_views.yaml", ":2:14", "termination.max_views = 0. Violated constraint: in [1, 10000]"},
-        BadConfig{"clamp_order.yaml", ":2:14", "map.clamp_min = 0.5, map.clamp_max = 0.5. Violated constraint: clamp_min < clamp_max"},
+        BadConfig{"clamp_order.yaml", ":2:14",
+                  "map.clamp_min = 0.5, map.clamp_max = 0.5. Violated constraint: clamp_min < clamp_max"},
         // Cross-field constraints declared by plugins and sections (checked by validate, run and sweeps).
         BadConfig{"view_sphere_elevations.yaml", ":3:22",
                   "initializer.min_elevation_deg = 50, initializer.max_elevation_deg = 40. Violated constraint: "
                   "min_elevation_deg < max_elevation_deg"},
         BadConfig{"random_shell_radii.yaml", ":3:17",
-                  "initializer.min_radius_m = 2, initializer.max_radius_m = 1. Violated constraint: min_radius_m <= max_radius_m"},
+                  "initializer.min_radius_m = 2, initializer.max_radius_m = 1. Violated constraint: min_radius_m <= "
+                  "max_radius_m"},
         BadConfig{"inverted_workspace.yaml", ":2:8",
                   "workspace.min = [1, 1, 1], workspace.max = [0, 2, 2]. Violated constraint: min < max on every axis"},
-        BadConfig{"circle_impossible.yaml", ":2:14",
-                  "initializer.alpha_deg = 20, initializer.beta_deg = 15, initializer.tau_deg = 30.5. Violated constraint: a "
-                  "circle satisfies Eq. 4.1-4.2"},
+        BadConfig{
+            "circle_impossible.yaml", ":2:14",
+            "initializer.alpha_deg = 20, initializer.beta_deg = 15, initializer.tau_deg = 30.5. Violated constraint: a "
+            "circle satisfies Eq. 4.1-4.2"},
         BadConfig{"ray_step_too_large.yaml", ":4:16",
-                  "camera.ray_step_px = 10, camera.width = 8, camera.height = 8. Violated constraint: ray_step_px <= min(width, height)"},
+                  "camera.ray_step_px = 10, camera.width = 8, camera.height = 8. Violated constraint: ray_step_px <= "
+                  "min(width, height)"},
         BadConfig{"no_scene_no_workspace.yaml", ":2:3", "scene.name = none needs workspace.min and workspace.max"}),
     [](const ::testing::TestParamInfo<BadConfig>& info) {
       std::string n = info.param.file;
@@ -91,9 +98,9 @@ TEST(Config, DefaultsFillEveryRole) {
 }
 
 TEST(Config, OverridesApplyAndAreNamedInErrors) {
-  const MissionConfig c = loadConfig(test::sourcePath("configs/thesis.yaml"), test::registry(),
-                                     {parseOverride("scorer.sigma=0.2"), parseOverride("seed=9"),
-                                      parseOverride("optimizer=exhaustive_grid")});
+  const MissionConfig c = loadConfig(
+      test::sourcePath("configs/thesis.yaml"), test::registry(),
+      {parseOverride("scorer.sigma=0.2"), parseOverride("seed=9"), parseOverride("optimizer=exhaustive_grid")});
   EXPECT_DOUBLE_EQ(c.role(Role::Scorer).params.getDouble("sigma"), 0.2);
   EXPECT_EQ(c.seed, 9u);
   EXPECT_EQ(c.role(Role::Optimizer).type, "exhaustive_grid");

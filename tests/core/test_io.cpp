@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -16,10 +16,11 @@ TEST(Io, AtomicWriteLeavesNothingHalfWritten) {
   const std::string path = dir + "/out.txt";
   writeFileAtomically(path, [](std::ostream& o) { o << "complete\n"; });
   // A writer that fails midway: the old file stays as it was and no temporary is left.
-  EXPECT_THROW(writeFileAtomically(path, [](std::ostream& o) {
-                 o << "partial";
-                 throw IoError("disk full");
-               }),
+  EXPECT_THROW(writeFileAtomically(path,
+                                   [](std::ostream& o) {
+                                     o << "partial";
+                                     throw IoError("disk full");
+                                   }),
                IoError);
   std::ifstream in(path);
   std::string line;

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <random>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/world_model.hpp"
@@ -42,7 +42,8 @@ TEST(OccupancyGrid, AxisRayVisitsCellsInOrder) {
   for (int i = 0; i < 10; ++i) EXPECT_EQ(seen[i], grid.index(i, 0, 0));
   // The kernel stops the ray.
   int visited = 0;
-  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0, [&](std::size_t, float, double, double) { return ++visited < 3; });
+  grid.traverse({-1, 0.0125, 0.0125}, {1, 0, 0}, 0.0, 10.0,
+                [&](std::size_t, float, double, double) { return ++visited < 3; });
   EXPECT_EQ(visited, 3);
 }
 

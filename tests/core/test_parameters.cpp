@@ -26,7 +26,8 @@ struct Options {
     p.add("center", &Options::center, "centre");
     p.add("lo", &Options::lo, "lower");
     p.add("hi", &Options::hi, "upper");
-    p.require("lo < hi", [](const Options& o) { return o.lo < o.hi; }, &Options::lo, &Options::hi);
+    p.require(
+        "lo < hi", [](const Options& o) { return o.lo < o.hi; }, &Options::lo, &Options::hi);
   }
 };
 
@@ -42,7 +43,8 @@ struct Undeclared {
   double a = 0, b = 0;
   static void declareParameters(ParamBinder<Undeclared>& p) {
     p.add("a", &Undeclared::a, "a");
-    p.require("a < b", [](const Undeclared& u) { return u.a < u.b; }, &Undeclared::a, &Undeclared::b);
+    p.require(
+        "a < b", [](const Undeclared& u) { return u.a < u.b; }, &Undeclared::a, &Undeclared::b);
   }
 };
 
@@ -70,7 +72,8 @@ TEST(Parameters, DefaultsComeFromTheMembersAndValuesGoBackIntoThem) {
   EXPECT_EQ(s.find("mode")->constraint(), "one of {a, b}");
 
   Options o;
-  s.apply(&o, validateParams(s, YAML::Load("{step_m: 0.5, n: 3, cache: false, mode: b, center: [1, 2, 3]}"), "x", "opts"));
+  s.apply(&o,
+          validateParams(s, YAML::Load("{step_m: 0.5, n: 3, cache: false, mode: b, center: [1, 2, 3]}"), "x", "opts"));
   EXPECT_DOUBLE_EQ(o.step_m, 0.5);
   EXPECT_EQ(o.n, 3);
   EXPECT_FALSE(o.cache);

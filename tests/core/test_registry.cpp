@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -90,10 +90,12 @@ TEST(Registry, LibraryBuiltForAnotherCoreIsReportedAndSkipped) {
 // A broken library beside good ones costs only itself: the others load and run.
 TEST(Registry, ABrokenLibraryDoesNotStopTheOthers) {
   const std::string dir = test::tempDir("registry_broken");
-  std::filesystem::copy_file(caseDir("good") + "/vantage_scorer_test_constant.so", dir + "/vantage_scorer_test_constant.so");
+  std::filesystem::copy_file(caseDir("good") + "/vantage_scorer_test_constant.so",
+                             dir + "/vantage_scorer_test_constant.so");
   {
     std::ofstream junk(dir + "/vantage_scorer_junk.so", std::ios::binary);
-    junk << "\x7f" << "ELF this is not a shared library";
+    junk << "\x7f"
+         << "ELF this is not a shared library";
   }
   PluginRegistry r({dir});
   ASSERT_EQ(r.problems().size(), 1u);

@@ -1,9 +1,9 @@
 // The fast traversal engine against the reference (OctoMap key rays, full range) on random maps
 // and views, for every ray-casting scorer (every scorer declaring the shared `engine` parameter).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 #include "vantage/roles/scorer.hpp"
@@ -39,7 +39,8 @@ std::vector<View> randomViews(std::mt19937& rng, int n) {
     const double a = az(rng), r = rad(rng);
     const Eigen::Vector3d p(r * std::cos(a), r * std::sin(a), hz(rng));
     const Eigen::Vector3d to = Eigen::Vector3d(0, 0, 1) - p;
-    views.emplace_back(p, std::atan2(to.y(), to.x()) + jitter(rng), std::atan2(-to.z(), to.head<2>().norm()) + jitter(rng));
+    views.emplace_back(p, std::atan2(to.y(), to.x()) + jitter(rng),
+                       std::atan2(-to.z(), to.head<2>().norm()) + jitter(rng));
   }
   return views;
 }
@@ -55,7 +56,9 @@ TEST_P(EngineEquality, FastEqualsReference) {
     WorldModel map;
     randomMap(map, rng);
     test::ContextSpec spec;
-    if (m % 2) spec.target = TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
+    if (m % 2)
+      spec.target =
+          TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
     const PlanningContext ctx = spec.make(map);
     auto fast = test::makeScorer(ctx, GetParam(), "{engine: fast}");
     auto ref = test::makeScorer(ctx, GetParam(), "{engine: reference}");
@@ -72,8 +75,8 @@ TEST_P(EngineEquality, FastEqualsReference) {
   }
   // Measured: most views agree to 1e-12; where a ray runs through a cell edge or corner the two
   // traversals may step into different neighbours, which moves single cells of single rays.
-  std::cout << "[ measured ] " << GetParam() << ": largest relative difference " << worst << " (" << edge_cases << " of "
-            << compared << " views above 1e-9)\n";
+  std::cout << "[ measured ] " << GetParam() << ": largest relative difference " << worst << " (" << edge_cases
+            << " of " << compared << " views above 1e-9)\n";
   EXPECT_LT(worst, 0.02);
   EXPECT_LT(edge_cases, compared / 10);
 }

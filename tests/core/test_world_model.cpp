@@ -1,10 +1,10 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -117,8 +117,9 @@ TEST(WorldModel, ParallelInsertionEqualsOctoMap) {
   const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
   const View view({0.54, 0, 1.31}, kPi, deg2rad(30.5));
   std::mt19937_64 rng(3);
-  const auto cloud = toWorld(sim::DepthCamera(scene, CameraModel::primesense(), {}, 1).capture(view.T_world_camera(), rng),
-                             view.T_world_camera());
+  const auto cloud =
+      toWorld(sim::DepthCamera(scene, CameraModel::primesense(), {}, 1).capture(view.T_world_camera(), rng),
+              view.T_world_camera());
   ASSERT_GT(cloud.size(), 150000u);
   MapOptions o;
   o.max_range_m = 3.0;

@@ -1,9 +1,9 @@
 // `vantage bench eval --json` runs and reports what docs/performance.md promises. Speed is not
 // asserted here (shared, noisy machines); the benchmark's own ratios are in the docs.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"

@@ -1,10 +1,10 @@
 // The `vantage` command as a user runs it.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
@@ -39,7 +39,8 @@ TEST(Cli, ValidateReportsErrorsWithLocation) {
   EXPECT_EQ(cli("validate " + vantage::test::sourcePath("configs/thesis.yaml")).code, 0);
   const Result bad = cli("validate " + std::string(VANTAGE_TEST_DATA_DIR) + "/bad_configs/out_of_range.yaml");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("out_of_range.yaml:3:10: scorer.sigma = -0.1. Violated constraint"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("out_of_range.yaml:3:10: scorer.sigma = -0.1. Violated constraint"), std::string::npos)
+      << bad.out;
   const Result set = cli("validate " + vantage::test::sourcePath("configs/thesis.yaml") + " --set scorer.type=nope");
   EXPECT_EQ(set.code, 2);
   EXPECT_NE(set.out.find("unknown scorer 'nope'; available: "), std::string::npos) << set.out;
@@ -86,9 +87,10 @@ TEST(Cli, RunWritesTheRunDirectory) {
 TEST(Cli, ValidateChecksCrossFieldConstraints) {
   const Result r = cli("validate " + std::string(VANTAGE_TEST_DATA_DIR) + "/bad_configs/view_sphere_elevations.yaml");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("view_sphere_elevations.yaml:3:22: initializer.min_elevation_deg = 50, "
-                       "initializer.max_elevation_deg = 40. Violated constraint: min_elevation_deg < max_elevation_deg"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("view_sphere_elevations.yaml:3:22: initializer.min_elevation_deg = 50, "
+                 "initializer.max_elevation_deg = 40. Violated constraint: min_elevation_deg < max_elevation_deg"),
+      std::string::npos)
       << r.out;
 }
 
@@ -98,16 +100,18 @@ TEST(Cli, ACorruptPluginLibraryIsNamedAndSkipped) {
   const std::string dir = vantage::test::tempDir("cli_corrupt_plugin");
   {
     std::ofstream junk(dir + "/vantage_scorer_broken.so", std::ios::binary);
-    junk << "\x7f" << "ELF\x02\x01 truncated";
+    junk << "\x7f"
+         << "ELF\x02\x01 truncated";
   }
   const Result list = cli("--plugin-path " + dir + " plugins");
   EXPECT_EQ(list.code, 0) << list.out;
-  EXPECT_NE(list.out.find("skipped plugin library '" + dir + "/vantage_scorer_broken.so'"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("skipped plugin library '" + dir + "/vantage_scorer_broken.so'"), std::string::npos)
+      << list.out;
   EXPECT_NE(list.out.find("gaussian"), std::string::npos);
   const std::string out = vantage::test::tempDir("cli_corrupt_plugin_run");
-  const Result run = cli("--plugin-path " + dir + " --log-level warn run " +
-                         vantage::test::sourcePath("configs/thesis.yaml") + " --out " + out +
-                         " --set termination.max_views=1 --set output.save_clouds=false --set modeler.method=none");
+  const Result run =
+      cli("--plugin-path " + dir + " --log-level warn run " + vantage::test::sourcePath("configs/thesis.yaml") +
+          " --out " + out + " --set termination.max_views=1 --set output.save_clouds=false --set modeler.method=none");
   EXPECT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("vantage_scorer_broken.so"), std::string::npos) << run.out;
   const Result use = cli("--plugin-path " + dir + " validate " + vantage::test::sourcePath("configs/thesis.yaml") +

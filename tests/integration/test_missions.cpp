@@ -1,10 +1,10 @@
 // End-to-end missions through the mission loop, with asserted, measured outcomes.
+#include <gtest/gtest.h>
+
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
-#include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
@@ -131,8 +131,10 @@ TEST(Missions, ExhaustiveGridRunsOnline) {
   // A reduced validation set (24 x 6^3 views) for one step: the exhaustive optimum is at least as
   // good as hill climbing's on the same map.
   const MissionSummary g = run("configs/thesis.yaml", dir,
-                               {{"termination.max_views", "1"}, {"optimizer", "exhaustive_grid"},
-                                {"optimizer.n", "6"}, {"output.save_clouds", "false"}});
+                               {{"termination.max_views", "1"},
+                                {"optimizer", "exhaustive_grid"},
+                                {"optimizer.n", "6"},
+                                {"output.save_clouds", "false"}});
   const MissionSummary h = run("configs/thesis.yaml", test::tempDir("hill"),
                                {{"termination.max_views", "1"}, {"output.save_clouds", "false"}});
   ASSERT_EQ(g.iterations.size(), 1u);
@@ -149,7 +151,8 @@ std::map<std::string, std::string> numbers(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
   const auto j = nlohmann::json::parse(in);
   std::map<std::string, std::string> out;
-  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v, const std::string& k) {
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v,
+                                                                            const std::string& k) {
     if (v.is_object()) {
       for (const auto& [key, x] : v.items())
         if (key != "wall_time_s" && key.rfind("t_", 0) != 0) walk(x, k + "." + key);
@@ -192,17 +195,17 @@ TEST(Missions, TwoOmplMissionsInOneProcessAreIdentical) {
 // recorded run's unknown cells; there is no ground truth, and the summary says so.
 TEST(Missions, ReplayRunsWithoutAScene) {
   const std::string recorded = test::tempDir("replay_recorded");
-  const MissionSummary rec = run("configs/thesis.yaml", recorded, {{"termination.max_views", "3"}, {"modeler.method", "none"}});
+  const MissionSummary rec =
+      run("configs/thesis.yaml", recorded, {{"termination.max_views", "3"}, {"modeler.method", "none"}});
   ASSERT_EQ(rec.status, MissionStatus::Success);
   const std::string dir = test::tempDir("replay_run");
-  const MissionSummary s =
-      run("configs/thesis.yaml", dir,
-          {{"scene", "{name: none}"},
-           {"workspace", "{min: [-3, -3, 0.1], max: [3, 3, 3]}"},
-           {"target", "{center: [0, 0, 1.0], radius_m: 0.1, height_m: 0.2}"},
-           {"executor", "{type: replay, run: " + recorded + "}"},
-           {"termination.max_views", "3"},
-           {"modeler.method", "none"}});
+  const MissionSummary s = run("configs/thesis.yaml", dir,
+                               {{"scene", "{name: none}"},
+                                {"workspace", "{min: [-3, -3, 0.1], max: [3, 3, 3]}"},
+                                {"target", "{center: [0, 0, 1.0], radius_m: 0.1, height_m: 0.2}"},
+                                {"executor", "{type: replay, run: " + recorded + "}"},
+                                {"termination.max_views", "3"},
+                                {"modeler.method", "none"}});
   EXPECT_EQ(s.status, MissionStatus::Success) << s.reason;
   ASSERT_EQ(s.iterations.size(), rec.iterations.size());
   for (std::size_t i = 0; i < s.iterations.size(); ++i) {

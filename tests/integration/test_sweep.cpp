@@ -1,5 +1,10 @@
 // `vantage sweep` and `vantage report`: expansion, validation, parallel runs into SQLite,
 // resuming after kill -9, sharding and merging, statistics.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <csignal>
@@ -8,11 +13,6 @@
 #include <fstream>
 #include <map>
 #include <thread>
-
-#include <gtest/gtest.h>
-#include <sqlite3.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -71,7 +71,8 @@ TEST(Sweep, GridZipVariantsAndExcludesExpand) {
     EXPECT_LE(r.seed, 12u);
   }
   EXPECT_EQ(ids.size(), grid.runs.size());
-  EXPECT_EQ(loadSweep(data("grid_sweep.yaml"), test::registry()).runs[7].id, grid.runs[7].id) << "ids are deterministic";
+  EXPECT_EQ(loadSweep(data("grid_sweep.yaml"), test::registry()).runs[7].id, grid.runs[7].id)
+      << "ids are deterministic";
   const SweepPlan zip = loadSweep(data("zip_sweep.yaml"), test::registry());
   ASSERT_EQ(zip.runs.size(), 2u);
   EXPECT_EQ(zip.runs[1].values[0].second, "12");
@@ -87,12 +88,27 @@ TEST(Sweep, EveryRunIsValidatedFirstAndErrorsNameTheRunAndKey) {
     EXPECT_NE(m.find("bad_sweep.yaml: run 'scorer.sigma_-2__seed_1"), std::string::npos) << m;
     EXPECT_NE(m.find("--set scorer.sigma: scorer.sigma = -2. Violated constraint"), std::string::npos) << m;
   }
-  for (const char* shipped : {"configs/sweeps/scorers.yaml", "configs/sweeps/n_views.yaml", "configs/sweeps/cage_objects.yaml",
-                              "configs/experiments/n_views.yaml", "configs/experiments/cage.yaml",
-                              "configs/experiments/ablation.yaml"})
+  for (const char* shipped :
+       {"configs/sweeps/scorers.yaml", "configs/sweeps/n_views.yaml", "configs/sweeps/cage_objects.yaml",
+        "configs/experiments/n_views.yaml", "configs/experiments/cage.yaml", "configs/experiments/ablation.yaml"})
     EXPECT_GT(loadSweep(test::sourcePath(shipped), test::registry()).runs.size(), 10u) << shipped;
-  for (const char* shipped : {"configs/experiments/validation_exhaustive.yaml", "configs/experiments/validation_hill_climb.yaml"})
+  for (const char* shipped :
+       {"configs/experiments/validation_exhaustive.yaml", "configs/experiments/validation_hill_climb.yaml"})
     EXPECT_EQ(loadSweep(test::sourcePath(shipped), test::registry()).runs.size(), 5u) << shipped;
+}
+
+// A cross-field constraint a plugin declares refuses the whole sweep before anything runs.
+TEST(Sweep, AConstraintViolationRefusesTheSweepBeforeAnyRun) {
+  const std::string dir = test::tempDir("sweep_constraint");
+  std::string out;
+  EXPECT_EQ(cli("sweep " + data("constraint_sweep.yaml") + " --out " + dir + " --quiet", &out), 2) << out;
+  EXPECT_NE(out.find("run 'inverted__seed_1"), std::string::npos) << out;
+  EXPECT_NE(out.find("initializer.min_elevation_deg = 50, initializer.max_elevation_deg = 40. Violated constraint: "
+                     "min_elevation_deg < max_elevation_deg"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(dir + "/results.sqlite")) << "nothing ran";
+  EXPECT_FALSE(fs::exists(dir + "/runs"));
 }
 
 // Kill -9 in the middle, rerun the same command: every run recorded exactly once, database sound.
@@ -122,7 +138,8 @@ TEST(Sweep, ResumesAfterKillNineWithoutCountingARunTwice) {
   const auto rows = query(db, "SELECT run_id, status FROM runs ORDER BY run_id");
   ASSERT_EQ(rows.size(), 4u);
   for (const auto& r : rows) EXPECT_EQ(r[1], "success") << r[0];
-  EXPECT_EQ(query(db, "SELECT run_id, COUNT(*) AS n_steps FROM iterations GROUP BY run_id HAVING n_steps != 1").size(), 0u);
+  EXPECT_EQ(query(db, "SELECT run_id, COUNT(*) AS n_steps FROM iterations GROUP BY run_id HAVING n_steps != 1").size(),
+            0u);
   EXPECT_EQ(query(db, "PRAGMA integrity_check")[0][0], "ok");
   EXPECT_EQ(query(db, "SELECT COUNT(DISTINCT ax_scorer_type) FROM runs")[0][0], "2");
 }
@@ -134,7 +151,8 @@ TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 0/2 --quiet"), 0);
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 1/2 --quiet"), 0);
   EXPECT_EQ(query(sharded + "/shards/shard-0-of-2.sqlite", "SELECT run_id FROM runs").size(), 2u);
-  const std::string sql = "SELECT run_id, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
+  const std::string sql =
+      "SELECT run_id, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
   auto merged = query(sharded + "/shards/shard-0-of-2.sqlite", sql);
   for (auto& r : query(sharded + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
   std::sort(merged.begin(), merged.end());
@@ -184,7 +202,8 @@ TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
 TEST(Sweep, SlurmDryRunWritesAJobArray) {
   const std::string dir = test::tempDir("sweep_slurm");
   std::string out;
-  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --slurm-dry-run --slurm-shards 2", &out), 0) << out;
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --slurm-dry-run --slurm-shards 2", &out), 0)
+      << out;
   std::ifstream in(dir + "/slurm/sweep.sbatch");
   std::stringstream s;
   s << in.rdbuf();
@@ -202,10 +221,11 @@ TEST(Sweep, SlurmClusterRunsTheJobArray) {
   const std::string local = test::tempDir("slurm_local"), cluster = test::tempDir("slurm_cluster");
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + local + " --jobs 2 --quiet"), 0);
   std::string out;
-  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + cluster + " --slurm --slurm-wait --slurm-shards 2", &out),
-            0)
+  ASSERT_EQ(
+      cli("sweep " + data("tiny_sweep.yaml") + " --out " + cluster + " --slurm --slurm-wait --slurm-shards 2", &out), 0)
       << out;
-  const std::string sql = "SELECT run_id, status, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
+  const std::string sql =
+      "SELECT run_id, status, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
   auto merged = query(cluster + "/shards/shard-0-of-2.sqlite", sql);
   for (auto& r : query(cluster + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
   std::sort(merged.begin(), merged.end());

@@ -1,8 +1,8 @@
 // Specific checks of the alternative optimizers, initializers, planners and collision checkers
 // (the conformance suite covers what every plugin of a role must do).
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_support.hpp"
 #include "vantage/roles/collision_checker.hpp"
@@ -54,7 +54,7 @@ TEST(Nlopt, EveryAlgorithmFindsThePeakAndReportsItsStatus) {
     SCOPED_TRACE(alg);
     Fixture f;
     auto opt = test::makeOptimizer(f.ctx, "nlopt", f.bowl, f.open,
-                                           std::string("{algorithm: ") + alg + ", max_evaluations: 400}");
+                                   std::string("{algorithm: ") + alg + ", max_evaluations: 400}");
     const OptimizerResult r = opt->optimize(f.initial, f.scores);
     EXPECT_EQ(r.seed_index, 0);
     EXPECT_LT((r.best.position_m - f.bowl.peak).norm(), 0.03) << r.message;
@@ -83,7 +83,8 @@ TEST(RandomSearch, BudgetBoundsAndSeed) {
   const auto ra = a->optimize(f.initial, f.scores), rb = b->optimize(f.initial, f.scores);
   EXPECT_EQ(ra.evaluations, 300u);
   EXPECT_TRUE(ra.best.position_m == rb.best.position_m);  // same seed, same samples
-  for (const auto& e : ra.evaluated) EXPECT_LE((e.view.position_m - f.initial[0].position_m).cwiseAbs().maxCoeff(), 0.5 + 1e-12);
+  for (const auto& e : ra.evaluated)
+    EXPECT_LE((e.view.position_m - f.initial[0].position_m).cwiseAbs().maxCoeff(), 0.5 + 1e-12);
   EXPECT_GT(ra.best_score, f.scores[0]);
   EXPECT_LT((ra.best.position_m - f.bowl.peak).norm(), 0.2);
 }
@@ -100,7 +101,7 @@ TEST(NoneOptimizer, ReturnsTheBestInitialView) {
 TEST(ViewSphere, EvenViewsOnTheDomeLookingAtTheTarget) {
   Fixture f;
   auto init = test::makeInitializer(f.ctx, "view_sphere",
-                                            "{n: 200, radius_m: 0.7, min_elevation_deg: 0, max_elevation_deg: 90}");
+                                    "{n: 200, radius_m: 0.7, min_elevation_deg: 0, max_elevation_deg: 90}");
   const auto views = init->initialViews();
   ASSERT_EQ(views.size(), 200u);
   const Eigen::Vector3d c(0, 0, 1.0);
@@ -118,7 +119,8 @@ TEST(ViewSphere, EvenViewsOnTheDomeLookingAtTheTarget) {
 
 TEST(RandomShell, WithinTheShellAndReproducible) {
   Fixture f;
-  const std::string yaml = "{n: 100, min_radius_m: 0.6, max_radius_m: 0.9, min_elevation_deg: 10, max_elevation_deg: 50}";
+  const std::string yaml =
+      "{n: 100, min_radius_m: 0.6, max_radius_m: 0.9, min_elevation_deg: 10, max_elevation_deg: 50}";
   const auto a = test::makeInitializer(f.ctx, "random_shell", yaml)->initialViews();
   const auto b = test::makeInitializer(f.ctx, "random_shell", yaml)->initialViews();
   ASSERT_EQ(a.size(), 100u);
@@ -154,9 +156,9 @@ TEST(OmplPlanner, EveryPlannerGoesAroundAnObstacle) {
     Fixture f;
     f.spec.workspace = Box3d(Eigen::Vector3d(-1, -1, 0.3), Eigen::Vector3d(3, 1, 2));
     f.remake();
-    f.open.blocked = Box3d(Eigen::Vector3d(0.8, -1, 0.3), Eigen::Vector3d(1.2, 0.6, 2));  // a wall with a gap at y > 0.6
-    auto p = test::makePathPlanner(f.ctx, "ompl", f.open,
-                                           std::string("{planner: ") + planner + ", time_limit_s: 1.0}");
+    f.open.blocked =
+        Box3d(Eigen::Vector3d(0.8, -1, 0.3), Eigen::Vector3d(1.2, 0.6, 2));  // a wall with a gap at y > 0.6
+    auto p = test::makePathPlanner(f.ctx, "ompl", f.open, std::string("{planner: ") + planner + ", time_limit_s: 1.0}");
     const View a({0, 0, 1}, 0, 0.3), b({2, 0, 1}, 1.0, 0.3);
     const PlanResult r = p->plan({a, b, -1});
     ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
@@ -179,13 +181,11 @@ TEST(FclChecker, ShapesAgainstAnOccupiedCell) {
   EXPECT_FALSE(sphere->isFree({0.5125, 0.5125, 1.0125}));
   EXPECT_FALSE(sphere->isFree({0.5125 + 0.1, 0.5125, 1.0125}));  // 0.1 from the centre: the cell's face at 0.0875
   EXPECT_TRUE(sphere->isFree({0.5125 + 0.14, 0.5125, 1.0125}));
-  auto flat = test::makeCollisionChecker(ctx, "fcl",
-                                                 "{shape: box, box_size_m: [0.6, 0.6, 0.05]}");
+  auto flat = test::makeCollisionChecker(ctx, "fcl", "{shape: box, box_size_m: [0.6, 0.6, 0.05]}");
   EXPECT_FALSE(flat->isFree({0.5125 + 0.25, 0.5125, 1.0125}));  // the wide box reaches it
   EXPECT_TRUE(flat->isFree({0.5125, 0.5125, 1.0125 + 0.1}));    // but is thin
   // Segments: continuous (swept sphere) and discrete agree on a segment through the cell.
-  auto discrete = test::makeCollisionChecker(ctx, "fcl",
-                                                     "{shape: sphere, radius_m: 0.1, segment_check: discrete}");
+  auto discrete = test::makeCollisionChecker(ctx, "fcl", "{shape: sphere, radius_m: 0.1, segment_check: discrete}");
   const Eigen::Vector3d a(0.0, 0.5125, 1.0125), b(1.0, 0.5125, 1.0125);
   EXPECT_FALSE(sphere->isSegmentFree(a, b));
   EXPECT_FALSE(discrete->isSegmentFree(a, b));

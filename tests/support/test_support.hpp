@@ -1,9 +1,9 @@
 #pragma once
 // Shared helpers for the tests: the real plugin registry, a planning context and plugin makers.
+#include <gtest/gtest.h>
+
 #include <memory>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "vantage/config.hpp"
 #include "vantage/context.hpp"
@@ -35,8 +35,8 @@ struct ContextSpec {
 
 /// A context over `map` with the Primesense camera, a 0.3 m target cube at (0, 0, 1), an open
 /// 6 x 6 x 3 m workspace (z from 0.1), the UAV starting at (2, 0, 0.5) facing -x, seed 7, 2 threads.
-PlanningContext makeContext(const WorldModel& map, const Box3d& workspace = Box3d(Eigen::Vector3d(-3, -3, 0.1),
-                                                                                  Eigen::Vector3d(3, 3, 3)),
+PlanningContext makeContext(const WorldModel& map,
+                            const Box3d& workspace = Box3d(Eigen::Vector3d(-3, -3, 0.1), Eigen::Vector3d(3, 3, 3)),
                             const View& start = View({2, 0, 0.5}, kPi, 0));
 
 /// Plugins of the build by type, with parameters from YAML text (defaults for the rest),
@@ -52,7 +52,8 @@ std::shared_ptr<PathPlanner> makePathPlanner(const PlanningContext& ctx, const s
                                              const CollisionChecker& collision, const std::string& yaml = "{}");
 std::shared_ptr<Executor> makeExecutor(const PlanningContext& ctx, const std::string& type, const sim::Scene* scene,
                                        const std::string& yaml = "{}");
-std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::string& type, const std::string& yaml = "{}");
+std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::string& type,
+                                     const std::string& yaml = "{}");
 
 /// Path of a file in the source tree.
 std::string sourcePath(const std::string& relative);

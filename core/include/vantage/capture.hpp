@@ -2,9 +2,8 @@
 // A point cloud captured by the UAV's camera, with the pose the UAV believed it had. The true
 // pose, where a simulator knows it, travels apart (ExecutionResult::true_poses): only the
 // evaluation reads it.
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "vantage/geometry.hpp"
 

@@ -1,13 +1,13 @@
 #pragma once
 // Mission configuration: YAML with one block per role plus the core sections, validated against
 // declared schemas before anything runs. Each core section is read straight into its struct.
+#include <yaml-cpp/yaml.h>
+
 #include <array>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "vantage/camera_model.hpp"
 #include "vantage/parameters.hpp"
@@ -107,10 +107,10 @@ struct CoreSections {
 const char* defaultPluginType(Role role);
 
 struct MissionConfig {
-  std::string source;      ///< file the config came from ("" for a string)
-  std::string name;        ///< mission name (defaults to the file's stem)
+  std::string source;  ///< file the config came from ("" for a string)
+  std::string name;    ///< mission name (defaults to the file's stem)
   std::uint64_t seed = 1;
-  int threads = 0;         ///< 0 = all cores
+  int threads = 0;  ///< 0 = all cores
   SceneConfig scene;
   TargetConfig target;
   CameraConfig camera;
@@ -139,8 +139,8 @@ Override parseOverride(const std::string& text);  ///< throws ConfigError on "no
 /// key, the value and the violated constraint.
 MissionConfig loadConfig(const std::string& path, const PluginRegistry& registry,
                          const std::vector<Override>& overrides = {});
-MissionConfig parseConfig(const std::string& yaml_text, const std::string& source_name,
-                          const PluginRegistry& registry, const std::vector<Override>& overrides = {});
+MissionConfig parseConfig(const std::string& yaml_text, const std::string& source_name, const PluginRegistry& registry,
+                          const std::vector<Override>& overrides = {});
 
 /// Validates one YAML mapping against a schema (types, ranges, choices, constraints); `path` is
 /// the dotted prefix of its keys and `skip` lists keys handled elsewhere (e.g. "type").

@@ -19,10 +19,10 @@ class Plugin;
 
 /// Physical limits of the UAV (config section `uav`).
 struct UavModel {
-  double radius_m = 0.2;              ///< bounding sphere of the airframe
+  double radius_m = 0.2;  ///< bounding sphere of the airframe
   double max_speed_mps = 0.5;
   double max_yaw_rate_radps = 0.5;
-  View start;                          ///< take-off view
+  View start;  ///< take-off view
 };
 
 /// How far the UAV's true pose may be from where it believes it is (Gaussian, per axis).

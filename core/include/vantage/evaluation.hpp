@@ -1,9 +1,8 @@
 #pragma once
 // Model quality against the ground truth.
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace vantage {
 namespace sim {
@@ -15,10 +14,10 @@ struct Mesh;
 std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t count, std::uint64_t seed);
 
 struct SurfaceMetrics {
-  double coverage = 0;         ///< share of ground-truth samples with a point within `radius`
-  double accuracy_m = 0;       ///< mean distance model -> ground truth
-  double completeness_m = 0;   ///< mean distance ground truth -> model
-  double chamfer_m = 0;        ///< (accuracy + completeness) / 2
+  double coverage = 0;        ///< share of ground-truth samples with a point within `radius`
+  double accuracy_m = 0;      ///< mean distance model -> ground truth
+  double completeness_m = 0;  ///< mean distance ground truth -> model
+  double chamfer_m = 0;       ///< (accuracy + completeness) / 2
 };
 
 /// Share of `ground_truth` samples that have a point of `points` within `radius_m`.

@@ -13,8 +13,8 @@ using Box3d = Eigen::AlignedBox3d;
 /// A viewpoint of the UAV-mounted camera: the UAV yaws, the camera is pitched down by a fixed tilt.
 struct View {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< camera optical centre, world frame
-  double yaw_rad = 0.0;   ///< heading about world z; 0 looks along +x
-  double tilt_rad = 0.0;  ///< camera pitch below the horizon (positive looks down)
+  double yaw_rad = 0.0;                                  ///< heading about world z; 0 looks along +x
+  double tilt_rad = 0.0;                                 ///< camera pitch below the horizon (positive looks down)
 
   View() = default;
   View(const Eigen::Vector3d& p, double yaw, double tilt) : position_m(p), yaw_rad(yaw), tilt_rad(tilt) {}

@@ -18,13 +18,15 @@ void ensureDirectory(const std::string& dir);
 
 }  // namespace vantage
 
-#include <vector>
 #include <Eigen/Core>
+#include <vector>
+
 #include "vantage/geometry.hpp"
 
 namespace vantage {
 /// Binary PCD v0.7 (PCL's format) with the sensor pose in VIEWPOINT, written atomically.
-void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points, const Pose& viewpoint = Pose::Identity());
+void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points,
+              const Pose& viewpoint = Pose::Identity());
 /// Reads x y z of a PCD written by writePcd or by PCL (ascii or binary, float xyz first).
 std::vector<Eigen::Vector3f> readPcd(const std::string& path);
 }  // namespace vantage

@@ -2,12 +2,11 @@
 // Dense snapshot of the map over a box, and Amanatides-Woo traversal with a per-voxel kernel.
 // This is the hot path of every ray-casting scorer: no allocation and no virtual call per ray or
 // voxel; kernels are templates inlined into the traversal.
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "vantage/geometry.hpp"
 
@@ -23,9 +22,7 @@ class OccupancyGrid {
   OccupancyGrid(const WorldModel& map, const Box3d& region);
 
   float at(int ix, int iy, int iz) const { return p_[index(ix, iy, iz)]; }
-  std::size_t index(int ix, int iy, int iz) const {
-    return (static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix;
-  }
+  std::size_t index(int ix, int iy, int iz) const { return (static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix; }
   const Eigen::Vector3d& origin() const { return origin_; }  ///< min corner (m)
   double resolution() const { return res_; }
   int nx() const { return nx_; }
@@ -67,8 +64,8 @@ class OccupancyGrid {
 
 /// Slab test: the parameter interval [t0, t1] where origin + t*dir is inside `box`, clipped to
 /// [t_min, t_max]. Returns false when the ray misses the box.
-inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                         double t_min, double t_max, double& t0, double& t1) {
+inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_min,
+                         double t_max, double& t0, double& t1) {
   t0 = t_min;
   t1 = t_max;
   for (int a = 0; a < 3; ++a) {
@@ -88,8 +85,8 @@ inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const 
 }
 
 template <class Kernel>
-void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin,
-                             double t_end, Kernel&& kernel) const {
+void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
+                             Kernel&& kernel) const {
   double t0, t1;
   if (!clipRayToBox(bounds(), origin, dir, t_begin, t_end, t0, t1)) return;
   // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly

@@ -11,6 +11,7 @@
 // The default is the member's in-class initializer. The one declaration drives YAML validation
 // (types, ranges, choices, cross-field constraints), `vantage describe`, the README tables, the
 // resolved config, and writing the validated values into the object before configure().
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -23,8 +24,6 @@
 #include <utility>
 #include <variant>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace YAML {
 class Node;
@@ -262,7 +261,8 @@ class ParamBinder {
     if constexpr (detail::IsOptional<M>::value) {
       using V = typename M::value_type;
       spec.type = detail::ParamTraits<V>::kType;
-      if ((defaults_.get()->*member).has_value()) spec.default_value = detail::ParamTraits<V>::to(*(defaults_.get()->*member));
+      if ((defaults_.get()->*member).has_value())
+        spec.default_value = detail::ParamTraits<V>::to(*(defaults_.get()->*member));
       b.set = [member](void* o, const ParamValue& v) { static_cast<T*>(o)->*member = detail::ParamTraits<V>::from(v); };
       limits<V>(spec);
     } else {

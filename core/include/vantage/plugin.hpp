@@ -8,10 +8,9 @@
 // types they pass: View, Capture, PlanningContext, the result structs), Plugin, ParamSchema and
 // ParamBinder. Any change to those bumps the number; a library built for another number is
 // reported and skipped. Adding a free function or a new header does not.
+#include <boost/dll/alias.hpp>
 #include <string>
 #include <type_traits>
-
-#include <boost/dll/alias.hpp>
 
 #include "vantage/parameters.hpp"
 #include "vantage/version.hpp"
@@ -58,17 +57,16 @@ struct PluginDescriptor {
 /// Section name read by the registry (ELF section names longer than 8 bytes are not portable).
 #define VANTAGE_PLUGIN_SECTION vantage
 
-#define VANTAGE_DETAIL_EXPORT_PLUGIN(BASE, ROLE_ENUM, ROLE_TOKEN, NAME, CLASS, SUMMARY)                            \
-  static_assert(std::is_base_of_v<::vantage::BASE, CLASS>,                                                         \
-                "VANTAGE_EXPORT_*: " #CLASS " does not derive from vantage::" #BASE                                \
-                ", the role it is exported as");                                                                   \
-  namespace vantage_plugin_##ROLE_TOKEN##_##NAME {                                                                 \
-    ::vantage::Plugin* create() { return new CLASS(); }                                                            \
-    ::vantage::ParamSchema schema() { return ::vantage::schemaOf<CLASS>(); }                                       \
-    const ::vantage::PluginDescriptor descriptor{VANTAGE_PLUGIN_ABI_VERSION, ::vantage::Role::ROLE_ENUM, #NAME,   \
-                                                 SUMMARY, &schema, &create};                                       \
-  }                                                                                                                \
-  BOOST_DLL_ALIAS_SECTIONED(vantage_plugin_##ROLE_TOKEN##_##NAME::descriptor, vantage_##ROLE_TOKEN##_##NAME,     \
+#define VANTAGE_DETAIL_EXPORT_PLUGIN(BASE, ROLE_ENUM, ROLE_TOKEN, NAME, CLASS, SUMMARY)                              \
+  static_assert(std::is_base_of_v<::vantage::BASE, CLASS>,                                                           \
+                "VANTAGE_EXPORT_*: " #CLASS " does not derive from vantage::" #BASE ", the role it is exported as"); \
+  namespace vantage_plugin_##ROLE_TOKEN##_##NAME {                                                                   \
+    ::vantage::Plugin* create() { return new CLASS(); }                                                              \
+    ::vantage::ParamSchema schema() { return ::vantage::schemaOf<CLASS>(); }                                         \
+    const ::vantage::PluginDescriptor descriptor{                                                                    \
+        VANTAGE_PLUGIN_ABI_VERSION, ::vantage::Role::ROLE_ENUM, #NAME, SUMMARY, &schema, &create};                   \
+  }                                                                                                                  \
+  BOOST_DLL_ALIAS_SECTIONED(vantage_plugin_##ROLE_TOKEN##_##NAME::descriptor, vantage_##ROLE_TOKEN##_##NAME,         \
                             VANTAGE_PLUGIN_SECTION)
 
 // One macro per role. NAME is the type name used in YAML (an identifier); CLASS derives from the

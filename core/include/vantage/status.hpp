@@ -14,7 +14,16 @@ enum class ModelStatus { Success, Failed };
 /// it; the reason says which), interrupted (SIGINT/SIGTERM; what was collected is written).
 enum class MissionStatus { Success, Failed, Interrupted };
 /// Why the mission's loop stopped.
-enum class Termination { None, MaxViews, MinGain, MinUnknownChange, NoValidView, PlanFailed, ExecutionAborted, Interrupted };
+enum class Termination {
+  None,
+  MaxViews,
+  MinGain,
+  MinUnknownChange,
+  NoValidView,
+  PlanFailed,
+  ExecutionAborted,
+  Interrupted
+};
 
 const char* toString(OptimizerStatus s);
 const char* toString(PlanStatus s);

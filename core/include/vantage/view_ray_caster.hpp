@@ -79,7 +79,8 @@ class ViewRayCaster {
   template <class Kernel>
   double scoreView(const OccupancyGrid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
   template <class Kernel>
-  double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
+  double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
+                            RayCastStats* stats = nullptr) const;
 
   /// The snapshot for `views` on `map`: rebuilt when the map changed or the views reach outside it.
   const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views);

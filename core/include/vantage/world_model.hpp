@@ -1,11 +1,10 @@
 #pragma once
-// The world model: an OctoMap occupancy octree (thesis §3.1, METHOD.md Eq. 3.1).
+// The world model: an OctoMap occupancy octree (thesis §3.1; docs/method.md).
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "vantage/geometry.hpp"
 
@@ -38,7 +37,8 @@ class WorldModel {
   void insertCloud(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world,
                    int threads = 1);
   /// OctoMap's own insertPointCloud, single-threaded: the reference insertCloud is checked against.
-  void insertCloudReference(const std::vector<Eigen::Vector3f>& points_world, const Eigen::Vector3d& sensor_origin_world);
+  void insertCloudReference(const std::vector<Eigen::Vector3f>& points_world,
+                            const Eigen::Vector3d& sensor_origin_world);
 
   /// Sets the leaf containing `p_world` to `probability` (clamped), e.g. for a prior map or a
   /// hand-built test map. Call finishEdits() after a batch of edits.

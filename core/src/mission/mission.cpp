@@ -1,8 +1,8 @@
 // The mission loop: the stages of stages.hpp in order, and the run's summary.
-#include <chrono>
-
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
+
+#include <chrono>
 
 #include "stages.hpp"
 #include "vantage/errors.hpp"
@@ -16,11 +16,16 @@ std::array<std::size_t, 5> scoreBuckets(const std::vector<double>& scores) {
   double mx = 0;
   for (double s : scores) mx = std::max(mx, s);
   for (double s : scores) {
-    if (s <= 0.0) ++b[0];
-    else if (s <= 0.5 * mx) ++b[1];
-    else if (s <= 0.75 * mx) ++b[2];
-    else if (s <= 0.9 * mx) ++b[3];
-    else ++b[4];
+    if (s <= 0.0)
+      ++b[0];
+    else if (s <= 0.5 * mx)
+      ++b[1];
+    else if (s <= 0.75 * mx)
+      ++b[2];
+    else if (s <= 0.9 * mx)
+      ++b[3];
+    else
+      ++b[4];
   }
   return b;
 }
@@ -96,9 +101,12 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
                  world.scene ? world.scene->name : "none", ctx.initialViews().size(), sum.target_cells, ctx.threads());
 
     std::optional<GroundTruthEvaluation> gt;
-    if (!world.scene) sum.no_ground_truth = "the config has no scene (scene.name: none)";
-    else if (world.scene->targetMesh().triangles.empty()) sum.no_ground_truth = "the scene has no target object";
-    else gt.emplace(*world.scene, world.target, map.resolution());
+    if (!world.scene)
+      sum.no_ground_truth = "the config has no scene (scene.name: none)";
+    else if (world.scene->targetMesh().triangles.empty())
+      sum.no_ground_truth = "the scene has no target object";
+    else
+      gt.emplace(*world.scene, world.target, map.resolution());
     std::optional<double> coverage;
     if (gt) coverage = 0.0;
 
@@ -180,11 +188,12 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       if (cfg.output.save_views) writeViews(dir, views);
       writeSummary(dir, sum);
     }
-    spdlog::info("mission '{}' {}: unknown cells {} -> {}, coverage {}, {} main + {} help clouds, path {:.2f} m, "
-                 "flight {:.0f} s, wall {:.1f} s",
-                 cfg.name, toString(sum.status), sum.unknown_cells_initial, sum.unknown_cells_final,
-                 sum.surface_coverage ? fmt::format("{:.1f}%", 100.0 * *sum.surface_coverage) : std::string("n/a"),
-                 sum.main_clouds, sum.help_clouds, sum.path_length_m, sum.flight_time_s, sum.wall_time_s);
+    spdlog::info(
+        "mission '{}' {}: unknown cells {} -> {}, coverage {}, {} main + {} help clouds, path {:.2f} m, "
+        "flight {:.0f} s, wall {:.1f} s",
+        cfg.name, toString(sum.status), sum.unknown_cells_initial, sum.unknown_cells_final,
+        sum.surface_coverage ? fmt::format("{:.1f}%", 100.0 * *sum.surface_coverage) : std::string("n/a"),
+        sum.main_clouds, sum.help_clouds, sum.path_length_m, sum.flight_time_s, sum.wall_time_s);
     return sum;
   } catch (const std::exception& e) {
     sum.status = MissionStatus::Failed;

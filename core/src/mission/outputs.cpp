@@ -1,15 +1,16 @@
 // Stage 5: the run folder. Every file is written atomically; the scalar fields of summary.json
 // and the columns of iterations.csv come from the one table of output fields below.
+#include "vantage/outputs.hpp"
+
+#include <yaml-cpp/yaml.h>
+
 #include <fstream>
 #include <iomanip>
-
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "stages.hpp"
 #include "vantage/capture_log.hpp"
 #include "vantage/io.hpp"
-#include "vantage/outputs.hpp"
 #include "vantage/version.hpp"
 
 namespace vantage {
@@ -51,8 +52,10 @@ const std::vector<OutputField<MissionSummary>>& summaryFields() {
        [](const S& s) { return count(s.main_clouds); }},
       {"help_clouds", FieldType::Int, "clouds captured on the way", false, false,
        [](const S& s) { return count(s.help_clouds); }},
-      {"path_length_m", FieldType::Real, "flown path", false, true, [](const S& s) { return FieldValue(s.path_length_m); }},
-      {"flight_time_s", FieldType::Real, "flight time", false, true, [](const S& s) { return FieldValue(s.flight_time_s); }},
+      {"path_length_m", FieldType::Real, "flown path", false, true,
+       [](const S& s) { return FieldValue(s.path_length_m); }},
+      {"flight_time_s", FieldType::Real, "flight time", false, true,
+       [](const S& s) { return FieldValue(s.flight_time_s); }},
       {"surface_coverage", FieldType::Real,
        "share of the object's surface samples with a captured point within one voxel (all clouds)", true, true,
        [](const S& s) { return opt(s.surface_coverage); }},
@@ -73,7 +76,8 @@ const std::vector<OutputField<IterationRecord>>& iterationFields() {
   using F = OutputField<R>;
   auto bucket = [](int b) { return [b](const R& r) { return count(r.buckets[std::size_t(b)]); }; };
   static const std::vector<F> fields = {
-      {"iteration", FieldType::Int, "step", false, false, [](const R& r) { return FieldValue(static_cast<long long>(r.iteration)); }},
+      {"iteration", FieldType::Int, "step", false, false,
+       [](const R& r) { return FieldValue(static_cast<long long>(r.iteration)); }},
       {"unknown_before", FieldType::Int, "unknown target cells before the step", false, true,
        [](const R& r) { return count(r.unknown_before); }},
       {"unknown_after", FieldType::Int, "unknown target cells after it", false, true,
@@ -87,7 +91,8 @@ const std::vector<OutputField<IterationRecord>>& iterationFields() {
       {"C", FieldType::Int, "bucket C: (50, 75 %]", false, false, bucket(2)},
       {"D", FieldType::Int, "bucket D: (75, 90 %]", false, false, bucket(3)},
       {"E", FieldType::Int, "bucket E: > 90 %", false, false, bucket(4)},
-      {"max_score", FieldType::Real, "best score of the step", false, true, [](const R& r) { return FieldValue(r.max_score); }},
+      {"max_score", FieldType::Real, "best score of the step", false, true,
+       [](const R& r) { return FieldValue(r.max_score); }},
       {"chosen_score", FieldType::Real, "score of the view flown to", false, false,
        [](const R& r) { return FieldValue(r.chosen_score); }},
       {"x", FieldType::Real, "chosen view, world x (m)", false, false,
@@ -102,8 +107,8 @@ const std::vector<OutputField<IterationRecord>>& iterationFields() {
        [](const R& r) { return FieldValue(rad2deg(r.chosen.tilt_rad)); }},
       {"seed_index", FieldType::Int, "initial view the chosen one grew from", false, false,
        [](const R& r) { return FieldValue(static_cast<long long>(r.seed_index)); }},
-      {"outcome", FieldType::Text, "flown, not_flown (min_gain), no_valid_view, plan_failed, aborted, interrupted", false,
-       false, [](const R& r) { return FieldValue(r.step_outcome); }},
+      {"outcome", FieldType::Text, "flown, not_flown (min_gain), no_valid_view, plan_failed, aborted, interrupted",
+       false, false, [](const R& r) { return FieldValue(r.step_outcome); }},
       {"plan_status", FieldType::Text, "the path planner's status (empty: not planned)", false, false,
        [](const R& r) { return r.plan_status ? FieldValue(std::string(toString(*r.plan_status))) : FieldValue(); }},
       {"path_length_m", FieldType::Real, "flown path of the step", false, true,
@@ -118,7 +123,8 @@ const std::vector<OutputField<IterationRecord>>& iterationFields() {
        [](const R& r) { return FieldValue(r.t_score_s); }},
       {"t_optimize_s", FieldType::Real, "wall time of the optimizer", false, false,
        [](const R& r) { return FieldValue(r.t_optimize_s); }},
-      {"t_plan_s", FieldType::Real, "wall time of planning", false, false, [](const R& r) { return FieldValue(r.t_plan_s); }},
+      {"t_plan_s", FieldType::Real, "wall time of planning", false, false,
+       [](const R& r) { return FieldValue(r.t_plan_s); }},
       {"t_execute_s", FieldType::Real, "wall time of the executor", false, false,
        [](const R& r) { return FieldValue(r.t_execute_s); }},
       {"t_map_s", FieldType::Real, "wall time of the map update", false, false,
@@ -138,9 +144,12 @@ std::string columnName(const std::string& field) {
 
 const char* sqlType(FieldType t) {
   switch (t) {
-    case FieldType::Int: return "INTEGER";
-    case FieldType::Real: return "REAL";
-    case FieldType::Text: return "TEXT";
+    case FieldType::Int:
+      return "INTEGER";
+    case FieldType::Real:
+      return "REAL";
+    case FieldType::Text:
+      return "TEXT";
   }
   return "TEXT";
 }
@@ -176,8 +185,10 @@ nlohmann::json recordJson(const std::vector<OutputField<Record>>& fields, const 
 std::string csvCell(const FieldValue& v) {
   std::ostringstream o;
   o << std::setprecision(9);
-  if (auto* i = std::get_if<long long>(&v)) o << *i;
-  else if (auto* d = std::get_if<double>(&v)) o << *d;
+  if (auto* i = std::get_if<long long>(&v))
+    o << *i;
+  else if (auto* d = std::get_if<double>(&v))
+    o << *d;
   else if (auto* s = std::get_if<std::string>(&v)) {
     o << '"';
     for (char c : *s) o << (c == '"' ? "\"\"" : std::string(1, c));
@@ -192,7 +203,8 @@ void writeResolvedConfig(const std::string& dir, const MissionConfig& cfg) {
   writeFileAtomically(dir + "/config.resolved.yaml", [&](std::ostream& o) {
     YAML::Emitter e;
     e << cfg.resolved();
-    o << "# resolved by vantage " << VANTAGE_VERSION_STRING << " (" << VANTAGE_GIT_DESCRIBE << ")\n" << e.c_str() << "\n";
+    o << "# resolved by vantage " << VANTAGE_VERSION_STRING << " (" << VANTAGE_GIT_DESCRIBE << ")\n"
+      << e.c_str() << "\n";
   });
 }
 
@@ -226,7 +238,8 @@ void writeIterations(const std::string& dir, const std::vector<IterationRecord>&
 void writeSummary(const std::string& dir, const MissionSummary& s) {
   const bool gt = s.no_ground_truth.empty();
   nlohmann::json j = recordJson(summaryFields(), s, gt);
-  j["ground_truth"] = gt ? nlohmann::json{{"available", true}} : nlohmann::json{{"available", false}, {"why", s.no_ground_truth}};
+  j["ground_truth"] =
+      gt ? nlohmann::json{{"available", true}} : nlohmann::json{{"available", false}, {"why", s.no_ground_truth}};
   j["plugins"] = nlohmann::json::object();
   for (const auto& [role, type] : s.plugins) j["plugins"][role] = type;
   nlohmann::json regs = nlohmann::json::array();

@@ -50,7 +50,7 @@ struct ViewRow {
 /// What one step did.
 struct StepResult {
   IterationRecord record;
-  ExecutionResult execution;    ///< empty when the step did not fly
+  ExecutionResult execution;             ///< empty when the step did not fly
   Termination stop = Termination::None;  ///< None: go on
   std::string reason;
 };

@@ -1,8 +1,8 @@
 // Stage 3: one next-best-view step.
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <spdlog/spdlog.h>
 
 #include "stages.hpp"
 #include "vantage/errors.hpp"
@@ -13,7 +13,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 }  // namespace
-
 
 PlanResult planWithFallback(Roles& roles, const PlanningContext& ctx, const OptimizerResult& res,
                             const std::vector<double>& scores, int attempts, IterationRecord& row) {
@@ -60,8 +59,10 @@ StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, c
   std::vector<double> step_scores;
   for (std::size_t k = 0; k < initial.size(); ++k) {
     const bool ok = roles.collision->isFree(initial[k].position_m);
-    if (!ok) scores[k] = 0.0;
-    else step_scores.push_back(scores[k]);
+    if (!ok)
+      scores[k] = 0.0;
+    else
+      step_scores.push_back(scores[k]);
     views.push_back({i, {initial[k], scores[k], ok ? ViewKind::Initial : ViewKind::Rejected, int(k)}});
   }
   row.t_score_s = seconds(t);
@@ -81,10 +82,11 @@ StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, c
   row.chosen_score = res.best_score;
   row.optimizer_message = res.message;
   row.seed_index = res.seed_index;
-  spdlog::info("view {}: {} unknown cells, {} views evaluated ({} cache hits), best score {:.1f} at ({:.2f}, {:.2f}, "
-               "{:.2f}) yaw {:.0f} deg",
-               i, row.unknown_before, row.views_evaluated, row.cache_hits, res.best_score, res.best.position_m.x(),
-               res.best.position_m.y(), res.best.position_m.z(), rad2deg(res.best.yaw_rad));
+  spdlog::info(
+      "view {}: {} unknown cells, {} views evaluated ({} cache hits), best score {:.1f} at ({:.2f}, {:.2f}, "
+      "{:.2f}) yaw {:.0f} deg",
+      i, row.unknown_before, row.views_evaluated, row.cache_hits, res.best_score, res.best.position_m.x(),
+      res.best.position_m.y(), res.best.position_m.z(), rad2deg(res.best.yaw_rad));
   if (res.status != OptimizerStatus::Success) {
     row.step_outcome = "no_valid_view";
     out.stop = Termination::NoValidView;

@@ -59,9 +59,9 @@ World buildWorld(const MissionConfig& cfg) {
   w.uav.max_speed_mps = cfg.uav.max_speed_mps;
   w.uav.max_yaw_rate_radps = deg2rad(cfg.uav.max_yaw_rate_dps);
   const Eigen::Vector3d start =
-      cfg.uav.start_position ? *cfg.uav.start_position
-                             : Eigen::Vector3d(w.workspace.max().x() - 0.3, w.workspace.max().y() - 0.3,
-                                               w.workspace.min().z() + 0.2);
+      cfg.uav.start_position
+          ? *cfg.uav.start_position
+          : Eigen::Vector3d(w.workspace.max().x() - 0.3, w.workspace.max().y() - 0.3, w.workspace.min().z() + 0.2);
   w.uav.start = View(start, deg2rad(cfg.uav.start_yaw_deg), 0.0);
   w.map = std::make_unique<WorldModel>(cfg.map.options(w.camera.far_m));
   if (cfg.map.prior == MapPrior::Environment && w.scene) {

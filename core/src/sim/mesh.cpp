@@ -1,9 +1,9 @@
-#include <cmath>
-#include <filesystem>
-
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <filesystem>
 
 #include "vantage/errors.hpp"
 #include "vantage/sim/scene.hpp"
@@ -114,7 +114,8 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      out.triangles.emplace_back(base + int(face.mIndices[0]), base + int(face.mIndices[1]), base + int(face.mIndices[2]));
+      out.triangles.emplace_back(base + int(face.mIndices[0]), base + int(face.mIndices[1]),
+                                 base + int(face.mIndices[2]));
     }
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], T, out);
@@ -126,8 +127,8 @@ Mesh loadMesh(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec))
     throw IoError("mesh file '" + path + "' does not exist or is not a file");
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                     aiProcess_SortByPType);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw IoError("cannot read mesh '" + path + "': " + importer.GetErrorString() +
                   " (supported: PLY, OBJ, OFF, STL and the other formats Assimp reads)");

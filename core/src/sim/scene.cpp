@@ -1,11 +1,11 @@
 #include "vantage/sim/scene.hpp"
 
+#include <embree3/rtcore.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
-
-#include <embree3/rtcore.h>
-#include <yaml-cpp/yaml.h>
 
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
@@ -47,11 +47,11 @@ void Scene::build() const {
     if (o.mesh.triangles.empty()) continue;
     RTCGeometry g = rtcNewGeometry(bvh->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                         3 * sizeof(float), o.mesh.vertices.size()));
+                                                          3 * sizeof(float), o.mesh.vertices.size()));
     for (std::size_t i = 0; i < o.mesh.vertices.size(); ++i)
       for (int k = 0; k < 3; ++k) v[3 * i + k] = o.mesh.vertices[i][k];
     auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(unsigned), o.mesh.triangles.size()));
+                                                               3 * sizeof(unsigned), o.mesh.triangles.size()));
     for (std::size_t i = 0; i < o.mesh.triangles.size(); ++i)
       for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(o.mesh.triangles[i][k]);
     rtcCommitGeometry(g);
@@ -227,9 +227,10 @@ void SceneFileConfig::declareParameters(ParamBinder<SceneFileConfig>& p) {
   p.add("workspace_min", &SceneFileConfig::workspace_min, "where the UAV may fly, min corner").withUnit("m");
   p.add("workspace_max", &SceneFileConfig::workspace_max, "where the UAV may fly, max corner").withUnit("m");
   p.add("floor", &SceneFileConfig::floor, "add a floor plane at z = 0");
-  p.require("workspace_min < workspace_max on every axis",
-            [](const SceneFileConfig& c) { return (c.workspace_min.array() < c.workspace_max.array()).all(); },
-            &SceneFileConfig::workspace_min, &SceneFileConfig::workspace_max);
+  p.require(
+      "workspace_min < workspace_max on every axis",
+      [](const SceneFileConfig& c) { return (c.workspace_min.array() < c.workspace_max.array()).all(); },
+      &SceneFileConfig::workspace_min, &SceneFileConfig::workspace_max);
 }
 
 void SceneObjectConfig::declareParameters(ParamBinder<SceneObjectConfig>& p) {
@@ -245,8 +246,9 @@ void SceneObjectConfig::declareParameters(ParamBinder<SceneObjectConfig>& p) {
   p.add("position", &SceneObjectConfig::position, "centre of the object's base (bottom face)").withUnit("m");
   p.add("yaw_deg", &SceneObjectConfig::yaw_deg, "rotation about z").withUnit("deg");
   p.add("target", &SceneObjectConfig::target, "the object to model (exactly one)");
-  p.require("size > 0 on every axis", [](const SceneObjectConfig& c) { return (c.size.array() > 0).all(); },
-            &SceneObjectConfig::size);
+  p.require(
+      "size > 0 on every axis", [](const SceneObjectConfig& c) { return (c.size.array() > 0).all(); },
+      &SceneObjectConfig::size);
 }
 
 Scene loadSceneFile(const std::string& path) {

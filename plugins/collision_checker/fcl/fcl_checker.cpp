@@ -3,10 +3,6 @@
 // cell within the body's bounding box collides). Segments are checked continuously — the swept
 // volume of the body's bounding sphere, a capsule, exact for a sphere and conservative otherwise —
 // or by sampling at a resolution.
-#include <cmath>
-#include <mutex>
-#include <limits>
-
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -15,6 +11,10 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <octomap/OcTree.h>
+
+#include <cmath>
+#include <limits>
+#include <mutex>
 
 #include "vantage/context.hpp"
 #include "vantage/roles/collision_checker.hpp"
@@ -28,15 +28,17 @@ class Fcl : public CollisionChecker {
     p.add("shape", &Fcl::shape_, "the UAV's collision body").oneOf({"sphere", "cylinder", "box"});
     p.add("radius_m", &Fcl::radius_param_, "sphere or cylinder radius; < 0: uav.radius_m").withUnit("m");
     p.add("height_m", &Fcl::height_m_, "cylinder height (vertical axis)").range(1e-3, 10).withUnit("m");
-    p.add("box_size_m", &Fcl::box_size_m_, "box edges x, y, z (axis-aligned: checks get positions only)")
-        .withUnit("m");
+    p.add("box_size_m", &Fcl::box_size_m_, "box edges x, y, z (axis-aligned: checks get positions only)").withUnit("m");
     p.add("unknown_is_occupied", &Fcl::unknown_blocks_, "never-observed cells inside the body's bounding box collide");
     p.add("occupied_threshold", &Fcl::threshold_, "cells with P above this are obstacles").range(0.5, 1.0);
     p.choice("segment_check", &Fcl::continuous_, {{"continuous", true}, {"discrete", false}},
              "continuous (swept bounding sphere) or discrete (sampled)");
-    p.add("segment_step_m", &Fcl::step_param_, "discrete sampling step; 0 = the map resolution").atLeast(0).withUnit("m");
-    p.require("box_size_m > 0 on every axis", [](const Fcl& f) { return (f.box_size_m_.array() > 0).all(); },
-              &Fcl::box_size_m_);
+    p.add("segment_step_m", &Fcl::step_param_, "discrete sampling step; 0 = the map resolution")
+        .atLeast(0)
+        .withUnit("m");
+    p.require(
+        "box_size_m > 0 on every axis", [](const Fcl& f) { return (f.box_size_m_.array() > 0).all(); },
+        &Fcl::box_size_m_);
   }
   void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;

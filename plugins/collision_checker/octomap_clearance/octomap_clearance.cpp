@@ -3,13 +3,13 @@
 // Euclidean distance transform of the obstacle cells over the workspace (Felzenszwalb &
 // Huttenlocher's separable lower-envelope algorithm), so hill climbing and the 65,856-view grid
 // cost one lookup per view.
+#include <octomap/OcTree.h>
+
 #include <atomic>
 #include <cmath>
-#include <mutex>
 #include <limits>
+#include <mutex>
 #include <vector>
-
-#include <octomap/OcTree.h>
 
 #include "vantage/context.hpp"
 #include "vantage/distance_transform.hpp"
@@ -17,7 +17,6 @@
 #include "vantage/world_model.hpp"
 
 namespace vantage::collision_checker {
-
 
 class OctomapClearance : public CollisionChecker {
  public:

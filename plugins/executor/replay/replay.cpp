@@ -2,9 +2,9 @@
 // clouds and estimated poses, and the true poses where the recording had them), whatever path
 // the planner proposes. Useful for re-modelling a flight with another modeller, and as the
 // executor of a mission without a simulated scene.
-#include <cmath>
-
 #include <spdlog/spdlog.h>
+
+#include <cmath>
 
 #include "vantage/capture_log.hpp"
 #include "vantage/errors.hpp"
@@ -15,12 +15,14 @@ namespace vantage::executor {
 class Replay : public Executor {
  public:
   static void declareParameters(ParamBinder<Replay>& p) {
-    p.add("run", &Replay::run_, "the recorded run folder (holding clouds/poses.csv); relative to the working directory");
+    p.add("run", &Replay::run_,
+          "the recorded run folder (holding clouds/poses.csv); relative to the working directory");
     p.add("position_sigma_m", &Replay::position_sigma_m_, "the recording's positioning error, for robust scoring")
         .range(0, 10)
         .withUnit("m");
     p.add("yaw_sigma_deg", &Replay::yaw_sigma_deg_, "the recording's yaw error").range(0, 180).withUnit("deg");
-    p.require("run is set", [](const Replay& r) { return !r.run_.empty(); }, &Replay::run_);
+    p.require(
+        "run is set", [](const Replay& r) { return !r.run_.empty(); }, &Replay::run_);
   }
 
   void configure(const PlanningContext& ctx, const sim::Scene*) override {
@@ -48,11 +50,11 @@ class Replay : public Executor {
     }
     const View recorded = res.captures.back().view_commanded;
     if (!waypoints.empty() && (waypoints.back().position_m - recorded.position_m).norm() > 1e-3)
-      spdlog::warn("replay: step {}: the planner chose ({:.3f}, {:.3f}, {:.3f}), the recording flew to ({:.3f}, {:.3f}, "
-                   "{:.3f}); replaying the recording",
-                   iteration, waypoints.back().position_m.x(), waypoints.back().position_m.y(),
-                   waypoints.back().position_m.z(), recorded.position_m.x(), recorded.position_m.y(),
-                   recorded.position_m.z());
+      spdlog::warn(
+          "replay: step {}: the planner chose ({:.3f}, {:.3f}, {:.3f}), the recording flew to ({:.3f}, {:.3f}, "
+          "{:.3f}); replaying the recording",
+          iteration, waypoints.back().position_m.x(), waypoints.back().position_m.y(), waypoints.back().position_m.z(),
+          recorded.position_m.x(), recorded.position_m.y(), recorded.position_m.z());
     Eigen::Vector3d prev = current_.position_m;
     for (const auto& c : res.captures) {
       const Eigen::Vector3d p = c.T_world_camera_estimated.translation();

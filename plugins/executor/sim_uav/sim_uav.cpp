@@ -29,15 +29,23 @@ class SimUav : public Executor {
     p.add("noise_b_per_m", &SimUav::noise_b_per_m_, "depth noise b").range(0, 1).withUnit("1/m");
     p.add("noise_c_m", &SimUav::noise_c_m_, "depth noise c").range(0, 10).withUnit("m");
     p.add("help_clouds", &SimUav::help_, "capture a help cloud at every intermediate waypoint");
-    p.add("pixel_step", &SimUav::pixel_step_, "capture every N-th pixel (1 = full 640 x 480)").range(1, 64).withUnit("px");
+    p.add("pixel_step", &SimUav::pixel_step_, "capture every N-th pixel (1 = full 640 x 480)")
+        .range(1, 64)
+        .withUnit("px");
   }
   void configure(const PlanningContext& ctx, const sim::Scene* scene) override {
-    if (!scene) throw PluginError("sim_uav renders its captures from a simulated scene; this mission has none (scene.name: none)");
+    if (!scene)
+      throw PluginError(
+          "sim_uav renders its captures from a simulated scene; this mission has none (scene.name: none)");
     ctx_ = &ctx;
-    if (positioning_ == "gps") pos_sigma_ = 0.03, yaw_sigma_ = deg2rad(1.0);
-    else if (positioning_ == "mocap") pos_sigma_ = 0.001, yaw_sigma_ = deg2rad(0.1);
-    else if (positioning_ == "none") pos_sigma_ = 0.0, yaw_sigma_ = 0.0;
-    else pos_sigma_ = custom_position_sigma_m_, yaw_sigma_ = deg2rad(custom_yaw_sigma_deg_);
+    if (positioning_ == "gps")
+      pos_sigma_ = 0.03, yaw_sigma_ = deg2rad(1.0);
+    else if (positioning_ == "mocap")
+      pos_sigma_ = 0.001, yaw_sigma_ = deg2rad(0.1);
+    else if (positioning_ == "none")
+      pos_sigma_ = 0.0, yaw_sigma_ = 0.0;
+    else
+      pos_sigma_ = custom_position_sigma_m_, yaw_sigma_ = deg2rad(custom_yaw_sigma_deg_);
     sim::DepthNoise noise;
     noise.enabled = depth_noise_;
     noise.a_m = noise_a_m_;
@@ -81,7 +89,6 @@ class SimUav : public Executor {
     }
     return res;
   }
-
 
  private:
   const PlanningContext* ctx_ = nullptr;

@@ -17,10 +17,11 @@ CircleGeometry circleGeometry(double r, double h, double alpha, double beta, dou
   const double t_minus = std::tan(tau - (alpha / 2 - beta));
   const double t_plus = std::tan(tau + (alpha / 2 - beta));
   if (!circleExists(alpha, beta, tau))
-    throw ConfigError("circular: no circle satisfies Eq. 4.1-4.2 for alpha/beta/tau (need tau + alpha/2 - beta in "
-                      "(0, 90) deg and alpha/2 > beta)");
+    throw ConfigError(
+        "circular: no circle satisfies Eq. 4.1-4.2 for alpha/beta/tau (need tau + alpha/2 - beta in "
+        "(0, 90) deg and alpha/2 > beta)");
   const double Z = t_plus * (2 * r * t_minus + h) / (t_plus - t_minus);  // Eq. 4.1
-  const double R = Z / t_plus + r;                                      // Eq. 4.2
+  const double R = Z / t_plus + r;                                       // Eq. 4.2
   return {R, Z};
 }
 
@@ -29,14 +30,15 @@ void Circular::declareParameters(ParamBinder<Circular>& p) {
   p.add("alpha_deg", &Circular::alpha_deg_, "vertical field of view used by Eq. 4.1-4.2 (thesis: 45)")
       .range(1, 179)
       .withUnit("deg");
-  p.add("beta_deg", &Circular::beta_deg_, "margin absorbing positioning error (thesis: 10)").range(0, 89).withUnit("deg");
+  p.add("beta_deg", &Circular::beta_deg_, "margin absorbing positioning error (thesis: 10)")
+      .range(0, 89)
+      .withUnit("deg");
   p.add("tau_deg", &Circular::tau_deg_, "camera tilt below the horizon (thesis: 30.5)").range(-89, 89).withUnit("deg");
   p.add("phase_deg", &Circular::phase_deg_, "azimuth of the first view, from +x").range(-360, 360).withUnit("deg");
-  p.require("a circle satisfies Eq. 4.1-4.2: tau + alpha/2 - beta in (0, 90) deg and alpha/2 > beta",
-            [](const Circular& c) {
-              return circleExists(deg2rad(c.alpha_deg_), deg2rad(c.beta_deg_), deg2rad(c.tau_deg_));
-            },
-            &Circular::alpha_deg_, &Circular::beta_deg_, &Circular::tau_deg_);
+  p.require(
+      "a circle satisfies Eq. 4.1-4.2: tau + alpha/2 - beta in (0, 90) deg and alpha/2 > beta",
+      [](const Circular& c) { return circleExists(deg2rad(c.alpha_deg_), deg2rad(c.beta_deg_), deg2rad(c.tau_deg_)); },
+      &Circular::alpha_deg_, &Circular::beta_deg_, &Circular::tau_deg_);
 }
 
 void Circular::configure(const PlanningContext& ctx) {

@@ -20,11 +20,13 @@ class RandomShell : public Initializer {
         .range(-90, 90)
         .withUnit("deg");
     p.add("max_elevation_deg", &RandomShell::max_elevation_deg_, "highest elevation").range(-90, 90).withUnit("deg");
-    p.require("min_radius_m <= max_radius_m", [](const RandomShell& s) { return s.r0_ <= s.r1_; }, &RandomShell::r0_,
-              &RandomShell::r1_);
-    p.require("min_elevation_deg <= max_elevation_deg",
-              [](const RandomShell& s) { return s.min_elevation_deg_ <= s.max_elevation_deg_; },
-              &RandomShell::min_elevation_deg_, &RandomShell::max_elevation_deg_);
+    p.require(
+        "min_radius_m <= max_radius_m", [](const RandomShell& s) { return s.r0_ <= s.r1_; }, &RandomShell::r0_,
+        &RandomShell::r1_);
+    p.require(
+        "min_elevation_deg <= max_elevation_deg",
+        [](const RandomShell& s) { return s.min_elevation_deg_ <= s.max_elevation_deg_; },
+        &RandomShell::min_elevation_deg_, &RandomShell::max_elevation_deg_);
   }
   void configure(const PlanningContext& ctx) override {
     centre_ = ctx.target().object().center_m;

@@ -20,9 +20,10 @@ class ViewSphere : public Initializer {
         .range(-90, 89)
         .withUnit("deg");
     p.add("max_elevation_deg", &ViewSphere::max_elevation_deg_, "highest elevation").range(-89, 90).withUnit("deg");
-    p.require("min_elevation_deg < max_elevation_deg",
-              [](const ViewSphere& v) { return v.min_elevation_deg_ < v.max_elevation_deg_; },
-              &ViewSphere::min_elevation_deg_, &ViewSphere::max_elevation_deg_);
+    p.require(
+        "min_elevation_deg < max_elevation_deg",
+        [](const ViewSphere& v) { return v.min_elevation_deg_ < v.max_elevation_deg_; },
+        &ViewSphere::min_elevation_deg_, &ViewSphere::max_elevation_deg_);
   }
   void configure(const PlanningContext& ctx) override {
     centre_ = ctx.target().object().center_m;

@@ -1,9 +1,5 @@
 // The thesis' future work (§7.1): register every cloud starting from the UAV's recorded pose,
 // refine with ICP (or GICP) against the model built so far, fuse, voxel-filter, remove outliers.
-#include <cmath>
-
-#include <Eigen/Geometry>
-
 #include <pcl/filters/crop_box.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -11,6 +7,9 @@
 #include <pcl/point_types.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
 
 #include "vantage/context.hpp"
 #include "vantage/io.hpp"
@@ -52,9 +51,7 @@ Cloud::Ptr crop(const Cloud::Ptr& in, const Box3d& box) {
   return out;
 }
 
-double rotationAngle(const Eigen::Matrix3d& R) {
-  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
-}
+double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 
 // Rigid transform that best maps the refined camera positions onto the pose priors (Umeyama,
 // no scale); a translation only when the positions are too few or collinear.
@@ -87,7 +84,9 @@ class PoseIcp : public Modeler {
     p.add("crop_margin_m", &PoseIcp::margin_, "clouds are cropped to the target volume grown by this")
         .range(0, 10)
         .withUnit("m");
-    p.add("registration_voxel_m", &PoseIcp::reg_voxel_, "voxel size of the clouds ICP aligns").range(1e-4, 1).withUnit("m");
+    p.add("registration_voxel_m", &PoseIcp::reg_voxel_, "voxel size of the clouds ICP aligns")
+        .range(1e-4, 1)
+        .withUnit("m");
     p.add("max_correspondence_m", &PoseIcp::max_corr_, "ICP correspondence distance").range(1e-4, 10).withUnit("m");
     p.add("max_iterations", &PoseIcp::max_iter_, "ICP iterations per cloud").range(1, 10000);
     p.add("max_correction_m", &PoseIcp::max_corr_m_,

@@ -12,7 +12,9 @@ namespace vantage::optimizer {
 class HillClimb : public Optimizer {
  public:
   static void declareParameters(ParamBinder<HillClimb>& p) {
-    p.add("step_m", &HillClimb::step_, "distance to the six adjacent views (thesis: 0.1)").range(1e-3, 10).withUnit("m");
+    p.add("step_m", &HillClimb::step_, "distance to the six adjacent views (thesis: 0.1)")
+        .range(1e-3, 10)
+        .withUnit("m");
     p.add("max_steps", &HillClimb::max_steps_, "upper bound on moves (a safety net; the climb ends at a local maximum)")
         .range(1, 100000);
     p.add("cache", &HillClimb::cache_, "remember every evaluated position and never score it twice (§4.4.1)");
@@ -28,7 +30,7 @@ class HillClimb : public Optimizer {
     int seed = 0;
     for (std::size_t i = 1; i < scores.size(); ++i)
       if (scores[i] > scores[seed]) seed = int(i);
-    const View origin = initial[seed];
+    const View& origin = initial[std::size_t(seed)];
     using Key = std::tuple<int, int, int>;  // lattice offset from the seed, in steps
     std::map<Key, double> known;            // score, or -1 when rejected
     Key cur{0, 0, 0};
@@ -39,8 +41,8 @@ class HillClimb : public Optimizer {
       v.position_m += step_ * Eigen::Vector3d(std::get<0>(k), std::get<1>(k), std::get<2>(k));
       return v;
     };
-    static const std::array<Key, 6> kMoves = {Key{1, 0, 0}, Key{-1, 0, 0}, Key{0, 1, 0},
-                                              Key{0, -1, 0}, Key{0, 0, 1}, Key{0, 0, -1}};
+    static const std::array<Key, 6> kMoves = {Key{1, 0, 0},  Key{-1, 0, 0}, Key{0, 1, 0},
+                                              Key{0, -1, 0}, Key{0, 0, 1},  Key{0, 0, -1}};
     for (int s = 0; s < max_steps_; ++s) {
       std::vector<Key> keys;
       std::vector<View> batch;
@@ -95,5 +97,6 @@ class HillClimb : public Optimizer {
 
 }  // namespace vantage::optimizer
 
-VANTAGE_EXPORT_OPTIMIZER(hill_climb, vantage::optimizer::HillClimb,
-                         "thesis Algorithm 2: climb the six axis neighbours from the best initial view, with a score cache")
+VANTAGE_EXPORT_OPTIMIZER(
+    hill_climb, vantage::optimizer::HillClimb,
+    "thesis Algorithm 2: climb the six axis neighbours from the best initial view, with a score cache")

@@ -4,7 +4,6 @@
 // support) avoids it; the best feasible view seen is returned.
 #include <cmath>
 #include <map>
-
 #include <nlopt.hpp>
 
 #include "vantage/context.hpp"
@@ -21,18 +20,30 @@ const std::vector<std::pair<std::string, nlopt::algorithm>> kAlgorithms = {
 
 const char* statusName(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
-    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
-    case nlopt::FAILURE: return "NLOPT_FAILURE";
-    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
-    default: return "NLOPT_UNKNOWN";
+    case nlopt::SUCCESS:
+      return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED:
+      return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED:
+      return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED:
+      return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED:
+      return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED:
+      return "NLOPT_MAXTIME_REACHED";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "NLOPT_ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP:
+      return "NLOPT_FORCED_STOP";
+    case nlopt::FAILURE:
+      return "NLOPT_FAILURE";
+    case nlopt::INVALID_ARGS:
+      return "NLOPT_INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY:
+      return "NLOPT_OUT_OF_MEMORY";
+    default:
+      return "NLOPT_UNKNOWN";
   }
 }
 }  // namespace
@@ -97,7 +108,8 @@ class Nlopt : public Optimizer {
     } catch (const std::exception& e) {
       status = std::string("NLOPT_FAILURE (") + e.what() + ")";
     }
-    res.message = "nlopt " + algorithm_name_ + ": " + status + " after " + std::to_string(res.evaluations) + " evaluations";
+    res.message =
+        "nlopt " + algorithm_name_ + ": " + status + " after " + std::to_string(res.evaluations) + " evaluations";
     result_ = nullptr;
     return res;
   }

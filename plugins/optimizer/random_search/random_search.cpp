@@ -36,8 +36,10 @@ class RandomSearch : public Optimizer {
       View v = r.best;
       v.position_m += half_ * Eigen::Vector3d(u(rng_), u(rng_), u(rng_));
       v.yaw_rad = wrapAngle(v.yaw_rad + yaw_ * u(rng_));
-      if (collision_->isFree(v.position_m)) batch.push_back(v);
-      else r.evaluated.push_back({v, 0.0, ViewKind::Rejected, r.seed_index});
+      if (collision_->isFree(v.position_m))
+        batch.push_back(v);
+      else
+        r.evaluated.push_back({v, 0.0, ViewKind::Rejected, r.seed_index});
     }
     std::vector<double> out(batch.size());
     if (!batch.empty()) scorer_->scoreBatch(batch, out);

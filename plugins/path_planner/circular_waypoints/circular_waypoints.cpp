@@ -15,7 +15,8 @@ class CircularWaypoints : public PathPlanner {
   static void declareParameters(ParamBinder<CircularWaypoints>& p) {
     p.choice("on_collision", &CircularWaypoints::skip_, {{"skip", true}, {"fail", false}},
              "a circle waypoint that collides is skipped, or the plan fails");
-    p.add("check_segments", &CircularWaypoints::check_segments_, "check every straight segment with the collision checker");
+    p.add("check_segments", &CircularWaypoints::check_segments_,
+          "check every straight segment with the collision checker");
   }
   void configure(const PlanningContext& ctx, const CollisionChecker& collision) override {
     ctx_ = &ctx;
@@ -49,22 +50,24 @@ class CircularWaypoints : public PathPlanner {
     std::vector<View> wps;
     if (n > 0) {
       const int from = nearest(req.start.position_m);
-      const int to = (req.goal_seed_index >= 0 && req.goal_seed_index < n) ? req.goal_seed_index : nearest(req.goal.position_m);
+      const int to =
+          (req.goal_seed_index >= 0 && req.goal_seed_index < n) ? req.goal_seed_index : nearest(req.goal.position_m);
       const int fwd = ((to - from) % n + n) % n;  // steps counter-clockwise
       const int dir = fwd <= n - fwd ? 1 : -1;
       const int steps = dir > 0 ? fwd : n - fwd;
       for (int s = 0; s <= steps; ++s) {
         const View& w = circle[((from + dir * s) % n + n) % n];
         if ((w.position_m - req.start.position_m).norm() < 1e-3) continue;  // already there
-        if ((w.position_m - req.goal.position_m).norm() < 1e-3) continue;  // the goal itself comes last
+        if ((w.position_m - req.goal.position_m).norm() < 1e-3) continue;   // the goal itself comes last
         // A waypoint is usable when it is free and reachable in a straight line from the last one.
         const bool ok = cc.isFree(w.position_m) &&
-                        (!check_segments_ || cc.isSegmentFree(wps.empty() ? req.start.position_m : wps.back().position_m,
-                                                              w.position_m));
+                        (!check_segments_ ||
+                         cc.isSegmentFree(wps.empty() ? req.start.position_m : wps.back().position_m, w.position_m));
         if (!ok) {
           if (skip_) continue;
           res.status = PlanStatus::Blocked;
-          res.message = "circle waypoint " + std::to_string(((from + dir * s) % n + n) % n) + " collides or is unreachable";
+          res.message =
+              "circle waypoint " + std::to_string(((from + dir * s) % n + n) % n) + " collides or is unreachable";
           return res;
         }
         wps.push_back(w);

@@ -3,8 +3,6 @@
 // stays that of the goal view. The state space is R^4 with the yaw scaled by `yaw_weight_m`
 // (metres per radian): the informed samplers of BIT* and Informed RRT* support only real vector
 // spaces, and the weight sets how much turning counts against flying in the path length.
-#include <chrono>
-
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -16,6 +14,8 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
 
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
@@ -117,7 +117,8 @@ class Ompl : public PathPlanner {
     }
     auto space = std::make_shared<ob::RealVectorStateSpace>(4);
     ob::RealVectorBounds bounds(4);
-    for (int a = 0; a < 3; ++a) bounds.setLow(a, ctx_->workspace().min()[a]), bounds.setHigh(a, ctx_->workspace().max()[a]);
+    for (int a = 0; a < 3; ++a)
+      bounds.setLow(a, ctx_->workspace().min()[a]), bounds.setHigh(a, ctx_->workspace().max()[a]);
     bounds.setLow(3, -kPi * yaw_w_);
     bounds.setHigh(3, kPi * yaw_w_);
     space->setBounds(bounds);
@@ -127,7 +128,8 @@ class Ompl : public PathPlanner {
       return cc.isFree(Eigen::Vector3d(v->values[0], v->values[1], v->values[2]));
     });
     ss.getSpaceInformation()->setStateValidityCheckingResolution(check_ / space->getMaximumExtent());
-    ss.getSpaceInformation()->setMotionValidator(std::make_shared<CheckerMotionValidator>(ss.getSpaceInformation(), cc));
+    ss.getSpaceInformation()->setMotionValidator(
+        std::make_shared<CheckerMotionValidator>(ss.getSpaceInformation(), cc));
     const double w = yaw_w_;
     auto set = [w](ob::ScopedState<>& st, const View& v) {
       st[0] = v.position_m.x(), st[1] = v.position_m.y(), st[2] = v.position_m.z(), st[3] = wrapAngle(v.yaw_rad) * w;
@@ -138,12 +140,18 @@ class Ompl : public PathPlanner {
     ss.setStartAndGoalStates(start, goal);
     const auto si = ss.getSpaceInformation();
     ob::PlannerPtr planner;
-    if (planner_ == "rrt") planner = std::make_shared<og::RRT>(si);
-    else if (planner_ == "rrt_connect") planner = std::make_shared<og::RRTConnect>(si);
-    else if (planner_ == "rrt_star") planner = std::make_shared<og::RRTstar>(si);
-    else if (planner_ == "prm_star") planner = std::make_shared<og::PRMstar>(si);
-    else if (planner_ == "bit_star") planner = std::make_shared<og::BITstar>(si);
-    else planner = std::make_shared<og::InformedRRTstar>(si);
+    if (planner_ == "rrt")
+      planner = std::make_shared<og::RRT>(si);
+    else if (planner_ == "rrt_connect")
+      planner = std::make_shared<og::RRTConnect>(si);
+    else if (planner_ == "rrt_star")
+      planner = std::make_shared<og::RRTstar>(si);
+    else if (planner_ == "prm_star")
+      planner = std::make_shared<og::PRMstar>(si);
+    else if (planner_ == "bit_star")
+      planner = std::make_shared<og::BITstar>(si);
+    else
+      planner = std::make_shared<og::InformedRRTstar>(si);
     if (range_ > 0 && planner->params().hasParam("range")) planner->params().setParam("range", std::to_string(range_));
     ss.setPlanner(planner);
     ss.getProblemDefinition()->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));

@@ -72,5 +72,6 @@ class AreaFactor : public RayCastingScorer<AreaFactor> {
 
 }  // namespace vantage::scorer
 
-VANTAGE_EXPORT_SCORER(area_factor, vantage::scorer::AreaFactor,
-                      "Vasquez-Gomez et al.: area factors of the shares of rays seeing surface and its unknown boundary")
+VANTAGE_EXPORT_SCORER(
+    area_factor, vantage::scorer::AreaFactor,
+    "Vasquez-Gomez et al.: area factors of the shares of rays seeing surface and its unknown boundary")

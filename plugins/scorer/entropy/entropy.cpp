@@ -6,7 +6,9 @@ namespace vantage::scorer {
 class Entropy : public RayCastingScorer<Entropy> {
  public:
   static void declareParameters(ParamBinder<Entropy>& p) { declareRayParameters(p); }
-  auto kernel() const { return voxelKernel([](float p) { return occupancyEntropy(p); }); }
+  auto kernel() const {
+    return voxelKernel([](float p) { return occupancyEntropy(p); });
+  }
 };
 
 }  // namespace vantage::scorer

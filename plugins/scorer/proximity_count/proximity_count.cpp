@@ -7,7 +7,8 @@ namespace vantage::scorer {
 class ProximityCount : public VisibilityScorer<ProximityCount> {
  public:
   static void declareParameters(ParamBinder<ProximityCount>& p) {
-    p.add("max_distance_m", &ProximityCount::d_max_, "unknown cells farther than this from any occupied cell count nothing")
+    p.add("max_distance_m", &ProximityCount::d_max_,
+          "unknown cells farther than this from any occupied cell count nothing")
         .range(1e-3, 10)
         .withUnit("m");
     declareVisibility(p);

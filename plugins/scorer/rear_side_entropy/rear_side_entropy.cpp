@@ -17,9 +17,12 @@ class RearSideEntropy : public VisibilityScorer<RearSideEntropy> {
     void beginRay() { run = 0.0; }
     double operator()(std::size_t, float p, bool counted, double vis) {
       double g = 0.0;
-      if (p > surface) g = run, run = 0.0;  // the run ends on a surface: it counts
-      else if (counted && isUnknown(p)) run += vis * occupancyEntropy(p);
-      else run = 0.0;  // a known cell breaks the run
+      if (p > surface)
+        g = run, run = 0.0;  // the run ends on a surface: it counts
+      else if (counted && isUnknown(p))
+        run += vis * occupancyEntropy(p);
+      else
+        run = 0.0;  // a known cell breaks the run
       return g;
     }
   };

@@ -1,6 +1,6 @@
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "test_support.hpp"
 #include "vantage/roles/collision_checker.hpp"
@@ -18,7 +18,7 @@ TEST(OctomapClearance, RejectsAViewInsideAnObstacle) {
   EXPECT_FALSE(cc->isFree(obstacle + Eigen::Vector3d(0.15, 0, 0)));  // closer than the clearance
   EXPECT_TRUE(cc->isFree(obstacle + Eigen::Vector3d(0.25, 0, 0)));
   EXPECT_TRUE(cc->isFree(obstacle + Eigen::Vector3d(0.15, 0.15, 0.1)));  // 0.235 m away
-  EXPECT_FALSE(cc->isFree({5, 0, 1}));                                 // outside the workspace
+  EXPECT_FALSE(cc->isFree({5, 0, 1}));                                   // outside the workspace
   EXPECT_FALSE(cc->isSegmentFree(obstacle - Eigen::Vector3d(1, 0, 0), obstacle + Eigen::Vector3d(1, 0, 0)));
   EXPECT_TRUE(cc->isSegmentFree(obstacle - Eigen::Vector3d(1, 0.5, 0), obstacle + Eigen::Vector3d(1, -0.5, 0)));
 }
@@ -31,13 +31,13 @@ TEST(OctomapClearance, FollowsTheMapAndCanTreatUnknownAsOccupied) {
   map.setCell({1, 1, 1}, 0.95);
   map.finishEdits();  // new revision: the checker rebuilds its distance field
   EXPECT_FALSE(cc->isFree({1, 1, 1}));
-  auto cautious = test::makeCollisionChecker(ctx, "octomap_clearance",
-                                                     "{clearance_m: 0.1, unknown_is_occupied: true}");
+  auto cautious = test::makeCollisionChecker(ctx, "octomap_clearance", "{clearance_m: 0.1, unknown_is_occupied: true}");
   EXPECT_FALSE(cautious->isFree({-1, -1, 1}));  // never observed
   // Carve a free corridor: a cell observed free with a known-free neighbourhood is free.
   for (int i = 0; i < 40; ++i)  // cell centres of [-1.5, -0.5]^2 x [0.5, 1.5]
     for (int j = 0; j < 40; ++j)
-      for (int k = 0; k < 40; ++k) map.setCell({-1.5 + 0.025 * (i + 0.5), -1.5 + 0.025 * (j + 0.5), 0.5 + 0.025 * (k + 0.5)}, 0.2);
+      for (int k = 0; k < 40; ++k)
+        map.setCell({-1.5 + 0.025 * (i + 0.5), -1.5 + 0.025 * (j + 0.5), 0.5 + 0.025 * (k + 0.5)}, 0.2);
   map.finishEdits();
   EXPECT_TRUE(cautious->isFree({-1, -1, 1}));
   EXPECT_FALSE(cautious->isFree({-0.55, -1, 1}));  // unknown cells 0.05 m away

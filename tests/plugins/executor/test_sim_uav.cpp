@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_support.hpp"
 #include "vantage/roles/executor.hpp"
@@ -44,7 +44,7 @@ TEST(SimUav, PositioningErrorHasTheConfiguredSpread) {
   SimFixture f;
   auto ex = test::makeExecutor(f.ctx, "sim_uav", &f.scene,
                                "{positioning: custom, position_sigma_m: 0.02, yaw_sigma_deg: 2, "
-                                       "help_clouds: false, pixel_step: 64}");
+                               "help_clouds: false, pixel_step: 64}");
   double sq = 0, yaw_sq = 0;
   const int n = 400;
   for (int i = 0; i < n; ++i) {
@@ -60,8 +60,8 @@ TEST(SimUav, PositioningErrorHasTheConfiguredSpread) {
     const double dyaw = std::atan2(ft.y(), ft.x()) - std::atan2(fe.y(), fe.x());
     yaw_sq += std::pow(wrapAngle(dyaw), 2);
   }
-  EXPECT_NEAR(std::sqrt(sq / (3 * n)), 0.02, 0.002);       // per-axis sigma
-  EXPECT_NEAR(rad2deg(std::sqrt(yaw_sq / n)), 2.0, 0.2);   // yaw sigma
+  EXPECT_NEAR(std::sqrt(sq / (3 * n)), 0.02, 0.002);      // per-axis sigma
+  EXPECT_NEAR(rad2deg(std::sqrt(yaw_sq / n)), 2.0, 0.2);  // yaw sigma
 }
 
 TEST(SimUav, SameSeedSameClouds) {

@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_support.hpp"
 #include "vantage/roles/initializer.hpp"
@@ -23,7 +23,8 @@ TEST_P(CircularGeometry, FrustumEdgesTouchTheCylinder) {
   spec.target = TargetVolume({{0.3, -0.2, 1.0}, c.r, c.h}, 1.5, TargetVolume::Shape::Cube);
   const PlanningContext ctx = spec.make(map);
   char yaml[200];
-  std::snprintf(yaml, sizeof yaml, "{n: 8, alpha_deg: %g, beta_deg: %g, tau_deg: %g}", c.alpha_deg, c.beta_deg, c.tau_deg);
+  std::snprintf(yaml, sizeof yaml, "{n: 8, alpha_deg: %g, beta_deg: %g, tau_deg: %g}", c.alpha_deg, c.beta_deg,
+                c.tau_deg);
   auto init = test::makeInitializer(ctx, "circular", yaml);
   const auto views = init->initialViews();
   ASSERT_EQ(views.size(), 8u);

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <numeric>
-
-#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 #include "vantage/roles/executor.hpp"

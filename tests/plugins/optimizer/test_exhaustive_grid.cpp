@@ -22,7 +22,9 @@ class HalfSpace : public CollisionChecker {
  public:
   void configure(const PlanningContext&) override {}
   bool isFree(const Eigen::Vector3d& p) const override { return p.z() < 1.2; }
-  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override { return isFree(a) && isFree(b); }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
+    return isFree(a) && isFree(b);
+  }
 };
 }  // namespace
 

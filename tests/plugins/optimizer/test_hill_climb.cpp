@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <map>
 #include <tuple>
-
-#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 #include "vantage/roles/collision_checker.hpp"
@@ -30,7 +30,9 @@ class BoxObstacle : public CollisionChecker {
  public:
   void configure(const PlanningContext&) override {}
   bool isFree(const Eigen::Vector3d& p) const override { return !blocked.contains(p); }
-  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override { return isFree(a) && isFree(b); }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
+    return isFree(a) && isFree(b);
+  }
   Box3d blocked;  // empty: nothing blocked
 };
 }  // namespace

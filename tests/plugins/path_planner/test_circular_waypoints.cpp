@@ -67,6 +67,7 @@ TEST(CircularWaypoints, SkipsOrFailsOnCollidingWaypoints) {
   const PlanResult b = fail->plan({ctx.initialViews()[1], goal, 7});
   EXPECT_EQ(b.status, PlanStatus::Blocked);
   EXPECT_NE(b.message.find("circle waypoint 0 collides"), std::string::npos) << b.message;
-  blocker.blocked = Box3d(goal.position_m - Eigen::Vector3d::Constant(0.05), goal.position_m + Eigen::Vector3d::Constant(0.05));
+  blocker.blocked =
+      Box3d(goal.position_m - Eigen::Vector3d::Constant(0.05), goal.position_m + Eigen::Vector3d::Constant(0.05));
   EXPECT_EQ(skip->plan({ctx.initialViews()[1], goal, 7}).status, PlanStatus::InvalidGoal);
 }

@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_support.hpp"
 #include "vantage/roles/scorer.hpp"
@@ -20,8 +20,8 @@ test::ContextSpec oneRay() {
 }
 const View kView({0.0, 0.0125, 1.0125}, 0.0, 0.0);
 // g(x) = 1/sqrt(2 pi 0.1^2) exp(-(x - 0.5)^2 / (2 0.1^2)).
-const double kG05 = 3.989422804;            // g(0.5), an unknown cell
-const double kG04 = 3.989422804 * 0.60653;  // g(0.4) = g(0.5) e^-0.5
+const double kG05 = 3.989422804;              // g(0.5), an unknown cell
+const double kG04 = 3.989422804 * 0.60653;    // g(0.4) = g(0.5) e^-0.5
 const double kG09 = 3.989422804 * 3.3546e-4;  // g(0.9) = g(0.5) e^-8
 }  // namespace
 
@@ -79,7 +79,8 @@ TEST(Gaussian, ParametersShapeTheKernelAndRangeLimitsRays) {
 
 TEST(Gaussian, BatchesAreIndependentOfThreads) {
   WorldModel map;
-  for (int i = 0; i < 50; ++i) map.setCell({0.05 * (i % 7) - 0.15, 0.04 * (i % 5) - 0.1, 0.9 + 0.01 * i}, i % 3 ? 0.9 : 0.3);
+  for (int i = 0; i < 50; ++i)
+    map.setCell({0.05 * (i % 7) - 0.15, 0.04 * (i % 5) - 0.1, 0.9 + 0.01 * i}, i % 3 ? 0.9 : 0.3);
   map.finishEdits();
   test::ContextSpec spec;
   std::vector<View> views;

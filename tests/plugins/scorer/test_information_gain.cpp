@@ -6,9 +6,9 @@
 // and stops at c3 (0.9 > T = 0.8). H(p) in bits: H(0.2) = 0.7219281, H(0.5) = 1, H(0.9) = 0.4689956.
 // Visibility (paper, 1 - P per cell before): at c1 V0 = 0.8^4 = 0.4096, at c2 V1 = 0.32768, at c3
 // V2 = 0.16384. Legacy (P per cell): 0.2^4 = 0.0016, 0.00032, 0.00016.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_support.hpp"
 #include "vantage/roles/executor.hpp"
@@ -90,9 +90,9 @@ TEST(InformationGain, AreaFactor) {
   WorldModel map;
   for (int i = 0; i < 4; ++i)
     for (double z : {0.9875, 1.0125}) map.setCell({0.9125 + 0.025 * i, 0.0125, z}, 0.2);
-  map.setCell({1.0125, 0.0125, 1.0125}, 0.2);   // upper row: c1 free, c2 unknown, c3 surface
+  map.setCell({1.0125, 0.0125, 1.0125}, 0.2);  // upper row: c1 free, c2 unknown, c3 surface
   map.setCell({1.0625, 0.0125, 1.0125}, 0.9);
-  map.setCell({1.0125, 0.0125, 0.9875}, 0.9);   // lower row: c1 surface
+  map.setCell({1.0125, 0.0125, 0.9875}, 0.9);  // lower row: c1 surface
   map.finishEdits();
   test::ContextSpec spec;
   spec.camera = CameraModel::fromFov(10, 10, 1, 2, 0.1, 3.0);
@@ -118,7 +118,8 @@ TEST(Robust, ZeroErrorEqualsTheInnerScorerAndQuantilesOrder) {
   EXPECT_LT(lo, hi);
   // Reproducible from the seed; the inner scorer's parameters pass through.
   EXPECT_EQ(mean, w.score("robust", "{position_sigma_m: 0.02, yaw_sigma_deg: 1}"));
-  EXPECT_NEAR(w.score("robust", "{inner: {type: gaussian, k: 2}, position_sigma_m: 0, yaw_sigma_deg: 0}"), 2 * inner, 1e-9);
+  EXPECT_NEAR(w.score("robust", "{inner: {type: gaussian, k: 2}, position_sigma_m: 0, yaw_sigma_deg: 0}"), 2 * inner,
+              1e-9);
   EXPECT_NEAR(w.score("robust", "{inner: entropy, position_sigma_m: 0, yaw_sigma_deg: 0}"), 2.1909236885, 1e-5);
 }
 

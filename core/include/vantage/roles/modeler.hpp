@@ -1,8 +1,7 @@
 #pragma once
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "vantage/capture.hpp"
 #include "vantage/context.hpp"

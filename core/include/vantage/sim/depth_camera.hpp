@@ -1,9 +1,8 @@
 #pragma once
 // Simulated RGB-D depth camera: ray-cast against the scene, axial noise growing with distance.
+#include <Eigen/Core>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "vantage/camera_model.hpp"
 #include "vantage/geometry.hpp"

@@ -1,10 +1,9 @@
 #pragma once
 // Ground-truth scenes for simulation: triangle meshes in the world frame, built in or from files.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "vantage/geometry.hpp"
 #include "vantage/parameters.hpp"

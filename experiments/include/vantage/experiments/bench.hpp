@@ -3,14 +3,13 @@
 #include <cstdint>
 #include <string>
 
-
 namespace vantage::experiments {
 
 struct BenchEvalOptions {
-  int threads = 0;               ///< 0 = all cores; both engines use the same count
-  int reference_subset = 300;    ///< views of the sweep scored by the reference, then scaled up
-  int single_view_repeats = 5;   ///< passes over the 24 initial views for the one-view timing
-  int grid_n = 14;               ///< the validation set: 24 x n^3 views
+  int threads = 0;              ///< 0 = all cores; both engines use the same count
+  int reference_subset = 300;   ///< views of the sweep scored by the reference, then scaled up
+  int single_view_repeats = 5;  ///< passes over the 24 initial views for the one-view timing
+  int grid_n = 14;              ///< the validation set: 24 x n^3 views
   std::uint64_t seed = 1;
 };
 
@@ -24,7 +23,7 @@ struct BenchEvalResult {
   double sweep_s = 0;            ///< full sweep, fast engine
   double reference_sweep_s = 0;  ///< estimated: reference_s_per_view * sweep_views
   double rays_per_s = 0, voxel_steps_per_s = 0;
-  double max_rel_diff = 0;           ///< fast vs reference over the subset
+  double max_rel_diff = 0;  ///< fast vs reference over the subset
   std::size_t cloud_points = 0;
   double map_update_octomap_s = 0, map_update_s = 0;
   bool map_update_same = false;
