@@ -15,6 +15,7 @@
 #include "vantage/experiments/slurm.hpp"
 #include "vantage/experiments/sweep_runner.hpp"
 #include "vantage/mission.hpp"
+#include "vantage/outputs.hpp"
 #include "vantage/registry.hpp"
 #include "vantage/version.hpp"
 
@@ -116,7 +117,11 @@ int main(int argc, char** argv) {
 
   std::string name;
   auto* describe = app.add_subcommand("describe", "show a plugin's parameters (or a core section's)");
-  describe->add_option("name", name, "plugin name, or a core section (scene, camera, map, ...)")->required();
+  describe
+      ->add_option("name", name,
+                   "plugin name, a core section (scene, camera, map, ...), or the output fields (summary, "
+                   "iterations)")
+      ->required();
   bool markdown = false;
   describe->add_flag("--markdown", markdown, "print the parameter table in Markdown (as in the READMEs)");
 
@@ -237,6 +242,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*describe) {
+      if (name == "summary" || name == "iterations") {
+        if (!markdown)
+          std::cout << "output fields of " << (name == "summary" ? "summary.json" : "iterations.csv") << "\n";
+        std::cout << outputFieldsMarkdown(name);
+        return 0;
+      }
       const auto& sections = CoreSections::names();
       if (std::find(sections.begin(), sections.end(), name) != sections.end()) {
         if (markdown) {

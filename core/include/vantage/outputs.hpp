@@ -39,4 +39,8 @@ std::string columnName(const std::string& field);
 /// "INTEGER", "REAL", "TEXT".
 const char* sqlType(FieldType type);
 
+/// The fields of summary.json (`which` = "summary") or iterations.csv ("iterations") as a
+/// Markdown table: name, SQL column, type, ground truth, report, description.
+std::string outputFieldsMarkdown(const std::string& which);
+
 }  // namespace vantage

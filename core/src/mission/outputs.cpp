@@ -154,6 +154,22 @@ const char* sqlType(FieldType t) {
   return "TEXT";
 }
 
+namespace {
+template <class Record>
+std::string fieldsTable(const std::vector<OutputField<Record>>& fields) {
+  std::string t =
+      "| field | SQL column | type | needs ground truth | in the report | description |\n|---|---|---|---|---|---|\n";
+  for (const auto& f : fields)
+    t += "| `" + f.name + "` | `" + columnName(f.name) + "` | " + sqlType(f.type) + " | " +
+         (f.ground_truth ? "yes" : "") + " | " + (f.report ? "yes" : "") + " | " + f.doc + " |\n";
+  return t;
+}
+}  // namespace
+
+std::string outputFieldsMarkdown(const std::string& which) {
+  return which == "summary" ? fieldsTable(summaryFields()) : fieldsTable(iterationFields());
+}
+
 namespace mission {
 
 namespace {
