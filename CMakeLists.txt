@@ -29,6 +29,21 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 set(VANTAGE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
+# Sanitizers for the whole build, e.g. -DVANTAGE_SANITIZE=address,undefined (scripts/sanitize, CI).
+set(VANTAGE_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list for every target (empty: none)")
+if(VANTAGE_SANITIZE)
+  add_compile_options(-fsanitize=${VANTAGE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VANTAGE_SANITIZE})
+  if(VANTAGE_SANITIZE MATCHES "address")
+    # Eigen stops trusting malloc's alignment under ASan and switches to its own aligned
+    # allocator, while Debian's PCL and OctoMap (not instrumented) keep malloc: memory one side
+    # allocates the other would free wrongly. The same definition on both sides: malloc's.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
+endif()
+# libFuzzer targets (tests/fuzz), with clang: -DVANTAGE_FUZZ=ON.
+option(VANTAGE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

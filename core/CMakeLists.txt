@@ -27,6 +27,7 @@ add_library(vantage_core SHARED
   src/registry.cpp
   src/status.cpp
   src/view_ray_caster.cpp
+  src/yaml_file.cpp
   src/world_model.cpp
   src/sim/depth_camera.cpp
   src/sim/mesh.cpp

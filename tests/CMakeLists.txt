@@ -57,9 +57,12 @@ vantage_test(test_conformance LABEL unit SOURCES conformance/test_conformance.cp
 vantage_test(test_modeler LABEL integration SOURCES plugins/modeler/test_pose_icp.cpp)
 vantage_test(test_missions LABEL integration SOURCES integration/test_missions.cpp)
 vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
+vantage_test(test_bad_inputs LABEL integration SOURCES integration/test_bad_inputs.cpp)
 vantage_test(test_bench LABEL integration SOURCES integration/test_bench.cpp)
 vantage_test(test_sweep LABEL integration SOURCES integration/test_sweep.cpp)
 target_link_libraries(test_sweep PRIVATE SQLite::SQLite3 vantage_experiments)
+
+add_subdirectory(fuzz)
 
 # Every README parameter table equals what the plugin declares.
 add_test(NAME docs.ParameterTablesMatchSchemas COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen-docs --check)

@@ -1,8 +1,16 @@
-// The `vantage` command: run, validate, plugins, describe.
+// The `vantage` command: run, validate, plugins, describe, sweep, report, bench.
+//
+// Exit codes: 0 success; 2 a configuration, plugin or file error (one message, "vantage: error:
+// ..."); 64 a usage error (unknown option, missing argument); 130 / 143 interrupted by SIGINT /
+// SIGTERM (what was collected is written, summary status `interrupted`); 3 an internal error (a
+// bug: please report it).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +31,18 @@ using namespace vantage;
 using namespace vantage::experiments;
 
 namespace {
+
+constexpr int kExitError = 2, kExitInternal = 3, kExitUsage = 64;
+
+// SIGINT/SIGTERM: the first asks the mission to stop at its next safe point; a second one ends
+// the process at once (the default action).
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onStopSignal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+  std::signal(sig, SIG_DFL);
+}
 
 std::vector<std::string> searchPath(const std::vector<std::string>& extra) {
   std::vector<std::string> dirs = extra;
@@ -76,6 +96,57 @@ void setupLogging(const std::string& level) {
   spdlog::set_level(spdlog::level::from_str(level));
 }
 
+/// A non-negative integer that fits in 64 bits, or a ConfigError naming the option.
+std::uint64_t parseCount(const std::string& text, const std::string& option) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+    throw ConfigError(option + " " + text + ": expected a non-negative integer");
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (errno == ERANGE || *end) throw ConfigError(option + " " + text + ": too large (at most 18446744073709551615)");
+  return v;
+}
+
+/// "i/N" with 0 <= i < N, nothing else.
+void parseShard(const std::string& text, SweepOptions& o) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) throw ConfigError("--shard " + text + ": expected i/N with 0 <= i < N, e.g. 0/4");
+  const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+  const std::uint64_t i = parseCount(a, "--shard"), n = parseCount(b, "--shard");
+  if (n < 1 || i >= n || n > 100000) throw ConfigError("--shard " + text + ": expected i/N with 0 <= i < N, e.g. 0/4");
+  o.shard = int(i);
+  o.shards = int(n);
+}
+
+std::vector<Override> overridesOf(const std::vector<std::string>& sets, const std::string& seed) {
+  std::vector<Override> overrides;
+  for (const auto& s : sets) overrides.push_back(parseOverride(s));
+  if (!seed.empty()) overrides.push_back({"seed", std::to_string(parseCount(seed, "--seed"))});
+  return overrides;
+}
+
+int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::string& out_dir) {
+  std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
+  std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
+              s.target_cells);
+  if (s.surface_coverage)
+    std::printf("  surface coverage     : %.1f %%\n", 100.0 * *s.surface_coverage);
+  else
+    std::printf("  ground truth         : none (%s)\n", s.no_ground_truth.c_str());
+  std::printf("  main / help clouds   : %zu / %zu\n", s.main_clouds, s.help_clouds);
+  std::printf("  views evaluated      : %zu\n", s.views_evaluated);
+  std::printf("  path / flight time   : %.2f m / %.1f s\n", s.path_length_m, s.flight_time_s);
+  if (s.model_chamfer_m)
+    std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n",
+                1000 * *s.model_chamfer_m, 1000 * *s.model_accuracy_m, 1000 * *s.model_completeness_m);
+  std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
+  if (s.status == MissionStatus::Interrupted) {
+    std::printf("  interrupted          : %s\n", s.reason.c_str());
+    return g_signal == SIGTERM ? 143 : 130;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,7 +157,9 @@ int main(int argc, char** argv) {
                "  vantage run configs/thesis.yaml --set scorer.sigma=0.2 --seed 3\n"
                "  vantage validate configs/cage_router.yaml\n"
                "  vantage plugins\n"
-               "  vantage describe hill_climb",
+               "  vantage describe hill_climb\n"
+               "Exit codes: 0 success, 2 configuration/plugin/file error, 64 usage error, 130/143 interrupted,\n"
+               "3 internal error (docs/errors.md lists every error).",
                "vantage"};
   app.require_subcommand(1);
   std::string log_level = "info";
@@ -96,18 +169,21 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-path", plugin_dirs, "extra plugin folder (searched first; also VANTAGE_PLUGIN_PATH)");
   app.set_version_flag("--version", std::string(VANTAGE_VERSION_STRING " (" VANTAGE_GIT_DESCRIBE ")"));
 
-  std::string config_path, out_dir;
+  std::string config_path, out_dir, seed;
   std::vector<std::string> sets;
-  long long seed = -1;
+  bool overwrite = false;
   auto* run = app.add_subcommand("run", "run one mission and write its results");
   run->add_option("config", config_path, "mission config (YAML)")->required();
-  run->add_option("--out", out_dir, "run directory (default: results/<mission name>)");
+  run->add_option("--out", out_dir, "run directory; must be empty or new (default: results/<mission name>)");
+  run->add_flag("--overwrite", overwrite, "clear the run directory first when it holds a previous run");
   run->add_option("--set", sets, "override a config value, e.g. --set scorer.sigma=0.2 (repeatable)");
-  run->add_option("--seed", seed, "override the config's seed")->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", seed, "override the config's seed");
 
-  auto* validate = app.add_subcommand("validate", "check a config without running it");
+  auto* validate = app.add_subcommand(
+      "validate", "check a config without running it (loads its scene and meshes, configures every plugin)");
   validate->add_option("config", config_path, "mission config (YAML)")->required();
   validate->add_option("--set", sets, "override a config value (repeatable)");
+  validate->add_option("--seed", seed, "override the config's seed");
   bool print_resolved = false;
   validate->add_flag("--print", print_resolved, "print the resolved config");
 
@@ -127,20 +203,23 @@ int main(int argc, char** argv) {
 
   std::string sweep_file, shard_text;
   SweepOptions sweep_opt;
-  bool slurm = false, slurm_dry = false, slurm_wait = false;
+  bool slurm = false, slurm_dry = false, slurm_wait = false, list_runs = false;
   int slurm_shards = 0;
   auto* sweep = app.add_subcommand("sweep", "run many missions from a sweep file, in parallel and resumable");
   sweep->add_option("file", sweep_file, "sweep file (YAML, see docs/ablation.md)")->required();
   sweep->add_option("--out", sweep_opt.out_dir, "sweep directory (results.sqlite, runs/<id>/)")->required();
-  sweep->add_option("--jobs", sweep_opt.jobs, "missions at a time (0 = the cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--jobs", sweep_opt.jobs, "missions at a time (0 = the cores)")->check(CLI::Range(0, 1024));
   sweep->add_option("--shard", shard_text, "run only shard i of N (i/N), into shards/shard-i-of-N.sqlite");
   sweep->add_flag("--retry-failed", sweep_opt.retry_failed, "run again the runs recorded as failed");
+  sweep->add_flag("--rerun-changed", sweep_opt.rerun_changed,
+                  "run again the runs recorded with another config or Vantage version (else: refused)");
   sweep->add_flag("--quiet", sweep_opt.quiet, "no progress line");
-  sweep->add_flag("--validate", print_resolved, "expand and validate every run, then list them and stop");
+  sweep->add_flag("--validate", list_runs, "expand and validate every run, then list them and stop");
   sweep->add_flag("--slurm", slurm, "write a SLURM job array (one task per shard) and submit it with sbatch");
   sweep->add_flag("--slurm-dry-run", slurm_dry, "write the SLURM batch script without submitting it");
   sweep->add_flag("--slurm-wait", slurm_wait, "with --slurm: wait for the job array to finish (sbatch --wait)");
-  sweep->add_option("--slurm-shards", slurm_shards, "array tasks (default: min(runs, 64))")->check(CLI::PositiveNumber);
+  sweep->add_option("--slurm-shards", slurm_shards, "array tasks (default: min(runs, 64))")
+      ->check(CLI::Range(1, 100000));
 
   std::string report_dir;
   bool no_plots = false;
@@ -155,14 +234,33 @@ int main(int argc, char** argv) {
   bool bench_json = false;
   bench_eval->add_flag("--json", bench_json, "machine-readable output");
   bench_eval->add_option("--threads", bench_opt.threads, "worker threads for both engines (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024));
   bench_eval->add_option("--reference-views", bench_opt.reference_subset, "views of the sweep the reference scores")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "vantage: error: %s (see vantage --help%s)\n", e.what(),
+                 app.get_subcommands().empty()
+                     ? ""
+                     : (", or vantage " + app.get_subcommands()[0]->get_name() + " --help").c_str());
+    return kExitUsage;
+  }
   setupLogging(log_level);
 
   try {
+    for (const auto& d : plugin_dirs) {
+      std::error_code ec;
+      if (!std::filesystem::is_directory(d, ec))
+        throw ConfigError("--plugin-path " + d + ": no such folder (it should hold vantage_<role>_<name>.so files)");
+    }
     if (*bench_eval) {
       const BenchEvalResult r = benchEval(bench_opt);
       std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
@@ -176,23 +274,12 @@ int main(int argc, char** argv) {
     // A broken library costs only its own plugins: name it, keep the others working.
     for (const auto& p : registry.problems()) spdlog::warn("skipped plugin library '{}': {}", p.library, p.error);
     if (*sweep) {
+      if (!shard_text.empty()) parseShard(shard_text, sweep_opt);
       const SweepPlan plan = loadSweep(sweep_file, registry);
-      if (print_resolved) {
+      if (list_runs) {
         for (const auto& r : plan.runs) std::cout << r.id << "\n";
         std::cout << plan.runs.size() << " runs, all valid\n";
         return 0;
-      }
-      if (!shard_text.empty()) {
-        const auto slash = shard_text.find('/');
-        try {
-          sweep_opt.shard = std::stoi(shard_text.substr(0, slash));
-          sweep_opt.shards = std::stoi(shard_text.substr(slash + 1));
-        } catch (const std::exception&) {
-          throw ConfigError("--shard " + shard_text + ": expected i/N, e.g. 0/4");
-        }
-        if (slash == std::string::npos || sweep_opt.shards < 1 || sweep_opt.shard < 0 ||
-            sweep_opt.shard >= sweep_opt.shards)
-          throw ConfigError("--shard " + shard_text + ": expected i/N with 0 <= i < N");
       }
       if (slurm || slurm_dry) {
         const int shards = slurm_shards > 0 ? slurm_shards : int(std::min<std::size_t>(plan.runs.size(), 64));
@@ -275,11 +362,9 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    std::vector<Override> overrides;
-    for (const auto& s : sets) overrides.push_back(parseOverride(s));
-    if (seed >= 0) overrides.push_back({"seed", std::to_string(seed)});
-    MissionConfig cfg = loadConfig(config_path, registry, overrides);
+    const MissionConfig cfg = loadConfig(config_path, registry, overridesOf(sets, seed));
     if (*validate) {
+      MissionCheck().check(cfg, registry);
       if (print_resolved) {
         YAML::Emitter e;
         e << cfg.resolved();
@@ -291,27 +376,17 @@ int main(int argc, char** argv) {
     if (out_dir.empty()) out_dir = "results/" + cfg.name;
     RunOptions opt;
     opt.out_dir = out_dir;
-    MissionSummary s = runMission(cfg, registry, opt);
-    std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
-    std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
-                s.target_cells);
-    if (s.surface_coverage)
-      std::printf("  surface coverage     : %.1f %%\n", 100.0 * *s.surface_coverage);
-    else
-      std::printf("  ground truth         : none (%s)\n", s.no_ground_truth.c_str());
-    std::printf("  main / help clouds   : %zu / %zu\n", s.main_clouds, s.help_clouds);
-    std::printf("  views evaluated      : %zu\n", s.views_evaluated);
-    std::printf("  path / flight time   : %.2f m / %.1f s\n", s.path_length_m, s.flight_time_s);
-    if (s.model_chamfer_m)
-      std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n",
-                  1000 * *s.model_chamfer_m, 1000 * *s.model_accuracy_m, 1000 * *s.model_completeness_m);
-    std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
-    return 0;
+    opt.overwrite = overwrite;
+    opt.stop = &g_stop;
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+    const MissionSummary s = runMission(cfg, registry, opt);
+    return printMission(cfg, s, out_dir);
   } catch (const Error& e) {
     std::fprintf(stderr, "vantage: error: %s\n", e.what());
-    return 2;
+    return kExitError;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vantage: internal error: %s\n", e.what());
-    return 3;
+    std::fprintf(stderr, "vantage: internal error: %s (a bug: please report it with the command line)\n", e.what());
+    return kExitInternal;
   }
 }

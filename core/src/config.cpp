@@ -10,6 +10,7 @@
 #include "vantage/registry.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/version.hpp"
+#include "vantage/yaml_file.hpp"
 
 namespace vantage {
 
@@ -17,8 +18,9 @@ namespace {
 
 struct Source {
   std::string file;
-  std::set<std::string> overridden;          // dotted keys set by --set
-  const PluginRegistry* registry = nullptr;  // for Plugin-typed parameters
+  std::set<std::string> overridden;                         // dotted keys set by --set
+  const PluginRegistry* registry = nullptr;                 // for Plugin-typed parameters
+  std::map<std::string, std::string>* locations = nullptr;  // dotted key -> where it was given
 
   std::string where(const YAML::Node& node, const std::string& key) const {
     if (overridden.count(key)) return "--set " + key;
@@ -51,6 +53,10 @@ std::string suggestion(const std::string& key, const std::vector<std::string>& c
     const std::size_t d = editDistance(key, c);
     if (d < best_d) best_d = d, best = c;
   }
+  // A key without its unit suffix ("hfov" for "hfov_deg").
+  if (best.empty() && key.size() >= 3)
+    for (const auto& c : candidates)
+      if (c.rfind(key + "_", 0) == 0) return "; did you mean '" + c + "'?";
   return best.empty() ? "" : "; did you mean '" + best + "'?";
 }
 
@@ -191,6 +197,7 @@ ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Sourc
       if (!violated.empty())
         fail(src, kv.second, key, key + " = " + formatValue(value) + ". Violated constraint: " + violated);
       set.set(k, std::move(value));
+      if (src.locations) (*src.locations)[key] = src.where(kv.second, key);
     }
   }
   // Plugin-typed parameters left out take their default plugin with its defaults.
@@ -202,8 +209,8 @@ ParamSet validate(const ParamSchema& schema, const YAML::Node& node, const Sourc
   return set;
 }
 
-const std::vector<std::string> kSectionNames = {"scene", "target",    "camera", "uav",
-                                                "map",   "workspace", "output", "termination"};
+const std::vector<std::string> kSectionNames = {"scene",     "target", "camera",      "uav",   "map",
+                                                "workspace", "output", "termination", "budget"};
 const std::vector<std::string> kScalarKeys = {"name", "seed", "threads"};
 
 }  // namespace
@@ -215,7 +222,8 @@ const ParamSchema& CoreSections::schema(const std::string& section) {
       {"scene", schemaOf<SceneConfig>()},   {"target", schemaOf<TargetConfig>()},
       {"camera", schemaOf<CameraConfig>()}, {"uav", schemaOf<UavConfig>()},
       {"map", schemaOf<MapConfig>()},       {"workspace", schemaOf<WorkspaceConfig>()},
-      {"output", schemaOf<OutputConfig>()}, {"termination", schemaOf<TerminationConfig>()}};
+      {"output", schemaOf<OutputConfig>()}, {"termination", schemaOf<TerminationConfig>()},
+      {"budget", schemaOf<Budget>()}};
   return schemas.at(section);
 }
 
@@ -349,8 +357,35 @@ void TerminationConfig::declareParameters(ParamBinder<TerminationConfig>& p) {
       .range(1, 1000);
 }
 
+std::string MissionConfig::where(const std::string& key) const {
+  auto it = locations.find(key);
+  if (it != locations.end()) return it->second;
+  return source.empty() ? "(defaults)" : source;
+}
+
+bool isFileSafeName(const std::string& name) {
+  if (name.empty() || name == "." || name == ".." || name.size() > 200) return false;
+  for (char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') return false;
+  return true;
+}
+
+void Budget::declareParameters(ParamBinder<Budget>& p) {
+  p.add("memory_mb", &Budget::memory_mb,
+        "estimated memory a mission may take for map snapshots, distance fields and view lists")
+      .range(1, 1e7)
+      .withUnit("MiB");
+  p.add("max_target_cells", &Budget::max_target_cells, "cells the target volume may hold at the map's resolution")
+      .range(1, 1e12);
+  p.add("max_views_per_step", &Budget::max_views_per_step, "views an optimizer may evaluate in one step")
+      .range(1, 1e12);
+}
+
 void TopLevelConfig::declareParameters(ParamBinder<TopLevelConfig>& p) {
-  p.add("name", &TopLevelConfig::name, "mission name; default: the config file's stem");
+  p.add("name", &TopLevelConfig::name, "mission name (letters, digits, . - _); default: the config file's stem");
+  p.require(
+      "name is a file name (letters, digits, '.', '-', '_'; not '.' or '..')",
+      [](const TopLevelConfig& t) { return t.name.empty() || isFileSafeName(t.name); }, &TopLevelConfig::name);
   p.add("seed", &TopLevelConfig::seed, "seed of every random choice").atLeast(0);
   p.add("threads", &TopLevelConfig::threads, "worker threads; 0 = all cores").range(0, 1024);
 }
@@ -376,9 +411,10 @@ const char* defaultPluginType(Role role) {
 }
 
 ParamSet validateParams(const ParamSchema& schema, const YAML::Node& node, const std::string& source,
-                        const std::string& path, const std::vector<std::string>& skip, const PluginRegistry* registry) {
+                        const std::string& path, const std::vector<std::string>& skip, const PluginRegistry* registry,
+                        const std::string& owner) {
   Source src{source, {}, registry};
-  return validate(schema, node, src, path, skip, path.empty() ? "the top level" : path);
+  return validate(schema, node, src, path, skip, !owner.empty() ? owner : path.empty() ? "the top level" : path);
 }
 
 Override parseOverride(const std::string& text) {
@@ -390,6 +426,24 @@ Override parseOverride(const std::string& text) {
 
 namespace {
 
+// Whole blocks first, then the keys inside them, so that `--set optimizer.n=8 --set
+// optimizer=exhaustive_grid` keeps n = 8 whatever the order (a block replaced after a key was
+// set inside it would drop the key without a word). The same key twice is a mistake.
+std::vector<Override> orderedOverrides(const std::vector<Override>& in) {
+  std::map<std::string, const Override*> seen;
+  for (const auto& o : in) {
+    auto [it, fresh] = seen.emplace(o.key, &o);
+    if (!fresh)
+      throw ConfigError("--set " + o.key + " is given twice (" + it->second->value + ", then " + o.value +
+                        "); give each key once");
+  }
+  std::vector<Override> out = in;
+  std::stable_sort(out.begin(), out.end(), [](const Override& a, const Override& b) {
+    return std::count(a.key.begin(), a.key.end(), '.') < std::count(b.key.begin(), b.key.end(), '.');
+  });
+  return out;
+}
+
 void applyOverride(YAML::Node& root, const Override& o) {
   std::vector<std::string> parts;
   std::stringstream ss(o.key);
@@ -400,9 +454,9 @@ void applyOverride(YAML::Node& root, const Override& o) {
   }
   YAML::Node value;
   try {
-    value = YAML::Load(o.value);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("--set " + o.key + "=" + o.value + ": value is not valid YAML: " + e.msg);
+    value = parseYaml(o.value, "--set " + o.key);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) + " (in --set " + o.key + "=" + o.value + ")");
   }
   // Walk by reassigning a node handle; yaml-cpp nodes are references into the tree.
   std::vector<YAML::Node> chain{root};
@@ -422,9 +476,10 @@ void applyOverride(YAML::Node& root, const Override& o) {
   chain.back()[parts.back()] = value;
 }
 
-MissionConfig build(YAML::Node root, const Source& src, const PluginRegistry& registry) {
+MissionConfig build(YAML::Node root, Source src, const PluginRegistry& registry) {
   MissionConfig cfg;
   cfg.source = src.file;
+  src.locations = &cfg.locations;
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) fail(src, root, "", "the config must be a mapping of sections (scene, scorer, ...)");
 
@@ -465,6 +520,7 @@ MissionConfig build(YAML::Node root, const Source& src, const PluginRegistry& re
   read("workspace", &cfg.workspace);
   read("output", &cfg.output);
   read("termination", &cfg.termination);
+  read("budget", &cfg.budget);
 
   // Across sections: without a scene nothing else says where the UAV may fly or what to model.
   if (cfg.scene.none()) {
@@ -518,33 +574,29 @@ MissionConfig build(YAML::Node root, const Source& src, const PluginRegistry& re
 
 }  // namespace
 
-MissionConfig parseConfig(const std::string& text, const std::string& source_name, const PluginRegistry& registry,
-                          const std::vector<Override>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                      ": YAML syntax error: " + e.msg);
-  }
+namespace {
+MissionConfig fromNode(YAML::Node root, const std::string& source_name, const PluginRegistry& registry,
+                       const std::vector<Override>& overrides) {
   Source src{source_name, {}, &registry};
   if (root.IsDefined() && !root.IsNull() && !root.IsMap())
     fail(src, root, "", "the config must be a mapping of sections (scene, scorer, ...)");
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  for (const auto& o : overrides) {
+  for (const auto& o : orderedOverrides(overrides)) {
     applyOverride(root, o);
     src.overridden.insert(o.key);
   }
   return build(root, src, registry);
 }
+}  // namespace
+
+MissionConfig parseConfig(const std::string& text, const std::string& source_name, const PluginRegistry& registry,
+                          const std::vector<Override>& overrides) {
+  return fromNode(parseYaml(text, source_name), source_name, registry, overrides);
+}
 
 MissionConfig loadConfig(const std::string& path, const PluginRegistry& registry,
                          const std::vector<Override>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open config file (no such file or not readable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseConfig(ss.str(), path, registry, overrides);
+  return fromNode(loadYamlFile(path, "config file"), path, registry, overrides);
 }
 
 YAML::Node MissionConfig::resolved() const {

@@ -37,6 +37,25 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
   });
 }
 
+void prepareRunDirectory(const std::string& dir, bool overwrite) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw ConfigError("--out " + dir + ": exists and is not a folder");
+  if (!fs::exists(dir, ec) || fs::is_empty(dir, ec)) return ensureDirectory(dir);
+  if (!overwrite)
+    throw ConfigError("--out " + dir +
+                      ": the folder already holds files (a previous run?); choose another --out, or "
+                      "add --overwrite to clear it first");
+  if (!fs::exists(fs::path(dir) / "config.resolved.yaml") && !fs::exists(fs::path(dir) / "summary.json"))
+    throw ConfigError("--out " + dir +
+                      ": --overwrite clears only a Vantage run folder (with config.resolved.yaml or "
+                      "summary.json), and this one holds other files; choose another --out");
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    fs::remove_all(e.path(), ec);
+    if (ec) throw IoError("--overwrite: cannot remove '" + e.path().string() + "': " + ec.message());
+  }
+}
+
 void ensureDirectory(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);

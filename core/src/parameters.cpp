@@ -88,6 +88,8 @@ std::string ParamSpec::check(const ParamValue& value) const {
     for (const auto& c : choices)
       if (c == *s) return "";
     return constraint();
+  } else if (auto* e = std::get_if<Eigen::Vector3d>(&value)) {
+    return e->allFinite() ? "" : "three finite numbers";
   } else {
     return "";
   }

@@ -1,8 +1,10 @@
 #include "vantage/plugin.hpp"
 
+#include <cstdio>
 #include <thread>
 
 #include "vantage/context.hpp"
+#include "vantage/errors.hpp"
 #include "vantage/parallel.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/executor.hpp"
@@ -68,7 +70,8 @@ double pathLength(const View& start, const std::vector<View>& waypoints) {
 }
 
 PlanningContext::PlanningContext(const WorldModel& map, const CameraModel& camera, const TargetVolume& target,
-                                 const Box3d& workspace, const UavModel& uav, std::uint64_t seed, int threads)
+                                 const Box3d& workspace, const UavModel& uav, std::uint64_t seed, int threads,
+                                 const Budget& budget)
     : map_(&map),
       camera_(camera),
       target_(target),
@@ -76,6 +79,7 @@ PlanningContext::PlanningContext(const WorldModel& map, const CameraModel& camer
       uav_(uav),
       seed_(seed),
       threads_(threads < 1 ? 1 : threads),
+      budget_(budget),
       uav_view_(uav.start) {}
 
 namespace {
@@ -91,6 +95,18 @@ std::string keyOf(const Plugin& owner, const std::string& stream) {
   return stream.empty() ? owner.name() : owner.name() + "/" + stream;
 }
 }  // namespace
+
+void checkBudget(double needed, double limit, const std::string& what, const std::string& unit,
+                 const std::string& limit_key, const std::string& advice) {
+  if (needed <= limit) return;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, v >= 1e6 ? "%.3g" : "%.0f", v);
+    return std::string(b);
+  };
+  throw ConfigError(what + " would need " + num(needed) + (unit.empty() ? "" : " " + unit) + ", more than budget." +
+                    limit_key + " = " + num(limit) + "; " + advice);
+}
 
 std::mt19937_64 PlanningContext::rng(const Plugin& owner, const std::string& stream) const {
   return streamFor(seed_, keyOf(owner, stream));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "vantage/context.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/world_model.hpp"
 
@@ -65,6 +66,19 @@ bool ViewRayCaster::visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r
   return c0 <= c1 && r0 <= r1;
 }
 
+namespace {
+// The snapshot covers what the views can reach, grown so that small moves reuse it.
+constexpr double kSnapshotMargin_m = 0.5;
+}  // namespace
+
+void ViewRayCaster::checkSnapshotBudget(double res, const Box3d& reach) const {
+  const Eigen::Vector3d extent = reach.sizes() + Eigen::Vector3d::Constant(2 * kSnapshotMargin_m + 2 * res);
+  // A float of occupancy and a float of clearance per cell.
+  const double mib = (extent / res).prod() * 2 * sizeof(float) / (1 << 20);
+  checkBudget(mib, memory_budget_mb_, "the scorer's map snapshot (the target volume and the views around it)", "MiB",
+              "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
+}
+
 const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views) {
   snapTarget(map.resolution());
   Box3d need = target_;
@@ -72,9 +86,10 @@ const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::v
   const bool fresh = have_grid_ && grid_.revision() == map.revision() && grid_.bounds().contains(need);
   if (!fresh) {
     // A margin so that small moves (hill climbing) reuse the snapshot.
+    checkSnapshotBudget(map.resolution(), need);
     Box3d region = need;
-    region.extend(need.min() - Eigen::Vector3d::Constant(0.5));
-    region.extend(need.max() + Eigen::Vector3d::Constant(0.5));
+    region.extend(need.min() - Eigen::Vector3d::Constant(kSnapshotMargin_m));
+    region.extend(need.max() + Eigen::Vector3d::Constant(kSnapshotMargin_m));
     grid_ = OccupancyGrid(map, region);
     grid_.computeClearance(occupied_);  // empty-space skipping before the target (scoreView)
     have_grid_ = true;

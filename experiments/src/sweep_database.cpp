@@ -14,7 +14,10 @@ namespace {
 
 // The sweep's own columns of `runs`; every other column is a summary field or an axis.
 const char* kRunColumns =
-    "run_id TEXT PRIMARY KEY, sweep TEXT, variant TEXT, params TEXT, error TEXT, wall_s REAL, finished_at TEXT";
+    "run_id TEXT PRIMARY KEY, sweep TEXT, variant TEXT, params TEXT, config_hash TEXT, error TEXT, wall_s REAL, "
+    "finished_at TEXT";
+// Columns a database made by an earlier version may lack, added on open.
+const std::vector<std::pair<std::string, std::string>> kLaterRunColumns = {{"config_hash", "TEXT"}};
 
 class Statement {
  public:
@@ -92,6 +95,11 @@ SweepDatabase::SweepDatabase(const std::string& path, const SweepPlan& plan) : p
   }
   for (const auto& a : plan.axes)
     if (!have.count(axisColumn(a))) exec("ALTER TABLE runs ADD COLUMN \"" + axisColumn(a) + "\" TEXT");
+  for (const auto& [c, type] : kLaterRunColumns)
+    if (!have.count(c)) exec("ALTER TABLE runs ADD COLUMN \"" + c + "\" " + type);
+  for (const auto& f : summaryFields())
+    if (!have.count(columnName(f.name)))
+      exec("ALTER TABLE runs ADD COLUMN \"" + columnName(f.name) + "\" " + sqlType(f.type));
   Statement ins(db_, "INSERT OR REPLACE INTO sweep (key, value) VALUES (?, ?)", path_);
   const nlohmann::json axes = plan.axes;
   for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
@@ -114,13 +122,17 @@ void SweepDatabase::exec(const std::string& sql) {
   }
 }
 
-std::set<std::string> SweepDatabase::finishedRuns(bool retry_failed) {
-  std::set<std::string> out;
+std::map<std::string, std::string> SweepDatabase::finishedRuns(bool retry_failed) {
+  std::map<std::string, std::string> out;
   Statement st(db_,
-               retry_failed ? "SELECT run_id FROM runs WHERE status = 'success'"
-                            : "SELECT run_id FROM runs WHERE status IN ('success', 'failed')",
+               retry_failed ? "SELECT run_id, config_hash FROM runs WHERE status = 'success'"
+                            : "SELECT run_id, config_hash FROM runs WHERE status IN ('success', 'failed')",
                path_);
-  while (st.step()) out.insert(reinterpret_cast<const char*>(sqlite3_column_text(st.raw(), 0)));
+  while (st.step()) {
+    const auto* hash = sqlite3_column_text(st.raw(), 1);
+    out[reinterpret_cast<const char*>(sqlite3_column_text(st.raw(), 0))] =
+        hash ? reinterpret_cast<const char*>(hash) : "";
+  }
   return out;
 }
 
@@ -152,8 +164,8 @@ std::string SweepDatabase::record(const SweepPlan& plan, const SweepRun& run, co
 
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : run.values) params[k] = v;
-  std::string cols = "run_id, sweep, variant, params, error, wall_s, finished_at";
-  std::string marks = "?, ?, ?, ?, ?, ?, datetime('now')";
+  std::string cols = "run_id, sweep, variant, params, config_hash, error, wall_s, finished_at";
+  std::string marks = "?, ?, ?, ?, ?, ?, ?, datetime('now')";
   for (const auto& f : summaryFields()) cols += ", \"" + columnName(f.name) + "\"", marks += ", ?";
   for (const auto& [k, v] : run.values) cols += ", \"" + axisColumn(k) + "\"", marks += ", ?";
   exec("BEGIN IMMEDIATE");
@@ -164,6 +176,7 @@ std::string SweepDatabase::record(const SweepPlan& plan, const SweepRun& run, co
     st.text(i++, plan.name);
     st.text(i++, run.variant);
     st.text(i++, params.dump());
+    st.text(i++, run.config_hash);
     st.text(i++, ok ? "" : error);
     sqlite3_bind_double(st.raw(), i++, wall_s);
     for (const auto& f : summaryFields()) {

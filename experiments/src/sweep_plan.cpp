@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "vantage/errors.hpp"
+#include "vantage/mission.hpp"
 #include "vantage/registry.hpp"
+#include "vantage/version.hpp"
+#include "vantage/yaml_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,6 +22,14 @@ std::string fileSafe(const std::string& s) {
   return out;
 }
 
+std::string fnv1aHex(const std::string& s, int hex_digits) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return std::string(buf + 16 - hex_digits);
+}
+
 namespace {
 
 std::string emitFlow(const YAML::Node& n) {
@@ -30,65 +39,94 @@ std::string emitFlow(const YAML::Node& n) {
   return e.c_str();
 }
 
-std::string fnvHex(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%08llx", static_cast<unsigned long long>(h & 0xffffffffULL));
-  return buf;
-}
-
 [[noreturn]] void sweepError(const std::string& file, const YAML::Node& n, const std::string& what) {
   const YAML::Mark m = n.Mark();
   throw ConfigError(file + (m.is_null() ? "" : ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1)) +
                     ": " + what);
 }
 
+std::string scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) sweepError(file, n, "'" + key + "' must be a single value");
+  return n.Scalar();
+}
+
+std::uint64_t count(const std::string& file, const YAML::Node& n, const std::string& key, std::uint64_t lo) {
+  const std::string t = n.IsScalar() ? n.Scalar() : "";
+  if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 18)
+    sweepError(file, n,
+               key + " = " + (n.IsScalar() ? "'" + t + "'" : std::string("a collection")) +
+                   ": expected a non-negative integer");
+  const std::uint64_t v = std::stoull(t);
+  if (v < lo) sweepError(file, n, key + " = " + t + ". Violated constraint: >= " + std::to_string(lo));
+  return v;
+}
+
+void onlyKeys(const std::string& file, const YAML::Node& n, const std::set<std::string>& keys,
+              const std::string& what) {
+  std::string all;
+  for (const auto& k : keys) all += (all.empty() ? "" : ", ") + k;
+  for (const auto& kv : n)
+    if (!keys.count(kv.first.as<std::string>()))
+      sweepError(file, kv.first,
+                 "unknown key '" + kv.first.as<std::string>() + "' (" + what + " accepts: " + all + ")");
+}
+
+std::vector<Override> setOf(const std::string& file, const YAML::Node& s, const std::string& what) {
+  if (!s.IsMap()) sweepError(file, s, what + " must map dotted keys to values");
+  std::vector<Override> out;
+  for (const auto& kv : s) out.push_back({kv.first.as<std::string>(), emitFlow(kv.second)});
+  return out;
+}
+
 }  // namespace
 
-SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(file + ": cannot open sweep file (no such file or not readable)");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                      ": YAML syntax error: " + e.msg);
-  }
+SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry, const SweepLoadOptions& options) {
+  const YAML::Node root = loadYamlFile(file, "sweep file");
   if (!root.IsMap()) throw ConfigError(file + ": a sweep file is a mapping (base, axes, seeds, ...)");
-  static const std::set<std::string> known = {"name", "base", "set", "seeds", "mode", "axes", "variants", "exclude"};
-  for (const auto& kv : root)
-    if (!known.count(kv.first.as<std::string>()))
-      sweepError(file, kv.first,
-                 "unknown key '" + kv.first.as<std::string>() +
-                     "' (a sweep accepts: name, base, set, seeds, mode, axes, variants, exclude)");
+  onlyKeys(file, root, {"name", "base", "set", "seeds", "mode", "axes", "variants", "exclude", "max_runs"}, "a sweep");
   SweepPlan plan;
   plan.file = file;
-  plan.name = root["name"] ? root["name"].as<std::string>() : fs::path(file).stem().string();
-  if (!root["base"] || !root["base"].IsScalar()) throw ConfigError(file + ": 'base' (the mission config) is required");
-  fs::path base = root["base"].as<std::string>();
+  plan.name = root["name"] ? scalar(file, root["name"], "name") : fs::path(file).stem().string();
+  if (!isFileSafeName(plan.name))
+    sweepError(file, root["name"] ? root["name"] : root,
+               "name = '" + plan.name + "': a sweep's name must be a file name (letters, digits, '.', '-', '_')");
+  if (!root["base"]) throw ConfigError(file + ": 'base' (the mission config) is required");
+  fs::path base = scalar(file, root["base"], "base");
   if (base.is_relative()) base = fs::path(file).parent_path() / base;
   plan.base = base.lexically_normal().string();
+  std::uint64_t max_runs = root["max_runs"] ? count(file, root["max_runs"], "max_runs", 1) : 100000;
+  if (options.max_runs_cap > 0) max_runs = std::min(max_runs, options.max_runs_cap);
 
   std::vector<Override> fixed;
-  if (const YAML::Node s = root["set"]) {
-    if (!s.IsMap()) sweepError(file, s, "'set' must map dotted keys to values");
-    for (const auto& kv : s) fixed.push_back({kv.first.as<std::string>(), emitFlow(kv.second)});
-  }
+  if (const YAML::Node s = root["set"]) fixed = setOf(file, s, "'set'");
+
   std::vector<std::uint64_t> seeds;
   if (const YAML::Node s = root["seeds"]) {
     if (s.IsSequence()) {
-      for (const auto& v : s) seeds.push_back(v.as<std::uint64_t>());
-    } else if (s.IsMap() && s["count"]) {
-      const std::uint64_t start = s["start"] ? s["start"].as<std::uint64_t>() : 1;
-      for (std::uint64_t k = 0; k < s["count"].as<std::uint64_t>(); ++k) seeds.push_back(start + k);
+      if (s.size() == 0) sweepError(file, s, "seeds = []: give at least one seed (or leave 'seeds' out for seed 1)");
+      if (s.size() > max_runs) sweepError(file, s, std::to_string(s.size()) + " seeds: more than max_runs");
+      std::set<std::uint64_t> unique;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        seeds.push_back(count(file, s[i], "seeds[" + std::to_string(i) + "]", 0));
+        if (!unique.insert(seeds.back()).second)
+          sweepError(file, s[i], "seed " + std::to_string(seeds.back()) + " is listed twice");
+      }
+    } else if (s.IsMap()) {
+      onlyKeys(file, s, {"count", "start"}, "seeds");
+      if (!s["count"]) sweepError(file, s, "seeds: {count: N, start: S} needs a count");
+      const std::uint64_t n = count(file, s["count"], "seeds.count", 1);
+      if (n > max_runs)
+        sweepError(file, s["count"],
+                   "seeds.count = " + std::to_string(n) + ": more than max_runs = " + std::to_string(max_runs) +
+                       " runs (raise max_runs to mean it)");
+      const std::uint64_t start = s["start"] ? count(file, s["start"], "seeds.start", 0) : 1;
+      for (std::uint64_t k = 0; k < n; ++k) seeds.push_back(start + k);
     } else {
       sweepError(file, s, "'seeds' is a list of seeds or {count: N, start: S}");
     }
   }
   if (seeds.empty()) seeds.push_back(1);
-  const std::string mode = root["mode"] ? root["mode"].as<std::string>() : "grid";
+  const std::string mode = root["mode"] ? scalar(file, root["mode"], "mode") : "grid";
   if (mode != "grid" && mode != "zip")
     sweepError(file, root["mode"], "mode = " + mode + ". Violated constraint: one of {grid, zip}");
 
@@ -117,11 +155,14 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
   std::vector<Variant> variants;
   if (const YAML::Node v = root["variants"]) {
     if (!v.IsSequence()) sweepError(file, v, "'variants' is a list of {name, set}");
+    std::set<std::string> names;
     for (const auto& item : v) {
+      if (!item.IsMap()) sweepError(file, item, "a variant is a mapping {name, set}");
+      onlyKeys(file, item, {"name", "set"}, "a variant");
       if (!item["name"]) sweepError(file, item, "a variant needs a name");
-      Variant var{item["name"].as<std::string>(), {}};
-      if (item["set"])
-        for (const auto& kv : item["set"]) var.set.push_back({kv.first.as<std::string>(), emitFlow(kv.second)});
+      Variant var{scalar(file, item["name"], "variants.name"), {}};
+      if (!names.insert(var.name).second) sweepError(file, item["name"], "two variants are named '" + var.name + "'");
+      if (item["set"]) var.set = setOf(file, item["set"], "a variant's 'set'");
       variants.push_back(var);
     }
   }
@@ -139,6 +180,12 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
     for (std::size_t i = 0; i < axes.front().second.size(); ++i)
       combos.push_back(std::vector<std::size_t>(axes.size(), i));
   } else {
+    double product = 1;
+    for (const auto& ax : axes) product *= double(ax.second.size());
+    if (product * double(variants.size()) * double(seeds.size()) > double(max_runs))
+      throw ConfigError(file + ": the axes, variants and seeds make " + std::to_string((unsigned long long)product) +
+                        " x " + std::to_string(variants.size()) + " x " + std::to_string(seeds.size()) +
+                        " runs, more than max_runs = " + std::to_string(max_runs) + "; add 'max_runs' to mean it");
     // Odometer order: the last axis varies fastest.
     std::vector<std::size_t> idx(axes.size(), 0);
     for (bool more = true; more;) {
@@ -153,10 +200,15 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
       }
     }
   }
+  const double expected = double(variants.size()) * double(combos.size()) * double(seeds.size());
+  if (expected > double(max_runs))
+    throw ConfigError(file + ": the sweep expands to " + std::to_string((unsigned long long)expected) +
+                      " runs, more than max_runs = " + std::to_string(max_runs) + "; add 'max_runs' to mean it");
   std::vector<std::map<std::string, std::string>> excludes;
   if (const YAML::Node ex = root["exclude"]) {
     if (!ex.IsSequence()) sweepError(file, ex, "'exclude' is a list of {key: value} filters");
     for (const auto& f : ex) {
+      if (!f.IsMap()) sweepError(file, f, "an exclude filter is a mapping {axis: value, ...}");
       std::map<std::string, std::string> m;
       for (const auto& kv : f) {
         const std::string k = kv.first.as<std::string>();
@@ -168,10 +220,7 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
     }
   }
 
-  std::ifstream in(plan.base);
-  if (!in) throw ConfigError(file + ": base config '" + plan.base + "' cannot be opened");
-  std::stringstream base_text;
-  base_text << in.rdbuf();
+  MissionCheck check;
   std::set<std::string> ids;
   for (const auto& var : variants)
     for (const auto& combo : combos) {
@@ -200,8 +249,8 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
           Role role;
           if (k.size() > 5 && k.compare(k.size() - 5, 5, ".type") == 0 && parseRole(k.substr(0, k.size() - 5), role)) {
             // Swapping a role's plugin replaces its whole block: the base's parameters belong to
-            // the base's plugin. It goes first, so that `set` and variants can still tune it.
-            run.overrides.insert(run.overrides.begin(), {k.substr(0, k.size() - 5), "{type: " + v + "}"});
+            // the base's plugin; `set` and variants can still tune it (blocks apply first).
+            run.overrides.push_back({k.substr(0, k.size() - 5), "{type: " + v + "}"});
           } else if (k != "variant") {
             run.overrides.push_back({k, v});  // a variant's keys came with its `set`
           }
@@ -211,12 +260,17 @@ SweepPlan loadSweep(const std::string& file, const PluginRegistry& registry) {
         key += (key.empty() ? "" : "__") + std::string("seed=") + std::to_string(seed);
         std::string id = fileSafe(key);
         if (id.size() > 100) id = id.substr(0, 100);
-        run.id = id + "-" + fnvHex(key);
+        run.id = id + "-" + fnv1aHex(key, 8);
         if (!ids.insert(run.id).second) throw ConfigError(file + ": two runs share the id '" + run.id + "'");
-        // Every run is validated before the first one starts.
+        // Every run is validated (its scene and meshes loaded, its plugins configured) before the
+        // first one starts; its resolved config and the version key what the database records.
         try {
-          parseConfig(base_text.str(), plan.base, registry, run.overrides);
-        } catch (const ConfigError& e) {
+          const MissionConfig cfg = loadConfig(plan.base, registry, run.overrides);
+          if (options.check_missions) check.check(cfg, registry);
+          YAML::Emitter e;
+          e << cfg.resolved();
+          run.config_hash = fnv1aHex(std::string(e.c_str()) + "\nvantage " + VANTAGE_VERSION_STRING, 16);
+        } catch (const Error& e) {
           throw ConfigError(file + ": run '" + run.id + "': " + e.what());
         }
         plan.runs.push_back(std::move(run));

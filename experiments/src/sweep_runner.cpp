@@ -1,7 +1,8 @@
 #include "vantage/experiments/sweep_runner.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -20,7 +22,7 @@
 #include "vantage/io.hpp"
 #include "vantage/parallel.hpp"
 
-extern char** environ;
+namespace fs = std::filesystem;
 
 namespace vantage::experiments {
 
@@ -44,6 +46,64 @@ std::string clock(double s) {
   return buf;
 }
 
+// One sweep process per database: an exclusive lock on <database>.lock, held for the process's
+// life (the kernel releases it when the process dies, also by kill -9). Shards have their own
+// databases, so the array tasks of one sweep run side by side.
+class SweepLock {
+ public:
+  explicit SweepLock(const std::string& db_path) : path_(db_path + ".lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw IoError("cannot create the sweep lock '" + path_ + "': " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char pid[32] = {};
+      const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      throw ConfigError("another vantage sweep" + (n > 0 ? " (pid " + std::string(pid) + ")" : std::string()) +
+                        " is running on '" + db_path +
+                        "'; wait for it to finish, or stop it, before starting this one");
+    }
+    const std::string me = std::to_string(::getpid());
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
+      // The pid is only for the message above; the lock holds without it.
+    }
+  }
+  ~SweepLock() { ::close(fd_); }
+  SweepLock(const SweepLock&) = delete;
+  SweepLock& operator=(const SweepLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// A child `vantage run` that dies with the sweep: PR_SET_PDEATHSIG kills it when the sweep
+// process ends (kill -9 included), so a resumed sweep never shares a run folder with an orphan.
+pid_t spawnChild(const std::string& exe, std::vector<std::string> args, const std::string& output) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error("cannot start '" + exe + "': " + std::strerror(errno));
+  if (pid == 0) {
+    // Only async-signal-safe calls between fork and exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the sweep died before the line above
+    const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+bool interruptedExit(int status) {
+  return WIFSIGNALED(status) || (WIFEXITED(status) && (WEXITSTATUS(status) == 130 || WEXITSTATUS(status) == 143));
+}
+
 }  // namespace
 
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
@@ -57,16 +117,34 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
         opt.out_dir + "/shards/shard-" + std::to_string(opt.shard) + "-of-" + std::to_string(opt.shards) + ".sqlite";
   }
   out.database = db_path;
+  const SweepLock lock(db_path);
   SweepDatabase db(db_path, plan);
-  const std::set<std::string> done = db.finishedRuns(opt.retry_failed);
+  const std::map<std::string, std::string> done = db.finishedRuns(opt.retry_failed);
   std::vector<const SweepRun*> todo;
+  std::vector<std::string> changed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     if (int(i % std::size_t(opt.shards)) != opt.shard) continue;
+    const SweepRun& run = plan.runs[i];
     ++out.total;
-    if (done.count(plan.runs[i].id))
+    auto it = done.find(run.id);
+    if (it == done.end()) {
+      todo.push_back(&run);
+    } else if (it->second != run.config_hash) {
+      changed.push_back(run.id);
+      todo.push_back(&run);
+    } else {
       ++out.skipped;
-    else
-      todo.push_back(&plan.runs[i]);
+    }
+  }
+  // A run recorded from another sweep file, base config or Vantage version is not this run.
+  if (!changed.empty() && !opt.rerun_changed) {
+    std::string list;
+    for (std::size_t k = 0; k < changed.size() && k < 3; ++k) list += (k ? ", " : "") + changed[k];
+    throw ConfigError(std::to_string(changed.size()) + " run(s) in '" + db_path +
+                      "' were recorded with another config or Vantage version (" + list +
+                      (changed.size() > 3 ? ", ..." : "") +
+                      "): the sweep file, its base config or Vantage changed since. Use a new --out, or add "
+                      "--rerun-changed to run them again");
   }
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
@@ -97,54 +175,19 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   if (!opt.quiet && out.skipped)
     std::fprintf(stderr, "[sweep %s] %zu of %zu runs already recorded in %s: skipped\n", plan.name.c_str(), out.skipped,
                  out.total, db_path.c_str());
+  if (!opt.quiet && !changed.empty())
+    std::fprintf(stderr, "[sweep %s] %zu run(s) recorded with another config: running them again\n", plan.name.c_str(),
+                 changed.size());
   auto last_report = std::chrono::steady_clock::now();
-  while ((next < todo.size() && !g_stop) || !running.empty()) {
-    while (!g_stop && next < todo.size() && int(running.size()) < jobs) {
-      const SweepRun& run = *todo[next++];
-      const std::string dir = opt.out_dir + "/runs/" + run.id;
-      ensureDirectory(dir);
-      std::vector<std::string> args = {exe,   "--log-level", "warn",
-                                       "run", plan.base,     "--out",
-                                       dir,   "--set",       "threads=" + std::to_string(threads_per_run)};
-      for (const auto& o : run.overrides) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      posix_spawn_file_actions_addopen(&fa, 1, (dir + "/stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) throw Error("cannot start '" + exe + "': " + std::strerror(rc));
-      running[pid] = {&run, std::chrono::steady_clock::now()};
-    }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid <= 0) {
-      if (g_stop) {
-        for (const auto& [p, r] : running) ::kill(p, SIGTERM);
-        while (!running.empty()) {
-          const pid_t q = ::waitpid(-1, &status, 0);
-          if (q <= 0) break;
-          running.erase(q);
-        }
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      if (std::chrono::steady_clock::now() - last_report > std::chrono::seconds(1)) {
-        progress(false);
-        last_report = std::chrono::steady_clock::now();
-      }
-      continue;
-    }
+  auto finish = [&](pid_t pid, int status) {
     auto it = running.find(pid);
-    if (it == running.end()) continue;
+    if (it == running.end()) return;
     const SweepRun& run = *it->second.run;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
     running.erase(it);
     const std::string dir = opt.out_dir + "/runs/" + run.id;
+    // Interrupted (by us, or by a signal to the child): not a result; the next sweep reruns it.
+    if (interruptedExit(status)) return;
     std::string summary_text, error;
     {
       std::ifstream js(dir + "/summary.json");
@@ -153,12 +196,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       summary_text = ss.str();
     }
     const bool process_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!process_ok) {
-      error = lastLine(dir + "/stdout.txt");
-      if (WIFSIGNALED(status))
-        error = "killed by signal " + std::to_string(WTERMSIG(status)) + (error.empty() ? "" : ": " + error);
-    }
-    if (g_stop && WIFSIGNALED(status)) continue;  // interrupted by us: not a result, rerun later
+    if (!process_ok) error = lastLine(dir + ".out");
     const bool ok = db.record(plan, run, summary_text, process_ok, error, wall, &error) == "success";
     ok ? ++out.succeeded : ++out.failed;
     if (!tty && !opt.quiet)
@@ -166,6 +204,49 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
                    ok ? "done" : "FAILED", wall, out.succeeded + out.failed + out.skipped, out.total,
                    clock(elapsed()).c_str(), ok ? "" : ": ", ok ? "" : error.c_str());
     progress(false);
+  };
+  while ((next < todo.size() && !g_stop) || !running.empty()) {
+    while (!g_stop && next < todo.size() && int(running.size()) < jobs) {
+      const SweepRun& run = *todo[next++];
+      // The run folder belongs to the sweep: a previous attempt's files go before a new one.
+      const std::string dir = opt.out_dir + "/runs/" + run.id;
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+      if (ec) throw IoError("cannot clear '" + dir + "': " + ec.message());
+      std::vector<std::string> args = {exe,   "--log-level", "warn",
+                                       "run", plan.base,     "--out",
+                                       dir,   "--set",       "threads=" + std::to_string(threads_per_run)};
+      for (const auto& o : run.overrides) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
+      running[spawnChild(exe, args, dir + ".out")] = {&run, std::chrono::steady_clock::now()};
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      finish(pid, status);
+      continue;
+    }
+    if (g_stop) {
+      // Children stop at their next safe point and write what they have; after 10 s they are
+      // stopped hard.
+      for (const auto& kv : running) ::kill(kv.first, SIGTERM);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (!running.empty()) {
+        const pid_t q = ::waitpid(-1, &status, WNOHANG);
+        if (q > 0) {
+          finish(q, status);
+          continue;
+        }
+        if (std::chrono::steady_clock::now() > deadline)
+          for (const auto& kv : running) ::kill(kv.first, SIGKILL);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (std::chrono::steady_clock::now() - last_report > std::chrono::seconds(1)) {
+      progress(false);
+      last_report = std::chrono::steady_clock::now();
+    }
   }
   out.interrupted = g_stop != 0;
   progress(true);

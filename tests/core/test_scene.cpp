@@ -23,32 +23,45 @@ TEST(Mesh, PrimitivesHaveTheirArea) {
 
 TEST(Mesh, LoadsEveryFormatAndRejectsBadFiles) {
   const std::string data = std::string(VANTAGE_TEST_DATA_DIR) + "/meshes/";
-  for (const char* f : {"tetra.obj", "tetra.off", "tetra.ply", "tetra.stl"}) {
+  for (const char* f : {"tetra.obj", "tetra.off", "tetra.ply", "tetra_binary.ply", "tetra.stl"}) {
     const Mesh m = loadMesh(data + f);
     EXPECT_EQ(m.triangles.size(), 4u) << f;
     // The unit right tetrahedron: three right triangles of 1/2 and one of sqrt(3)/2.
     EXPECT_NEAR(m.area(), 1.5 + std::sqrt(3.0) / 2, 1e-5) << f;
   }
+}
+
+// Broken files are refused with the file named, before Assimp can crash, spin or allocate what
+// a header claims (each case below did one of those before the checks).
+struct BadMesh {
+  const char* file;
+  const char* message;
+};
+class BadMeshes : public ::testing::TestWithParam<BadMesh> {};
+TEST_P(BadMeshes, AreRefusedWithTheFileAndTheReason) {
+  const std::string path = std::string(VANTAGE_TEST_DATA_DIR) + "/meshes/" + GetParam().file;
   try {
-    loadMesh(data + "missing.ply");
-    FAIL();
+    loadMesh(path);
+    FAIL() << "no error";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("missing.ply' does not exist"), std::string::npos);
-  }
-  try {
-    loadMesh(data + "broken.ply");
-    FAIL();
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot read mesh"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("broken.ply"), std::string::npos);
-  }
-  try {
-    loadMesh(data + "points_only.ply");
-    FAIL();
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("points_only.ply' contains no triangles"), std::string::npos) << e.what();
+    const std::string m = e.what();
+    EXPECT_NE(m.find(GetParam().file), std::string::npos) << m;
+    EXPECT_NE(m.find(GetParam().message), std::string::npos) << m;
   }
 }
+INSTANTIATE_TEST_SUITE_P(
+    Files, BadMeshes,
+    ::testing::Values(BadMesh{"missing.ply", "does not exist"},
+                      BadMesh{"broken.ply", "declares 100000000 vertex, which need at least 800000000 bytes"},
+                      BadMesh{"header_cut.ply", "the PLY header has no 'end_header'"},
+                      BadMesh{"truncated_binary.ply", "is out of range"}, BadMesh{"bad_index.ply", "is out of range"},
+                      BadMesh{"truncated.stl", "declares 1000 triangles"}, BadMesh{"points_only.ply", "no faces"}),
+    [](const ::testing::TestParamInfo<BadMesh>& i) {
+      std::string n = i.param.file;
+      for (auto& c : n)
+        if (c == '.') c = '_';
+      return n;
+    });
 
 TEST(Scene, BuiltinScenesPlaceTheTarget) {
   const Scene s = makeBuiltinScene("thesis_validation");

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "test_support.hpp"
@@ -25,7 +27,10 @@ void randomMap(WorldModel& map, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-0.45, 0.45);
   std::uniform_real_distribution<double> pr(0.0, 1.0);
   for (int i = 0; i < 3000; ++i) {
-    const Eigen::Vector3d p(u(rng), u(rng), 1.0 + u(rng));
+    // One draw per statement: the order in which a call's arguments are evaluated is unspecified
+    // (GCC and clang differ), and with it the map.
+    const double x = u(rng), y = u(rng), z = 1.0 + u(rng);
+    const Eigen::Vector3d p(x, y, z);
     const double roll = pr(rng);
     map.setCell(p, roll < 0.12 ? 0.9 + 0.05 * pr(rng) : roll < 0.6 ? 0.2 + 0.2 * pr(rng) : 0.55 + 0.2 * pr(rng));
   }
@@ -36,11 +41,11 @@ std::vector<View> randomViews(std::mt19937& rng, int n) {
   std::uniform_real_distribution<double> az(-kPi, kPi), rad(0.45, 1.3), hz(0.7, 1.6), jitter(-0.3, 0.3);
   std::vector<View> views;
   for (int i = 0; i < n; ++i) {
-    const double a = az(rng), r = rad(rng);
-    const Eigen::Vector3d p(r * std::cos(a), r * std::sin(a), hz(rng));
+    const double a = az(rng), r = rad(rng), h = hz(rng), yaw_jitter = jitter(rng), tilt_jitter = jitter(rng);
+    const Eigen::Vector3d p(r * std::cos(a), r * std::sin(a), h);
     const Eigen::Vector3d to = Eigen::Vector3d(0, 0, 1) - p;
-    views.emplace_back(p, std::atan2(to.y(), to.x()) + jitter(rng),
-                       std::atan2(-to.z(), to.head<2>().norm()) + jitter(rng));
+    views.emplace_back(p, std::atan2(to.y(), to.x()) + yaw_jitter,
+                       std::atan2(-to.z(), to.head<2>().norm()) + tilt_jitter);
   }
   return views;
 }

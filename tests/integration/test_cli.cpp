@@ -1,11 +1,16 @@
 // The `vantage` command as a user runs it.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "test_support.hpp"
 #include "vantage/version.hpp"
@@ -118,4 +123,103 @@ TEST(Cli, ACorruptPluginLibraryIsNamedAndSkipped) {
                          " --set scorer=broken");
   EXPECT_EQ(use.code, 2);
   EXPECT_NE(use.out.find("vantage_scorer_broken.so' was skipped"), std::string::npos) << use.out;
+}
+
+namespace {
+// Starts `vantage ARGS...` in the background; its output goes to `log`.
+pid_t start(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::vector<std::string> all = {VANTAGE_CLI};
+    all.insert(all.end(), args.begin(), args.end());
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    ::execv(VANTAGE_CLI, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+bool fileContains(const std::string& file, const std::string& text) {
+  std::ifstream in(file);
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return s.find(text) != std::string::npos;
+}
+
+// Waits for a file to contain `text`, up to `seconds`.
+bool waitForText(const std::string& file, const std::string& text, int seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fileContains(file, text)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+}  // namespace
+
+// SIGINT or SIGTERM during a mission: it stops at the next safe point, writes what it collected
+// and a summary saying `interrupted`, and exits 130 / 143.
+class Interrupt : public ::testing::TestWithParam<int> {};
+TEST_P(Interrupt, StopsCleanlyAndMarksTheRun) {
+  const int sig = GetParam();
+  const std::string dir = vantage::test::tempDir("cli_interrupt_" + std::to_string(sig));
+  const std::string out = dir + "/run", log = dir + "/console.txt";
+  const pid_t pid = start({"run", vantage::test::sourcePath("configs/thesis.yaml"), "--out", out, "--set",
+                           "termination.max_views=40", "--set", "modeler.method=none"},
+                          log);
+  ASSERT_TRUE(waitForText(out + "/log.txt", "view 1:", 60)) << "the mission did not get going";
+  ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), sig == SIGINT ? 130 : 143);
+  std::ifstream js(out + "/summary.json");
+  const auto j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_EQ(j["termination"], "interrupted");
+  EXPECT_GE(j["iterations"].size(), 1u);
+  EXPECT_LT(j["iterations"].size(), 40u);
+  EXPECT_EQ(j["main_clouds"].get<int>(), int(j["iterations"].size()));
+  for (const char* f : {"iterations.csv", "views.csv", "map_final.bt", "clouds/poses.csv", "config.resolved.yaml"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(out + "/model.ply")) << "an interrupted mission is not modelled";
+  for (const auto& e : std::filesystem::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  EXPECT_TRUE(fileContains(log, "interrupted")) << "the console says so";
+}
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return i.param == SIGINT ? "sigint" : "sigterm";
+                         });
+
+// A run folder holds one run: a second run into it is refused unless --overwrite, which clears
+// it first (no file of the old run stays beside the new one).
+TEST(Cli, ReusingARunFolderIsRefusedOrClearedNeverMixed) {
+  const std::string dir = vantage::test::tempDir("cli_reuse");
+  const std::string config = vantage::test::sourcePath("configs/thesis.yaml");
+  ASSERT_EQ(cli("--log-level warn run " + config + " --out " + dir +
+                " --set termination.max_views=2 --set modeler.method=none")
+                .code,
+            0);
+  ASSERT_TRUE(std::filesystem::exists(dir + "/clouds/000_help.pcd"));
+  const Result again = cli("--log-level warn run " + config + " --out " + dir + " --seed 7");
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.out.find("already holds files"), std::string::npos) << again.out;
+  const Result cleared = cli("--log-level warn run " + config + " --out " + dir +
+                             " --overwrite --seed 7 --set termination.max_views=1 --set output.save_clouds=false "
+                             "--set modeler.method=none");
+  EXPECT_EQ(cleared.code, 0) << cleared.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/clouds")) << "the old run's clouds are gone";
+  std::ifstream js(dir + "/summary.json");
+  EXPECT_EQ(nlohmann::json::parse(js)["seed"], 7);
+  // --overwrite never clears a folder that is not a run.
+  const std::string other = vantage::test::tempDir("cli_reuse_other");
+  std::ofstream(other + "/thesis.tex") << "precious";
+  const Result refused = cli("run " + config + " --out " + other + " --overwrite");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.out.find("clears only a Vantage run folder"), std::string::npos) << refused.out;
+  EXPECT_TRUE(std::filesystem::exists(other + "/thesis.tex"));
 }

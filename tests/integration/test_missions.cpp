@@ -228,3 +228,28 @@ TEST(Missions, ReplayRunsWithoutAScene) {
   EXPECT_FALSE(j.contains("model"));
   EXPECT_TRUE(fs::exists(dir + "/model.ply"));
 }
+
+// Same config and seed, same summary.json: at 1 and at 2 threads, and in two processes.
+TEST(Missions, SameNumbersAtAnyThreadCountAndInTwoProcesses) {
+  const std::vector<Override> o = {{"termination.max_views", "2"}, {"output.save_clouds", "false"}};
+  auto with = [&](int threads) {
+    auto v = o;
+    v.push_back({"threads", std::to_string(threads)});
+    return v;
+  };
+  const std::string one = test::tempDir("det_threads_1"), two = test::tempDir("det_threads_2");
+  run("configs/thesis.yaml", one, with(1));
+  run("configs/thesis.yaml", two, with(2));
+  auto without_threads = [](std::map<std::string, std::string> n) {
+    n.erase(".threads");
+    return n;
+  };
+  EXPECT_EQ(without_threads(numbers(one)), without_threads(numbers(two)));
+  // A second process: the CLI, same config and seed.
+  const std::string proc = test::tempDir("det_process");
+  const std::string cmd = std::string(VANTAGE_CLI) + " --log-level off run " + test::sourcePath("configs/thesis.yaml") +
+                          " --out " + proc + " --set termination.max_views=2 --set output.save_clouds=false" +
+                          " --set threads=2 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(numbers(two), numbers(proc));
+}

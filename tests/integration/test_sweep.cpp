@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "test_support.hpp"
@@ -111,25 +112,88 @@ TEST(Sweep, AConstraintViolationRefusesTheSweepBeforeAnyRun) {
   EXPECT_FALSE(fs::exists(dir + "/runs"));
 }
 
-// Kill -9 in the middle, rerun the same command: every run recorded exactly once, database sound.
-TEST(Sweep, ResumesAfterKillNineWithoutCountingARunTwice) {
-  const std::string dir = test::tempDir("sweep_kill");
+// Rows of a query, or nothing while the database cannot answer it yet (not created, not yet
+// switched to WAL or without its tables, locked by the writer): for polling.
+std::optional<std::vector<std::vector<std::string>>> tryQuery(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return std::nullopt;
+  }
+  sqlite3_busy_timeout(db, 2000);
+  sqlite3_stmt* st = nullptr;
+  std::optional<std::vector<std::vector<std::string>>> rows;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) == SQLITE_OK) {
+    rows.emplace();
+    int rc;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+      std::vector<std::string> r;
+      for (int c = 0; c < sqlite3_column_count(st); ++c) {
+        const auto* t = sqlite3_column_text(st, c);
+        r.push_back(t ? reinterpret_cast<const char*>(t) : "");
+      }
+      rows->push_back(r);
+    }
+    if (rc != SQLITE_DONE) rows.reset();
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return rows;
+}
+
+// Waits (up to `timeout`) until `ready` holds; false on timeout.
+template <class F>
+bool waitFor(F ready, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return ready();
+}
+
+// Processes whose command line mentions `text` (other than this test).
+std::vector<pid_t> processesMentioning(const std::string& text) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "cmdline", std::ios::binary);
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const pid_t pid = std::stoi(name);
+    if (pid != ::getpid() && cmd.find(text) != std::string::npos) out.push_back(pid);
+  }
+  return out;
+}
+
+pid_t startSweep(const std::string& file, const std::string& dir) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::execl(VANTAGE_CLI, VANTAGE_CLI, "sweep", data("tiny_sweep.yaml").c_str(), "--out", dir.c_str(), "--jobs", "1",
-            "--quiet", static_cast<char*>(nullptr));
+    ::execl(VANTAGE_CLI, VANTAGE_CLI, "sweep", file.c_str(), "--out", dir.c_str(), "--jobs", "1", "--quiet",
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Wait until the first run is recorded, then kill the sweep hard.
+  return pid;
+}
+
+// Kill -9 in the middle, rerun the same command at once: the child mission died with the sweep
+// (no orphan flying a run twice), every run recorded exactly once, the database sound.
+TEST(Sweep, ResumesAfterKillNineWithoutCountingARunTwice) {
+  const std::string dir = test::tempDir("sweep_kill");
+  const pid_t pid = startSweep(data("tiny_sweep.yaml"), dir);
   const std::string db = dir + "/results.sqlite";
-  for (int i = 0; i < 600; ++i) {
-    if (fs::exists(db) && !query(db, "SELECT run_id FROM runs").empty()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  auto recorded = [&] {
+    const auto rows = tryQuery(db, "SELECT run_id FROM runs");
+    return rows ? rows->size() : 0u;
+  };
+  ASSERT_TRUE(waitFor([&] { return recorded() >= 1; }, std::chrono::seconds(120))) << "no run was recorded";
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  const std::size_t before = query(db, "SELECT run_id FROM runs").size();
+  // The mission in flight dies with its sweep.
+  EXPECT_TRUE(waitFor([&] { return processesMentioning(dir).empty(); }, std::chrono::seconds(10)))
+      << "an orphan child of the killed sweep still runs";
+  const std::size_t before = recorded();
   EXPECT_GE(before, 1u);
   EXPECT_LT(before, 4u) << "the kill came too late to test anything";
   std::string out;
@@ -142,6 +206,53 @@ TEST(Sweep, ResumesAfterKillNineWithoutCountingARunTwice) {
             0u);
   EXPECT_EQ(query(db, "PRAGMA integrity_check")[0][0], "ok");
   EXPECT_EQ(query(db, "SELECT COUNT(DISTINCT ax_scorer_type) FROM runs")[0][0], "2");
+  // Each run folder holds one run: its log names one mission start.
+  for (const auto& r : rows) {
+    std::ifstream log(dir + "/runs/" + r[0] + "/log.txt");
+    std::string line;
+    int starts = 0;
+    while (std::getline(log, line)) starts += line.find("initial views, target box") != std::string::npos;
+    EXPECT_EQ(starts, 1) << r[0];
+  }
+}
+
+// Two sweeps on one folder: the second is refused while the first runs.
+TEST(Sweep, ASecondSweepOnTheSameFolderIsRefused) {
+  const std::string dir = test::tempDir("sweep_twice");
+  const pid_t first = startSweep(data("tiny_sweep.yaml"), dir);
+  ASSERT_TRUE(waitFor([&] { return fs::exists(dir + "/results.sqlite.lock") && fs::exists(dir + "/runs"); },
+                      std::chrono::seconds(60)));
+  std::string out;
+  const int rc = cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --quiet", &out);
+  ::kill(first, SIGKILL);
+  int status = 0;
+  ::waitpid(first, &status, 0);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("another vantage sweep (pid " + std::to_string(first) + ") is running"), std::string::npos) << out;
+}
+
+// A changed sweep resumed on the same folder is refused, naming the runs; --rerun-changed runs
+// them again, so no row keeps a result of the old config.
+TEST(Sweep, AChangedSweepIsRefusedOrRerunNeverMixed) {
+  const std::string dir = test::tempDir("sweep_changed");
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --jobs 2 --quiet"), 0);
+  const std::string hash_before = query(dir + "/results.sqlite", "SELECT config_hash FROM runs LIMIT 1")[0][0];
+  // The same sweep with another view budget.
+  std::ifstream in(data("tiny_sweep.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("termination.max_views: 1"), 24, "termination.max_views: 2");
+  const std::string changed = test::tempDir("sweep_changed_file") + "/tiny.yaml";
+  text.replace(text.find("base: ../../../configs/thesis.yaml"), 34, "base: " + test::sourcePath("configs/thesis.yaml"));
+  std::ofstream(changed) << text;
+  std::string out;
+  EXPECT_EQ(cli("sweep " + changed + " --out " + dir + " --quiet", &out), 2) << out;
+  EXPECT_NE(out.find("4 run(s) in '" + dir + "/results.sqlite' were recorded with another config"), std::string::npos)
+      << out;
+  ASSERT_EQ(cli("sweep " + changed + " --out " + dir + " --jobs 2 --quiet --rerun-changed", &out), 0) << out;
+  for (const auto& r : query(dir + "/results.sqlite", "SELECT run_id, config_hash, main_clouds FROM runs")) {
+    EXPECT_NE(r[1], hash_before) << r[0];
+    EXPECT_EQ(r[2], "2") << r[0] << ": the run was flown again with max_views 2";
+  }
 }
 
 // Two shards into two databases, merged by the report, equal a local run of the same sweep.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vantage/camera_model.hpp"
+#include "vantage/context.hpp"
 #include "vantage/parameters.hpp"
 #include "vantage/plugin.hpp"
 #include "vantage/target_volume.hpp"
@@ -89,6 +90,9 @@ struct TerminationConfig {
   static void declareParameters(ParamBinder<TerminationConfig>& p);
 };
 
+/// True for a name usable as one path component: letters, digits, '.', '-', '_', not "." or "..".
+bool isFileSafeName(const std::string& name);
+
 /// The top-level scalars.
 struct TopLevelConfig {
   std::string name;
@@ -119,8 +123,13 @@ struct MissionConfig {
   WorkspaceConfig workspace;
   OutputConfig output;
   TerminationConfig termination;
+  Budget budget;
   std::array<PluginConfig, kRoleCount> roles;
-  std::map<std::string, ParamSet> sections;  ///< the validated values of each core section
+  std::map<std::string, ParamSet> sections;      ///< the validated values of each core section
+  std::map<std::string, std::string> locations;  ///< dotted key -> "file:line:col" (or "--set key") it came from
+
+  /// Where `key` was given ("file:line:col", "--set key"), or the config file when it was not.
+  std::string where(const std::string& key) const;
 
   const ParamSet& section(const std::string& name) const { return sections.at(name); }
   const PluginConfig& role(Role r) const { return roles[static_cast<int>(r)]; }
@@ -145,8 +154,10 @@ MissionConfig parseConfig(const std::string& yaml_text, const std::string& sourc
 /// Validates one YAML mapping against a schema (types, ranges, choices, constraints); `path` is
 /// the dotted prefix of its keys and `skip` lists keys handled elsewhere (e.g. "type").
 /// `registry` is needed for Plugin-typed parameters (nested plugins).
+/// `owner` names the mapping in an unknown-key message ("a scene file accepts: ..."); default:
+/// the dotted path.
 ParamSet validateParams(const ParamSchema& schema, const YAML::Node& node, const std::string& source,
                         const std::string& path, const std::vector<std::string>& skip = {},
-                        const PluginRegistry* registry = nullptr);
+                        const PluginRegistry* registry = nullptr, const std::string& owner = "");
 
 }  // namespace vantage

@@ -10,6 +10,7 @@
 
 #include "vantage/camera_model.hpp"
 #include "vantage/geometry.hpp"
+#include "vantage/parameters.hpp"
 #include "vantage/target_volume.hpp"
 
 namespace vantage {
@@ -25,17 +26,43 @@ struct UavModel {
   View start;  ///< take-off view
 };
 
+/// What a mission may take (config section `budget`): work and memory are estimated before
+/// anything is allocated, and a mission beyond them is refused with the size it would have and the
+/// keys to change (checkBudget).
+struct Budget {
+  double memory_mb = 8192;
+  double max_target_cells = 5e7;
+  double max_views_per_step = 5e6;
+  static void declareParameters(ParamBinder<Budget>& p);
+};
+
+/// Throws ConfigError when `needed` exceeds `limit`: "<what> would need <needed> <unit>, more than
+/// budget.<limit_key> = <limit>; <advice>".
+void checkBudget(double needed, double limit, const std::string& what, const std::string& unit,
+                 const std::string& limit_key, const std::string& advice);
+
 /// How far the UAV's true pose may be from where it believes it is (Gaussian, per axis).
 struct PoseErrorModel {
   double position_sigma_m = 0.0;
   double yaw_sigma_rad = 0.0;
 };
 
+/// Three draws of `dist` as a vector, in a defined order: z, then y, then x. A call such as
+/// Vector3d(d(rng), d(rng), d(rng)) leaves the order to the compiler (GCC and clang differ), and
+/// the numbers with it. z-y-x is what GCC builds of earlier versions did, so their results stand.
+template <class Distribution, class Generator>
+Eigen::Vector3d drawVector(Distribution& dist, Generator& rng) {
+  const double z = dist(rng);
+  const double y = dist(rng);
+  const double x = dist(rng);
+  return {x, y, z};
+}
+
 class PlanningContext {
  public:
   /// `map` must outlive the context (the mission's map, updated as it flies).
   PlanningContext(const WorldModel& map, const CameraModel& camera, const TargetVolume& target, const Box3d& workspace,
-                  const UavModel& uav, std::uint64_t seed, int threads);
+                  const UavModel& uav, std::uint64_t seed, int threads, const Budget& budget = {});
 
   /// The occupancy map. Changes between stages (after each main cloud), never during a call.
   const WorldModel& map() const { return *map_; }
@@ -47,6 +74,8 @@ class PlanningContext {
   std::uint64_t seed() const { return seed_; }
   /// Worker threads a plugin may use (>= 1).
   int threads() const { return threads_; }
+  /// The mission's budget: plugins check what they will allocate against it in configure().
+  const Budget& budget() const { return budget_; }
 
   /// The initial views once the initializer ran (empty before): path planners use them as safe
   /// waypoints.
@@ -80,6 +109,7 @@ class PlanningContext {
   UavModel uav_;
   std::uint64_t seed_;
   int threads_;
+  Budget budget_;
   std::vector<View> initial_views_;
   View uav_view_;
   PoseErrorModel pose_error_;

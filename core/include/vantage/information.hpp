@@ -105,6 +105,10 @@ class RayCastingScorer : public Scorer {
   void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;
     caster_.configure(ctx.camera(), ray_step_px_, occupied_threshold_, ctx.target().box(), engine_);
+    caster_.setMemoryBudget(ctx.budget().memory_mb);
+    Box3d reach = ctx.target().box();
+    for (const auto& v : ctx.initialViews()) reach.extend(v.position_m);
+    caster_.checkSnapshotBudget(ctx.map().resolution(), reach);
     self().configureKernel(ctx);
   }
 

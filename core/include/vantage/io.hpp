@@ -16,6 +16,11 @@ void writeFileAtomicallyVia(const std::string& path, const std::function<void(co
 
 void ensureDirectory(const std::string& dir);
 
+/// Makes `dir` an empty run folder: creates it, accepts it empty, and otherwise refuses it
+/// (ConfigError) unless `overwrite`, which clears it — only when it holds a Vantage run
+/// (config.resolved.yaml or summary.json), never an arbitrary folder.
+void prepareRunDirectory(const std::string& dir, bool overwrite);
+
 }  // namespace vantage
 
 #include <Eigen/Core>

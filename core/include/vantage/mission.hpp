@@ -4,6 +4,8 @@
 // Its stages are named functions in core/src/mission/ (docs/architecture.md walks through them).
 #include <array>
 #include <atomic>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,6 +19,9 @@
 namespace vantage {
 
 class PluginRegistry;
+namespace sim {
+class Scene;
+}
 
 /// Table 5.1's buckets of one step's scores relative to its maximum:
 /// A: score = 0, B: (0, 50%], C: (50, 75%], D: (75, 90%], E: > 90%.
@@ -78,10 +83,28 @@ struct MissionSummary {
 };
 
 struct RunOptions {
-  std::string out_dir;  ///< "" = write nothing
+  /// "" = write nothing. Must be new or empty: a folder holding a previous run is refused unless
+  /// `overwrite`, which clears it first (never a mix of two runs' files).
+  std::string out_dir;
+  bool overwrite = false;
   /// Polled between stages: when it turns true the mission stops at the next safe point, writes
   /// what it collected and ends with status `interrupted`.
   const std::atomic<bool>* stop = nullptr;
+};
+
+/// What validating the YAML cannot check, without flying: loads the scene file and meshes, checks
+/// the start and the target against the workspace and the budget, and creates and configures
+/// every role (their own checks: files they read, work they would do). Throws the error the
+/// mission would fail with. `vantage validate` and a sweep's pre-validation run it; a mission
+/// runs the same checks as it starts. Keeps the scenes it loaded for the next check.
+class MissionCheck {
+ public:
+  MissionCheck();
+  ~MissionCheck();
+  void check(const MissionConfig& config, const PluginRegistry& registry);
+
+ private:
+  std::map<std::string, std::shared_ptr<const sim::Scene>> scenes_;
 };
 
 /// Runs one mission. Algorithm outcomes are statuses in the summary; configuration or plugin

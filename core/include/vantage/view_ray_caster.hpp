@@ -82,6 +82,12 @@ class ViewRayCaster {
   double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
                             RayCastStats* stats = nullptr) const;
 
+  /// Snapshots larger than this are refused (ConfigError naming budget.memory_mb).
+  void setMemoryBudget(double memory_mb) { memory_budget_mb_ = memory_mb; }
+  /// Throws ConfigError when a snapshot covering `reach` (views and target, plus the margin)
+  /// would exceed the memory budget.
+  void checkSnapshotBudget(double resolution_m, const Box3d& reach) const;
+
   /// The snapshot for `views` on `map`: rebuilt when the map changed or the views reach outside it.
   const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views);
 
@@ -110,6 +116,7 @@ class ViewRayCaster {
   Engine engine_ = Engine::Fast;
   OccupancyGrid grid_;
   bool have_grid_ = false;
+  double memory_budget_mb_ = 8192;
   std::uint64_t generation_ = 0;
   mutable std::atomic<std::uint64_t> n_views_{0}, n_rays_{0}, n_steps_{0};
 };

@@ -70,6 +70,23 @@ struct StageClock {
 
 }  // namespace
 
+MissionCheck::MissionCheck() = default;
+MissionCheck::~MissionCheck() = default;
+
+void MissionCheck::check(const MissionConfig& cfg, const PluginRegistry& registry) {
+  using namespace mission;
+  // Scenes are loaded once per distinct scene section (a sweep's runs mostly share one).
+  YAML::Emitter e;
+  e << cfg.resolved()["scene"];
+  const std::string key = cfg.source + "\n" + e.c_str();
+  auto it = scenes_.find(key);
+  if (it == scenes_.end()) it = scenes_.emplace(key, buildScene(cfg)).first;
+  World world = buildWorld(cfg, it->second, /*with_prior=*/false);
+  PlanningContext ctx(*world.map, world.camera, world.target, world.workspace, world.uav, cfg.seed,
+                      cfg.threads > 0 ? cfg.threads : hardwareThreads(), cfg.budget);
+  createRoles(cfg, registry, ctx, world.scene.get());
+}
+
 MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& registry, const RunOptions& opt) {
   using namespace mission;
   const auto t_start = Clock::now();
@@ -79,7 +96,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
   for (int r = 0; r < kRoleCount; ++r) sum.plugins.emplace_back(toString(static_cast<Role>(r)), cfg.roles[r].type);
   const std::string& dir = opt.out_dir;
   if (!dir.empty()) {
-    ensureDirectory(dir);
+    prepareRunDirectory(dir, opt.overwrite);
     writeResolvedConfig(dir, cfg);
   }
   RunLog run_log(dir);
@@ -90,10 +107,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
   std::vector<std::optional<Pose>> truth;  // per capture, where the executor knew it
   try {
     auto t = Clock::now();
-    World world = buildWorld(cfg);
+    World world = buildWorld(cfg, buildScene(cfg));
     WorldModel& map = *world.map;
     PlanningContext ctx(map, world.camera, world.target, world.workspace, world.uav, cfg.seed,
-                        cfg.threads > 0 ? cfg.threads : hardwareThreads());
+                        cfg.threads > 0 ? cfg.threads : hardwareThreads(), cfg.budget);
     Roles roles = createRoles(cfg, registry, ctx, world.scene.get());
     sum.target_cells = map.countCells(world.target.box());
     stage.add("initialize", seconds(t));

@@ -1,10 +1,24 @@
 // Stage 2: the mission's roles, in the order their declared needs give.
-#include <spdlog/spdlog.h>
+#include <cmath>
 
 #include "stages.hpp"
 #include "vantage/errors.hpp"
 
 namespace vantage::mission {
+
+namespace {
+// The initial views, checked: the roles configured after the initializer size their work on them
+// (an exhaustive grid around each view, a snapshot covering them).
+std::vector<View> initialViews(Initializer& initializer) {
+  std::vector<View> views = initializer.initialViews();
+  if (views.empty()) throw PluginError("initializer '" + initializer.type() + "' returned no views");
+  for (std::size_t i = 0; i < views.size(); ++i)
+    if (!views[i].position_m.allFinite() || !std::isfinite(views[i].yaw_rad) || !std::isfinite(views[i].tilt_rad))
+      throw PluginError("initializer '" + initializer.type() + "' returned a non-finite view (#" + std::to_string(i) +
+                        ")");
+  return views;
+}
+}  // namespace
 
 Roles createRoles(const MissionConfig& cfg, const PluginRegistry& registry, PlanningContext& ctx,
                   const sim::Scene* ground_truth) {
@@ -26,6 +40,7 @@ Roles createRoles(const MissionConfig& cfg, const PluginRegistry& registry, Plan
         break;
       case Role::Initializer:
         r.initializer = make.initializer(c);
+        ctx.setInitialViews(initialViews(*r.initializer));
         break;
       case Role::Optimizer:
         r.optimizer = make.optimizer(c, *r.scorer, *r.collision);
@@ -38,13 +53,6 @@ Roles createRoles(const MissionConfig& cfg, const PluginRegistry& registry, Plan
         break;
     }
   }
-  std::vector<View> initial = r.initializer->initialViews();
-  if (initial.empty()) throw PluginError("initializer '" + r.initializer->type() + "' returned no views");
-  for (std::size_t i = 0; i < initial.size(); ++i)
-    if (!initial[i].position_m.allFinite() || !std::isfinite(initial[i].yaw_rad) || !std::isfinite(initial[i].tilt_rad))
-      throw PluginError("initializer '" + r.initializer->type() + "' returned a non-finite view (#" +
-                        std::to_string(i) + ")");
-  ctx.setInitialViews(std::move(initial));
   return r;
 }
 

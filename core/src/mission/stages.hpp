@@ -18,14 +18,18 @@ namespace vantage::mission {
 /// Stage 1 (world.cpp): what the mission plans in. The scene is the ground truth and exists only
 /// when the config has one; everything else comes from the config, the scene filling gaps.
 struct World {
-  std::unique_ptr<sim::Scene> scene;
+  std::shared_ptr<const sim::Scene> scene;
   CameraModel camera;
   TargetVolume target;
   Box3d workspace;
   UavModel uav;
   std::unique_ptr<WorldModel> map;  ///< with its prior (the environment) inserted
 };
-World buildWorld(const MissionConfig& config);
+/// The scene of the config (nullptr for scene.name: none): loads scene files and meshes.
+std::shared_ptr<const sim::Scene> buildScene(const MissionConfig& config);
+/// Throws ConfigError for a start or target outside the workspace and a target volume beyond
+/// budget.max_target_cells, before allocating anything. `with_prior`: insert the environment.
+World buildWorld(const MissionConfig& config, std::shared_ptr<const sim::Scene> scene, bool with_prior = true);
 
 /// Stage 2 (roles.cpp): every role, created and configured in dependency order
 /// (configureOrder()). Members are declared in that order, so dependents are destroyed first.

@@ -2,8 +2,15 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "vantage/errors.hpp"
 #include "vantage/sim/scene.hpp"
@@ -122,13 +129,162 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 }
 }  // namespace
 
-Mesh loadMesh(const std::string& path) {
+// Assimp trusts the counts a file declares: a PLY header claiming 10^8 vertices in an 89-byte
+// file allocates gigabytes, a header cut short makes its reader spin, and a truncated binary body
+// leaves out-of-range indices. The counts are checked against the file's size here first.
+namespace {
+
+constexpr std::uintmax_t kMaxMeshBytes = 1ull << 30;
+
+[[noreturn]] void broken(const std::string& path, const std::string& why) {
+  throw IoError("mesh '" + path + "' is broken: " + why);
+}
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+int plyTypeSize(const std::string& t) {
+  static const std::map<std::string, int> sizes = {{"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},
+                                                   {"short", 2}, {"ushort", 2},  {"int16", 2},  {"uint16", 2},
+                                                   {"int", 4},   {"uint", 4},    {"int32", 4},  {"uint32", 4},
+                                                   {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  auto it = sizes.find(t);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+unsigned long long count(const std::string& path, const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno || text[0] == '-') broken(path, what + " '" + text + "' is not a count");
+  return n;
+}
+
+void checkPly(const std::string& path, std::ifstream& in, std::uintmax_t size) {
+  std::string line;
+  std::getline(in, line);
+  if (line != "ply" && line != "ply\r") broken(path, "a .ply file must start with the line 'ply'");
+  std::string format;
+  struct Element {
+    std::string name;
+    unsigned long long count = 0;
+    unsigned long long fixed_bytes = 0, scalars = 0;  // per item: fixed-size properties; list counts
+  };
+  std::vector<Element> elements;
+  bool ended = false;
+  for (int lines = 0; lines < 10000 && std::getline(in, line); ++lines) {
+    if (in.eof()) break;  // a last line without its newline: the header is cut short
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "end_header") {
+      ended = true;
+      break;
+    }
+    if (key == "format") {
+      ls >> format;
+    } else if (key == "element") {
+      Element e;
+      std::string n;
+      ls >> e.name >> n;
+      e.count = count(path, n, "element " + e.name + " count");
+      elements.push_back(e);
+    } else if (key == "property") {
+      if (elements.empty()) broken(path, "a PLY property before any element");
+      std::string type;
+      ls >> type;
+      Element& e = elements.back();
+      if (type == "list") {
+        std::string count_type, item_type;
+        ls >> count_type >> item_type;
+        if (!plyTypeSize(count_type) || !plyTypeSize(item_type))
+          broken(path, "unknown PLY list type in '" + line + "'");
+        e.fixed_bytes += plyTypeSize(count_type);
+      } else {
+        if (!plyTypeSize(type)) broken(path, "unknown PLY property type '" + type + "'");
+        e.fixed_bytes += plyTypeSize(type);
+      }
+      ++e.scalars;
+    } else if (key != "comment" && key != "obj_info" && !key.empty()) {
+      broken(path, "unexpected PLY header line '" + line + "'");
+    }
+  }
+  if (!ended) broken(path, "the PLY header has no 'end_header' (the file is cut short or not a PLY)");
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+    broken(path, "unknown PLY format '" + format + "'");
+  const std::uintmax_t body = size - std::uintmax_t(in.tellg());
+  // Each value takes at least its binary size, or in ASCII a digit and a separator.
+  long double least = 0;
+  for (const auto& e : elements) least += (long double)e.count * (format == "ascii" ? 2.0L * e.scalars : e.fixed_bytes);
+  if (least > (long double)body + 1) {
+    std::string declared;
+    for (const auto& e : elements) declared += (declared.empty() ? "" : ", ") + std::to_string(e.count) + " " + e.name;
+    broken(path, "its header declares " + declared + ", which need at least " +
+                     std::to_string((unsigned long long)least) + " bytes, but the file holds " + std::to_string(body) +
+                     " after its header (truncated?)");
+  }
+}
+
+void checkStl(const std::string& path, std::ifstream& in, std::uintmax_t size) {
+  char head[84] = {};
+  in.read(head, 84);
+  const bool ascii = std::string(head, std::min<std::size_t>(5, std::size_t(in.gcount()))) == "solid";
+  if (in.gcount() < 84) {
+    if (!ascii) broken(path, "a binary STL needs an 84-byte header; the file has " + std::to_string(size) + " bytes");
+    return;
+  }
+  std::uint32_t n = 0;
+  std::memcpy(&n, head + 80, 4);
+  const std::uintmax_t binary_size = 84 + 50ull * n;
+  // "solid" may also begin a binary file's header; its size then matches the declared count.
+  if (!ascii && binary_size > size)
+    broken(path, "its header declares " + std::to_string(n) + " triangles (" + std::to_string(binary_size) +
+                     " bytes), but the file has " + std::to_string(size) + " (truncated?)");
+}
+
+void checkOff(const std::string& path, std::ifstream& in, std::uintmax_t size) {
+  std::string magic;
+  in >> magic;
+  if (magic.find("OFF") == std::string::npos) broken(path, "an .off file must start with 'OFF'");
+  std::string nv, nf;
+  in >> nv >> nf;
+  const long double least = 2.0L * 3 * count(path, nv, "vertex count") + 2.0L * 4 * count(path, nf, "face count");
+  if (least > (long double)size) broken(path, "its header declares more vertices and faces than the file can hold");
+}
+
+void checkMeshFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw IoError("mesh file '" + path + "' does not exist or is not a file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError("mesh file '" + path + "' cannot be read: " + ec.message());
+  if (size > kMaxMeshBytes)
+    throw IoError("mesh file '" + path + "' has " + std::to_string(size >> 20) + " MiB; meshes up to " +
+                  std::to_string(kMaxMeshBytes >> 20) + " MiB are read (decimate it, e.g. with MeshLab)");
+  if (size == 0) broken(path, "the file is empty");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("mesh file '" + path + "' cannot be opened");
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  if (ext == ".ply")
+    checkPly(path, in, size);
+  else if (ext == ".stl")
+    checkStl(path, in, size);
+  else if (ext == ".off")
+    checkOff(path, in, size);
+}
+
+}  // namespace
+
+Mesh loadMesh(const std::string& path) {
+  checkMeshFile(path);
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  // ValidateDataStructure rejects what a parser let through (indices out of range, ...) before
+  // the other steps work on it.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                                     aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw IoError("cannot read mesh '" + path + "': " + importer.GetErrorString() +
                   " (supported: PLY, OBJ, OFF, STL and the other formats Assimp reads)");
@@ -137,6 +293,9 @@ Mesh loadMesh(const std::string& path) {
   if (m.triangles.empty()) throw IoError("mesh '" + path + "' contains no triangles");
   for (const auto& v : m.vertices)
     if (!v.allFinite()) throw IoError("mesh '" + path + "' has non-finite vertex coordinates");
+  const int n = int(m.vertices.size());
+  for (const auto& t : m.triangles)
+    if ((t.array() < 0).any() || (t.array() >= n).any()) broken(path, "a face refers to a vertex it does not have");
   return m;
 }
 

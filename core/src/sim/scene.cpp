@@ -9,6 +9,7 @@
 
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
+#include "vantage/yaml_file.hpp"
 
 namespace vantage::sim {
 
@@ -242,7 +243,7 @@ void SceneObjectConfig::declareParameters(ParamBinder<SceneObjectConfig>& p) {
       .withUnit("m");
   p.add("scale", &SceneObjectConfig::scale,
         "a mesh: uniform scale factor from file units to metres instead of fitting it to size (0)")
-      .atLeast(0);
+      .range(0, 1e4);
   p.add("position", &SceneObjectConfig::position, "centre of the object's base (bottom face)").withUnit("m");
   p.add("yaw_deg", &SceneObjectConfig::yaw_deg, "rotation about z").withUnit("deg");
   p.add("target", &SceneObjectConfig::target, "the object to model (exactly one)");
@@ -252,19 +253,13 @@ void SceneObjectConfig::declareParameters(ParamBinder<SceneObjectConfig>& p) {
 }
 
 Scene loadSceneFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw IoError("scene file '" + path + "' cannot be opened");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                      ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = loadYamlFile(path, "scene file");
+  if (!root.IsMap())
+    throw ConfigError(path + ": a scene file is a mapping (workspace_min, workspace_max, floor, objects)");
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   static const ParamSchema top = schemaOf<SceneFileConfig>();
   SceneFileConfig file_cfg;
-  top.apply(&file_cfg, validateParams(top, root, path, "", {"objects"}));
+  top.apply(&file_cfg, validateParams(top, root, path, "", {"objects"}, nullptr, "a scene file"));
   Scene s;
   s.name = std::filesystem::path(path).stem().string();
   s.workspace = Box3d(file_cfg.workspace_min, file_cfg.workspace_max);
@@ -277,7 +272,7 @@ Scene loadSceneFile(const std::string& path) {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string key = "objects[" + std::to_string(i) + "]";
     SceneObjectConfig p;
-    obj.apply(&p, validateParams(obj, objects[i], path, key));
+    obj.apply(&p, validateParams(obj, objects[i], path, key, {}, nullptr, "a scene object"));
     const Eigen::Vector3d& size = p.size;
     const std::string& shape = p.shape;
     Mesh local;
@@ -305,6 +300,14 @@ Scene loadSceneFile(const std::string& path) {
     }
     const Pose T = at(p.position, p.yaw_deg * M_PI / 180.0);
     SceneObject so{p.name, transformed(local, T), p.target};
+    // A scale or position that puts the object out of any room is a mistake, not a scene.
+    const Box3d ob = so.mesh.bounds();
+    if (!ob.min().allFinite() || !ob.max().allFinite() || ob.sizes().maxCoeff() > 1e3 ||
+        ob.min().cwiseAbs().maxCoeff() > 1e4 || ob.max().cwiseAbs().maxCoeff() > 1e4)
+      throw ConfigError(path + ": " + key + " ('" + p.name + "') would span [" + std::to_string(ob.min().x()) + ", " +
+                        std::to_string(ob.max().x()) +
+                        "] m in x: check its scale, size and position (objects up to "
+                        "1 km, within 10 km of the origin)");
     if (so.is_target) {
       ++targets;
       const Box3d b = so.mesh.bounds();

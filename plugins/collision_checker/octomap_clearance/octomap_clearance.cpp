@@ -35,6 +35,13 @@ class OctomapClearance : public CollisionChecker {
     ctx_ = &ctx;
     clearance_ = clearance_param_ < 0 ? ctx.uav().radius_m : clearance_param_;
     step_ = step_param_ > 0 ? step_param_ : 0.5 * ctx.map().resolution();
+    // The distance field covers the workspace (and the clearance around it) at the map's cells.
+    const Eigen::Vector3d extent =
+        ctx.workspace().sizes() + Eigen::Vector3d::Constant(2 * (clearance_ + ctx.map().resolution()));
+    const double cells = (extent / ctx.map().resolution()).prod();
+    checkBudget(cells * sizeof(float) / (1 << 20), ctx.budget().memory_mb,
+                "octomap_clearance's distance field over the workspace", "MiB", "memory_mb",
+                "shrink the workspace or coarsen map.resolution_m");
   }
 
   bool isFree(const Eigen::Vector3d& p) const override {

@@ -70,7 +70,7 @@ class SimUav : public Executor {
       res.flight_time_s += leg_s;
       clock_s_ += leg_s;
       View arrived = w;
-      arrived.position_m += pos_sigma_ * Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
+      arrived.position_m += pos_sigma_ * drawVector(g, rng_);
       arrived.yaw_rad = wrapAngle(w.yaw_rad + yaw_sigma_ * g(rng_));
       res.path_length_m += (arrived.position_m - truth_.position_m).norm();
       truth_ = arrived;

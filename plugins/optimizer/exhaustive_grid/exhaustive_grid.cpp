@@ -15,9 +15,16 @@ class ExhaustiveGrid : public Optimizer {
         .range(1, 1000000);
   }
 
-  void configure(const PlanningContext&, Scorer& scorer, const CollisionChecker& collision) override {
+  void configure(const PlanningContext& ctx, Scorer& scorer, const CollisionChecker& collision) override {
     scorer_ = &scorer;
     collision_ = &collision;
+    const double views = double(ctx.initialViews().size()) * n_ * n_ * n_;
+    const std::string what = "exhaustive_grid (" + std::to_string(ctx.initialViews().size()) + " initial views x " +
+                             std::to_string(n_) + "^3)";
+    checkBudget(views, ctx.budget().max_views_per_step, what, "views per step", "max_views_per_step",
+                "lower optimizer.n or the initializer's n");
+    checkBudget(views * double(sizeof(EvaluatedView)) / (1 << 20), ctx.budget().memory_mb, what, "MiB of views",
+                "memory_mb", "lower optimizer.n or the initializer's n");
   }
 
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {

@@ -70,6 +70,8 @@ class Nlopt : public Optimizer {
     scorer_ = &scorer;
     collision_ = &collision;
     yaw_range_ = deg2rad(yaw_range_deg_);
+    checkBudget(double(max_eval_), ctx.budget().max_views_per_step, "nlopt", "views per step", "max_views_per_step",
+                "lower optimizer.max_evaluations");
     for (const auto& [name, a] : kAlgorithms)
       if (a == algorithm_) algorithm_name_ = name;
     seed_source_ = ctx.seedFor(*this);

@@ -24,6 +24,8 @@ class RandomSearch : public Optimizer {
     collision_ = &collision;
     yaw_ = deg2rad(yaw_range_deg_);
     rng_ = ctx.rng(*this);
+    checkBudget(double(budget_), ctx.budget().max_views_per_step, "random_search", "views per step",
+                "max_views_per_step", "lower optimizer.budget");
   }
   OptimizerResult optimize(const std::vector<View>& initial, const std::vector<double>& scores) override {
     OptimizerResult r;
@@ -34,7 +36,7 @@ class RandomSearch : public Optimizer {
     std::vector<View> batch;
     for (std::size_t k = 0; k < budget_; ++k) {
       View v = r.best;
-      v.position_m += half_ * Eigen::Vector3d(u(rng_), u(rng_), u(rng_));
+      v.position_m += half_ * drawVector(u, rng_);
       v.yaw_rad = wrapAngle(v.yaw_rad + yaw_ * u(rng_));
       if (collision_->isFree(v.position_m))
         batch.push_back(v);

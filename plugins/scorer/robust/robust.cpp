@@ -33,7 +33,7 @@ class Robust : public Scorer {
     std::normal_distribution<double> g(0.0, 1.0);
     offsets_.clear();
     for (int k = 0; k < samples_; ++k) {
-      const Eigen::Vector3d d(g(rng), g(rng), g(rng));
+      const Eigen::Vector3d d = drawVector(g, rng);
       offsets_.push_back({model.position_sigma_m * d, model.yaw_sigma_rad * g(rng)});
     }
   }

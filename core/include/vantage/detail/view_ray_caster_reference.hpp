@@ -40,9 +40,13 @@ double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view
       if (stats) ++stats->voxel_steps;
       if (sees_target) {
         // Where the ray is inside this cell: it counts when that overlaps the box part in range.
+        // A cell the ray only touches (zero length: a camera on a cell boundary, which OctoMap's
+        // float key ray may put on either side, or a ray along a cell face) is not crossed; whether
+        // such a touch registers depends on the last bit of a float, and it would multiply the
+        // visibility behind it by a whole cell's factor.
         double te, tx;
         const Box3d cell(centre - Eigen::Vector3d::Constant(res / 2), centre + Eigen::Vector3d::Constant(res / 2));
-        if (clipRayToBox(cell, o, dir, 0.0, far_m_, te, tx) && te < t1 - 1e-9) {
+        if (clipRayToBox(cell, o, dir, 0.0, far_m_, te, tx) && tx > te + 1e-9 && te < t1 - 1e-9) {
           std::size_t idx = kNoCell;
           const Eigen::Vector3d rel = (centre - g.origin()) / g.resolution();
           const int ix = int(std::floor(rel.x())), iy = int(std::floor(rel.y())), iz = int(std::floor(rel.z()));

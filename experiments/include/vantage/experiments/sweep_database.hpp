@@ -2,8 +2,9 @@
 // The SQLite file of a sweep (or of one shard): one row per run in `runs`, one per step in
 // `iterations`, written in one transaction per run (WAL, so readers never block the writer).
 // Its columns come from the output tables (vantage/outputs.hpp), plus the sweep's own: run_id,
-// sweep, variant, params, error, wall_s, finished_at, and one ax_<key> column per swept key.
-#include <set>
+// sweep, variant, params, config_hash, error, wall_s, finished_at, and one ax_<key> column per
+// swept key.
+#include <map>
 #include <string>
 
 #include "vantage/experiments/sweep_plan.hpp"
@@ -20,8 +21,9 @@ class SweepDatabase {
   SweepDatabase(const SweepDatabase&) = delete;
   SweepDatabase& operator=(const SweepDatabase&) = delete;
 
-  /// Runs already recorded: successful ones, and failed ones unless `retry_failed`.
-  std::set<std::string> finishedRuns(bool retry_failed);
+  /// Runs already recorded (successful ones, and failed ones unless `retry_failed`), each with
+  /// the config hash it was recorded under ("" from a database of an earlier version).
+  std::map<std::string, std::string> finishedRuns(bool retry_failed);
 
   /// Records one finished run from its summary.json text ("" when it wrote none). A run whose
   /// process succeeded but whose summary lacks a field is recorded as failed, naming the field.

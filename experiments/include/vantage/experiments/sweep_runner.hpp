@@ -11,7 +11,8 @@ struct SweepOptions {
   int jobs = 0;               ///< concurrent missions; 0 = the cores
   int shard = 0, shards = 1;  ///< run only runs with index % shards == shard
   bool retry_failed = false;
-  bool quiet = false;  ///< no progress line
+  bool rerun_changed = false;  ///< runs recorded with another config or version: run again (else refuse)
+  bool quiet = false;          ///< no progress line
 };
 
 struct SweepOutcome {

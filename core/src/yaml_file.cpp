@@ -1,0 +1,74 @@
+#include "vantage/yaml_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vantage/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vantage {
+
+namespace {
+std::string at(const std::string& source, const YAML::Mark& m) {
+  return source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+// A key given twice in one mapping: yaml-cpp keeps both and a lookup finds the first, so the
+// second would be ignored without a word.
+void checkDuplicates(const YAML::Node& n, const std::string& source, const std::string& path) {
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      const std::string dotted = path.empty() ? k : path + "." + k;
+      auto [it, fresh] = seen.emplace(k, kv.first.Mark());
+      if (!fresh)
+        throw ConfigError(at(source, kv.first.Mark()) + ": duplicate key '" + dotted + "' (first given at line " +
+                          std::to_string(it->second.line + 1) + "); each key may appear once");
+      checkDuplicates(kv.second, source, dotted);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) checkDuplicates(n[i], source, path + "[" + std::to_string(i) + "]");
+  }
+}
+}  // namespace
+
+YAML::Node parseYaml(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(at(source, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+  if (docs.size() > 1)
+    throw ConfigError(at(source, docs[1].Mark()) + ": a second YAML document ('---'); a " +
+                      "file holds one (the first starts at line " + std::to_string(docs[0].Mark().line + 1) + ")");
+  if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
+  checkDuplicates(docs[0], source, "");
+  return docs[0];
+}
+
+YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError(path + ": cannot open " + what + " (no such file)");
+  if (fs::is_directory(st)) throw ConfigError(path + ": is a directory, not a " + what + " (a YAML file)");
+  if (!fs::is_regular_file(st))
+    throw ConfigError(path + ": is not a regular file (a device or a pipe?); a " + what + " is a YAML file");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxYamlBytes)
+    throw ConfigError(path + ": " + std::to_string(size) + " bytes; a " + what + " is a small YAML file (at most " +
+                      std::to_string(kMaxYamlBytes >> 20) + " MiB)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open " + what + " (not readable)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.find('\0') != std::string::npos)
+    throw ConfigError(path + ": holds binary data (a NUL byte); a " + what + " is a YAML text file");
+  return parseYaml(text, path);
+}
+
+}  // namespace vantage
