@@ -11,8 +11,14 @@ add_library(vantage_test_nosymbol MODULE test_plugins/nosymbol/nosymbol.cpp)
 set_target_properties(vantage_test_nosymbol PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_ROOT}/nosymbol)
 
 # A plugin exported under the wrong role must not compile (the export macro's static_assert).
+# Headers only, no link to vantage_core: building this target must never rebuild (and relink,
+# under running tests) the libraries the other tests load.
 add_library(vantage_test_wrong_role OBJECT EXCLUDE_FROM_ALL test_plugins/wrong_role/wrong_role.cpp)
-target_link_libraries(vantage_test_wrong_role PRIVATE vantage_core)
+target_include_directories(vantage_test_wrong_role PRIVATE
+  $<TARGET_PROPERTY:vantage_core,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(vantage_test_wrong_role PRIVATE
+  $<TARGET_PROPERTY:vantage_core,INTERFACE_COMPILE_DEFINITIONS>)
+target_compile_features(vantage_test_wrong_role PRIVATE cxx_std_17)
 add_test(NAME plugin.ExportedUnderTheWrongRoleDoesNotCompile
   COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target vantage_test_wrong_role)
 set_tests_properties(plugin.ExportedUnderTheWrongRoleDoesNotCompile PROPERTIES LABELS unit

@@ -76,6 +76,19 @@ double surfaceCoverage(const std::vector<Eigen::Vector3f>& gt, const std::vector
   return double(std::count_if(d.begin(), d.end(), [&](double x) { return x <= radius; })) / double(gt.size());
 }
 
+std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& pts, double radius,
+                        std::vector<char>& covered) {
+  covered.resize(gt.size(), 0);
+  std::vector<Eigen::Vector3f> open;
+  std::vector<std::size_t> open_index;
+  for (std::size_t i = 0; i < gt.size(); ++i)
+    if (!covered[i]) open.push_back(gt[i]), open_index.push_back(i);
+  const auto d = nearestDistances(open, pts);
+  for (std::size_t k = 0; k < d.size(); ++k)
+    if (d[k] <= radius) covered[open_index[k]] = 1;
+  return std::size_t(std::count(covered.begin(), covered.end(), char(1)));
+}
+
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& model,
                                     double radius) {
   SurfaceMetrics m;

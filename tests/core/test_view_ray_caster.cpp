@@ -57,7 +57,7 @@ TEST_P(EngineEquality, FastEqualsReference) {
   std::mt19937 rng(2024);
   double worst = 0.0;
   int edge_cases = 0, compared = 0;
-  for (int m = 0; m < 4; ++m) {
+  for (int m = 0; m < (test::kSanitized ? 1 : 4); ++m) {
     WorldModel map;
     randomMap(map, rng);
     test::ContextSpec spec;

@@ -13,6 +13,21 @@
 
 namespace vantage::test {
 
+/// True in the sanitizer build (scripts/sanitize), where code runs 5-20x slower: the heaviest
+/// numerical tests use a smaller sample there (the Release build runs them in full), since that
+/// job looks for memory and undefined-behaviour errors, not for numerical coverage.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// The registry over the build's plugin folder (the plugins a user gets).
 const PluginRegistry& registry();
 

@@ -23,6 +23,11 @@ struct SurfaceMetrics {
 /// Share of `ground_truth` samples that have a point of `points` within `radius_m`.
 double surfaceCoverage(const std::vector<Eigen::Vector3f>& ground_truth, const std::vector<Eigen::Vector3f>& points,
                        double radius_m);
+/// Marks the `ground_truth` samples that have a point of `points` within `radius_m` in
+/// `covered` (one flag per sample, sized on first use); returns how many are marked in all.
+/// Coverage of clouds that come in batches, without keeping the earlier batches.
+std::size_t markCovered(const std::vector<Eigen::Vector3f>& ground_truth, const std::vector<Eigen::Vector3f>& points,
+                        double radius_m, std::vector<char>& covered);
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& ground_truth,
                                     const std::vector<Eigen::Vector3f>& model, double radius_m);
 

@@ -83,7 +83,8 @@ class GroundTruthEvaluation {
   const sim::Scene& scene_;
   Box3d near_target_;
   double resolution_m_;
-  std::vector<Eigen::Vector3f> samples_, seen_;
+  std::vector<Eigen::Vector3f> samples_;
+  std::vector<char> covered_;  // per sample: a captured point came within one voxel
 };
 /// Per cloud: the modeller's outcome and, where the true pose is known, the translation and
 /// rotation errors of the prior and of the refined pose.

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <nanoflann.hpp>
 
 #include "vantage/context.hpp"
 #include "vantage/io.hpp"
@@ -50,6 +51,46 @@ Cloud::Ptr crop(const Cloud::Ptr& in, const Box3d& box) {
   cb.filter(*out);
   return out;
 }
+
+// PCL's k-d tree search with nanoflann behind it. PCL's own (FLANN) enters an OpenMP parallel
+// region for every single query; over a GICP's correspondence and covariance searches that
+// overhead was half the modeller's time.
+class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
+ public:
+  NanoflannSearch() : pcl::search::KdTree<pcl::PointXYZ>(true) {}
+  void setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices = IndicesConstPtr()) override {
+    if (indices) throw std::logic_error("NanoflannSearch: index subsets are not supported");
+    input_ = cloud;
+    adaptor_.cloud = cloud.get();
+    index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    index_->buildIndex();
+  }
+  int nearestKSearch(const pcl::PointXYZ& p, int k, pcl::Indices& idx, std::vector<float>& d2) const override {
+    idx.resize(std::size_t(k));
+    d2.resize(std::size_t(k));
+    const std::size_t n = index_->knnSearch(p.data, std::size_t(k), idx.data(), d2.data());
+    idx.resize(n);
+    d2.resize(n);
+    return int(n);
+  }
+  int radiusSearch(const pcl::PointXYZ&, double, pcl::Indices&, std::vector<float>&, unsigned int) const override {
+    throw std::logic_error("NanoflannSearch: radius search is not used by GICP");
+  }
+
+ private:
+  struct Adaptor {
+    const Cloud* cloud = nullptr;
+    std::size_t kdtree_get_point_count() const { return cloud->size(); }
+    float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*cloud)[i].data[d]; }
+    template <class B>
+    bool kdtree_get_bbox(B&) const {
+      return false;
+    }
+  };
+  using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3, int>;
+  Adaptor adaptor_;
+  std::unique_ptr<Index> index_;
+};
 
 double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 
@@ -206,6 +247,8 @@ class PoseIcp : public Modeler {
   void setup(Icp& icp, const Cloud::Ptr& source, const Cloud::Ptr& target) const {
     icp.setInputSource(source);
     icp.setInputTarget(target);
+    icp.setSearchMethodSource(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new NanoflannSearch));
+    icp.setSearchMethodTarget(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new NanoflannSearch));
     icp.setMaxCorrespondenceDistance(max_corr_);
     icp.setMaximumIterations(max_iter_);
     icp.setTransformationEpsilon(1e-8);

@@ -7,6 +7,9 @@
 
 namespace vantage {
 
+/// OctoMap's key of the cell whose low corner is the origin (2^15 for its 16-level trees).
+inline constexpr int kOctoMapKeyOffset = 1 << 15;
+
 template <class Kernel>
 double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
                                          RayCastStats* stats) const {
@@ -33,8 +36,14 @@ double ViewRayCaster::scoreViewReference(const WorldModel& map, const View& view
     const OccupancyGrid& g = grid_;  // only to name cells by their snapshot index
     bool stopped = false;
     for (const octomap::OcTreeKey& k : keys) {
-      const octomap::point3d c = tree.keyToCoord(k);
-      const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+      // The centre in double from the key (OctoMap's keyToCoord rounds it to float): a cell's
+      // faces then sit on the same doubles for every compiler, and so do the entry and exit
+      // distances that decide whether a touch counts (under clang the float centre moved them by
+      // ~1e-8 m, past the tolerance below, and the reference scored 6,800 extra cells).
+      const Eigen::Vector3d centre =
+          (Eigen::Vector3d(static_cast<double>(k[0]), static_cast<double>(k[1]), static_cast<double>(k[2])) -
+           Eigen::Vector3d::Constant(double(kOctoMapKeyOffset) - 0.5)) *
+          res;
       const octomap::OcTreeNode* n = tree.search(k);
       const float p = n ? float(n->getOccupancy()) : 0.5f;
       if (stats) ++stats->voxel_steps;
