@@ -237,6 +237,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   bench_eval->add_option("--reference-views", bench_opt.reference_subset, "views of the sweep the reference scores")
       ->check(CLI::Range(1, 1000000));
+  auto* bench_mission =
+      bench->add_subcommand("mission", "one mission repeated in this process: median wall time per stage");
+  BenchMissionOptions bench_mission_opt;
+  bench_mission->add_option("config", bench_mission_opt.config, "mission config")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  bench_mission->add_option("--repeats", bench_mission_opt.repeats, "runs; the report gives medians")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_mission->add_flag("--json", bench_json, "machine-readable output");
 
   try {
     app.parse(argc, argv);
@@ -271,6 +281,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     PluginRegistry registry(searchPath(plugin_dirs));
+    if (*bench_mission) {
+      const BenchMissionResult r = benchMission(bench_mission_opt, registry);
+      std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
+      return 0;
+    }
     // A broken library costs only its own plugins: name it, keep the others working.
     for (const auto& p : registry.problems()) spdlog::warn("skipped plugin library '{}': {}", p.library, p.error);
     if (*sweep) {

@@ -1,8 +1,11 @@
 #include "vantage/yaml_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <string_view>
 
 #include "vantage/errors.hpp"
 
@@ -33,10 +36,37 @@ void checkDuplicates(const YAML::Node& n, const std::string& source, const std::
     for (std::size_t i = 0; i < n.size(); ++i) checkDuplicates(n[i], source, path + "[" + std::to_string(i) + "]");
   }
 }
+// yaml-cpp 0.7 (Debian 12) never returns from a document whose first token is ',' (found by
+// fuzz_config: ",target" spun at 100 % CPU while its memory grew). Refused before parsing.
+void refuseLeadingComma(const std::string& text, const std::string& source) {
+  bool at_document_start = true;
+  std::size_t line = 0, pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a UTF-8 byte order mark
+  while (pos <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    std::string_view l(text.data() + pos, end - pos);
+    std::size_t col = 0;
+    if (l.substr(0, 3) == "---" || l.substr(0, 3) == "...") {
+      at_document_start = true;
+      col = 3;
+    } else if (at_document_start && !l.empty() && l[0] == '%') {
+      col = l.size();  // a directive
+    }
+    if (at_document_start) {
+      while (col < l.size() && (l[col] == ' ' || l[col] == '\t' || l[col] == '\r')) ++col;
+      if (col < l.size() && l[col] == ',')
+        throw ConfigError(source + ":" + std::to_string(line + 1) + ":" + std::to_string(col + 1) +
+                          ": YAML syntax error: a document cannot start with ','");
+      if (col < l.size() && l[col] != '#') at_document_start = false;
+    }
+    ++line;
+    pos = end + 1;
+  }
+}
 }  // namespace
 
 YAML::Node parseYaml(const std::string& text, const std::string& source) {
   std::vector<YAML::Node> docs;
+  refuseLeadingComma(text, source);
   try {
     docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {

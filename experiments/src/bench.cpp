@@ -1,15 +1,24 @@
 #include "vantage/experiments/bench.hpp"
 
 #include <octomap/OcTree.h>
+#include <stdlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
+#include <tuple>
 
 #include "vantage/capture.hpp"
+#include "vantage/config.hpp"
+#include "vantage/errors.hpp"
 #include "vantage/information.hpp"
+#include "vantage/mission.hpp"
 #include "vantage/parallel.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/scene.hpp"
@@ -177,6 +186,93 @@ std::string toText(const BenchEvalResult& r) {
                 r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff, r.cloud_points, r.map_update_octomap_s,
                 r.map_update_s, r.map_update_octomap_s / r.map_update_s, r.map_update_same ? "yes" : "NO");
   return buf;
+}
+
+BenchMissionResult benchMission(const BenchMissionOptions& opt, const PluginRegistry& registry) {
+  if (opt.repeats < 1) throw ConfigError("bench mission: --repeats must be at least 1");
+  const MissionConfig cfg = loadConfig(opt.config, registry);
+  BenchMissionResult r;
+  r.config = opt.config;
+  r.mission = cfg.name;
+  r.seed = cfg.seed;
+  r.repeats = opt.repeats;
+  char tmpl[] = "/tmp/vantage-bench-mission.XXXXXX";
+  if (!::mkdtemp(tmpl)) throw Error("bench mission: cannot create a scratch folder in /tmp");
+  const std::string scratch = tmpl;
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<std::string> order;
+  std::optional<std::tuple<std::size_t, std::size_t, std::optional<double>, std::optional<double>>> first;
+  try {
+    for (int k = 0; k < opt.repeats; ++k) {
+      RunOptions ro;
+      ro.out_dir = scratch + "/run";
+      ro.overwrite = true;
+      const MissionSummary s = runMission(cfg, registry, ro);
+      r.totals_s.push_back(s.wall_time_s);
+      for (const auto& [stage, sec] : s.stage_seconds) {
+        if (!stages.count(stage)) order.push_back(stage);
+        stages[stage].push_back(sec);
+      }
+      const auto figures =
+          std::make_tuple(s.views_evaluated, s.unknown_cells_final, s.model_chamfer_m, s.surface_coverage);
+      if (!first) {
+        first = figures;
+        r.status = toString(s.status);
+        r.chamfer_m = s.model_chamfer_m.value_or(-1);
+        r.coverage = s.surface_coverage.value_or(-1);
+      } else if (figures != *first) {
+        r.same_numbers = false;
+      }
+    }
+  } catch (...) {
+    std::filesystem::remove_all(scratch);
+    throw;
+  }
+  std::filesystem::remove_all(scratch);
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  for (const auto& stage : order) r.median_stage_s.emplace_back(stage, median(stages[stage]));
+  r.median_total_s = median(r.totals_s);
+  return r;
+}
+
+std::string toJson(const BenchMissionResult& r) {
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& [stage, sec] : r.median_stage_s) stages[stage] = sec;
+  nlohmann::json j{{"config", r.config},
+                   {"mission", r.mission},
+                   {"seed", r.seed},
+                   {"repeats", r.repeats},
+                   {"totals_s", r.totals_s},
+                   {"median_total_s", r.median_total_s},
+                   {"median_stage_s", stages},
+                   {"same_numbers", r.same_numbers},
+                   {"status", r.status},
+                   {"model_chamfer_m", r.chamfer_m},
+                   {"surface_coverage", r.coverage}};
+  return j.dump(2);
+}
+
+std::string toText(const BenchMissionResult& r) {
+  std::string out = "mission '" + r.mission + "' (" + r.config + ", seed " + std::to_string(r.seed) + "), " +
+                    std::to_string(r.repeats) + " run(s) in this process\n";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "  median wall time : %.2f s (runs:", r.median_total_s);
+  out += buf;
+  for (double t : r.totals_s) std::snprintf(buf, sizeof buf, " %.2f", t), out += buf;
+  out += ")\n  median per stage :\n";
+  for (const auto& [stage, sec] : r.median_stage_s) {
+    if (stage == "total") continue;
+    std::snprintf(buf, sizeof buf, "    %-12s %7.3f s  (%4.1f %%)\n", stage.c_str(), sec,
+                  r.median_total_s > 0 ? 100.0 * sec / r.median_total_s : 0.0);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "  status %s, model chamfer %.2f mm, coverage %.3f, same numbers every run: %s\n",
+                r.status.c_str(), 1e3 * r.chamfer_m, r.coverage, r.same_numbers ? "yes" : "NO");
+  out += buf;
+  return out;
 }
 
 }  // namespace vantage::experiments

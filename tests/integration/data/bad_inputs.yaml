@@ -57,6 +57,20 @@ cases:
   expect: ["c.yaml:3:1: a second YAML document"]
   means: the file holds several YAML documents (separated by ---); only one would be read
   fix: keep one document per config file
+- name: config_starts_with_comma
+  files: {c.yaml: "# a config\n,target\n"}
+  args: validate {dir}/c.yaml
+  exit: 2
+  expect: ["c.yaml:2:1: YAML syntax error: a document cannot start with ','"]
+  means: the first token of the document is a comma (yaml-cpp 0.7 would never return on it; found by fuzzing)
+  fix: delete the comma, or quote the value
+- name: sweep_starts_with_comma
+  files: {s.yaml: ",\n"}
+  args: sweep {dir}/s.yaml --out {dir}/o
+  exit: 2
+  expect: ["s.yaml:1:1: YAML syntax error: a document cannot start with ','"]
+  means: the sweep file's first token is a comma
+  fix: delete the comma
 - name: config_duplicate_top_key
   files: {c.yaml: "seed: 1\nname: a\nseed: 7\n"}
   args: validate {dir}/c.yaml

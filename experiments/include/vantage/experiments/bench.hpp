@@ -2,6 +2,12 @@
 // `vantage bench eval`: the view-evaluation benchmark of docs/performance.md.
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
+
+namespace vantage {
+class PluginRegistry;
+}
 
 namespace vantage::experiments {
 
@@ -30,6 +36,29 @@ struct BenchEvalResult {
 };
 
 BenchEvalResult benchEval(const BenchEvalOptions& options);
+
+/// `vantage bench mission`: one mission run `repeats` times in this process, outputs written to
+/// a scratch folder (writing is a stage too), wall time per stage as the median over the runs.
+struct BenchMissionOptions {
+  std::string config = "configs/thesis.yaml";
+  int repeats = 3;
+};
+
+struct BenchMissionResult {
+  std::string config, mission;
+  std::uint64_t seed = 0;
+  int repeats = 0;
+  std::vector<double> totals_s;                                ///< per run
+  std::vector<std::pair<std::string, double>> median_stage_s;  ///< stage -> median seconds
+  double median_total_s = 0;
+  bool same_numbers = true;  ///< every run gave the same summary figures (determinism)
+  double chamfer_m = -1, coverage = -1;
+  std::string status;
+};
+
+BenchMissionResult benchMission(const BenchMissionOptions& options, const vantage::PluginRegistry& registry);
+std::string toJson(const BenchMissionResult& r);
+std::string toText(const BenchMissionResult& r);
 std::string toJson(const BenchEvalResult& r);
 std::string toText(const BenchEvalResult& r);
 
