@@ -72,8 +72,8 @@ std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t co
 
 double surfaceCoverage(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& pts, double radius) {
   if (gt.empty()) return 0.0;
-  const auto d = nearestDistances(gt, pts);
-  return double(std::count_if(d.begin(), d.end(), [&](double x) { return x <= radius; })) / double(gt.size());
+  std::vector<char> covered;
+  return double(markCovered(gt, pts, radius, covered)) / double(gt.size());
 }
 
 std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& pts, double radius,

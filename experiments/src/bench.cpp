@@ -264,7 +264,6 @@ std::string toText(const BenchMissionResult& r) {
   for (double t : r.totals_s) std::snprintf(buf, sizeof buf, " %.2f", t), out += buf;
   out += ")\n  median per stage :\n";
   for (const auto& [stage, sec] : r.median_stage_s) {
-    if (stage == "total") continue;
     std::snprintf(buf, sizeof buf, "    %-12s %7.3f s  (%4.1f %%)\n", stage.c_str(), sec,
                   r.median_total_s > 0 ? 100.0 * sec / r.median_total_s : 0.0);
     out += buf;

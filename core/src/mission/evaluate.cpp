@@ -19,11 +19,11 @@ GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const Targ
 double GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses) {
   // Only this batch's points are searched: a sample once covered stays covered, so the cost
   // grows with the new clouds, not with everything captured so far.
+  if (samples_.empty()) return 0.0;
   std::vector<Eigen::Vector3f> near;
   for (std::size_t k = 0; k < captures.size() && k < true_poses.size(); ++k)
     for (const auto& p : toWorld(captures[k].points_camera, true_poses[k]))
       if (near_target_.contains(p.cast<double>())) near.push_back(p);
-  if (samples_.empty()) return 0.0;
   return double(markCovered(samples_, near, resolution_m_, covered_)) / double(samples_.size());
 }
 
