@@ -29,6 +29,11 @@ TEST(Mesh, LoadsEveryFormatAndRejectsBadFiles) {
     // The unit right tetrahedron: three right triangles of 1/2 and one of sqrt(3)/2.
     EXPECT_NEAR(m.area(), 1.5 + std::sqrt(3.0) / 2, 1e-5) << f;
   }
+  // A quad among triangles is split in two: a unit square base (area 1) and four sides of
+  // slant height sqrt(1.25) (area sqrt(1.25)/2 each).
+  const Mesh p = loadMesh(data + "pyramid_quad_base.ply");
+  EXPECT_EQ(p.triangles.size(), 6u);
+  EXPECT_NEAR(p.area(), 1.0 + 2 * std::sqrt(1.25), 1e-5);
 }
 
 // Broken files are refused with the file named, before Assimp can crash, spin or allocate what
@@ -55,7 +60,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadMesh{"broken.ply", "declares 100000000 vertex, which need at least 800000000 bytes"},
                       BadMesh{"header_cut.ply", "the PLY header has no 'end_header'"},
                       BadMesh{"truncated_binary.ply", "is out of range"}, BadMesh{"bad_index.ply", "is out of range"},
-                      BadMesh{"truncated.stl", "declares 1000 triangles"}, BadMesh{"points_only.ply", "no faces"}),
+                      BadMesh{"truncated.stl", "declares 1000 triangles"}, BadMesh{"points_only.ply", "no faces"},
+                      BadMesh{"faces_cut_short.ply", "a face has no vertices"}),
     [](const ::testing::TestParamInfo<BadMesh>& i) {
       std::string n = i.param.file;
       for (auto& c : n)

@@ -283,11 +283,30 @@ Mesh loadMesh(const std::string& path) {
   Assimp::Importer importer;
   // ValidateDataStructure rejects what a parser let through (indices out of range, ...) before
   // the other steps work on it.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                                     aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-    throw IoError("cannot read mesh '" + path + "': " + importer.GetErrorString() +
-                  " (supported: PLY, OBJ, OFF, STL and the other formats Assimp reads)");
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  const auto unreadable = [&] {
+    return IoError("cannot read mesh '" + path + "': " + importer.GetErrorString() +
+                   " (supported: PLY, OBJ, OFF, STL and the other formats Assimp reads)");
+  };
+  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) throw unreadable();
+  // Assimp's PLY reader can leave a mesh's primitive types disagreeing with its faces (a face list
+  // of mixed sizes), and Triangulate then aborts the process on an assertion (found by fuzzing).
+  // The types are recomputed from the faces before the remaining steps run.
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    aiMesh* am = scene->mMeshes[k];
+    unsigned types = 0;
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const unsigned n = am->mFaces[f].mNumIndices;
+      if (n == 0) broken(path, "a face has no vertices");
+      types |= n == 1   ? aiPrimitiveType_POINT
+               : n == 2 ? aiPrimitiveType_LINE
+               : n == 3 ? aiPrimitiveType_TRIANGLE
+                        : aiPrimitiveType_POLYGON;
+    }
+    am->mPrimitiveTypes = types;
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode) throw unreadable();
   Mesh m;
   collect(scene, scene->mRootNode, aiMatrix4x4(), m);
   if (m.triangles.empty()) throw IoError("mesh '" + path + "' contains no triangles");
