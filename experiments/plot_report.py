@@ -1,4 +1,4 @@
-"""Plots of a sweep report (called by `vantage report`): coverage and unknown cells against the
+"""Plots of a sweep report (called by `vantage report`): recall at 5 mm and unknown cells against the
 views and against the path length, one line per group, mean with a +-1 sd band."""
 import csv
 import json
@@ -23,7 +23,7 @@ def label(g):
     return ", ".join(f"{k}={v}" for k, v in p.items()) or g
 
 
-for y, name in (("coverage", "surface coverage"), ("unknown", "unknown target cells")):
+for y, name in (("recall_5mm", "surface recall at 5 mm (main clouds)"), ("unknown", "unknown target cells")):
     for x, xname, fname in (("view", "views", "vs_views"), ("path_mean", "path length (m)", "vs_path")):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for g, pts in sorted(rows.items()):

@@ -117,11 +117,14 @@ curves = defaultdict(lambda: defaultdict(list))
 for run_id, params, _ in runs("n_views"):
     n = int(params["initializer.n"])
     its = iterations("n_views", run_id)
-    by_n[n].append(float(its[-1]["unknown_after"]))
+    # The thesis' Table 5.3 is its row #4: the unknown cells before the 5th view.
+    if len(its) >= 5:
+        by_n[n].append(float(its[4]["unknown_before"]))
     for r in its:
         curves[n][int(r["iteration"]) + 1].append(float(r["unknown_after"]))
-md.append("\n## Table 5.3 — number of initial views n (hill climbing, unknown cells after 5 views)\n\n"
-          "| n | seeds | unknown after 5 views | thesis |\n|---|---|---|---|")
+md.append("\n## Table 5.3 — number of initial views n (hill climbing, unknown cells after 4 views, "
+          "before the 5th: the thesis' row #4)\n\n"
+          "| n | seeds | unknown after 4 views | thesis |\n|---|---|---|---|")
 for n in sorted(by_n, reverse=True):
     md.append(f"| {n} | {len(by_n[n])} | {ms(by_n[n])} | {THESIS_53.get(n, '')} |")
 fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -137,29 +140,39 @@ fig.tight_layout()
 fig.savefig(out / "fig6_2_n_views.png", dpi=110)
 plt.close(fig)
 
-# Tables 5.4-5.5: the cage.
-md.append("\n## Tables 5.4–5.5 — the cage (n = 12, 3 main clouds, GPS-like positioning)\n\n"
-          "| object | seeds | help clouds | main clouds | flight time (s) | coverage | Chamfer (mm) | "
-          "registration error prior → GICP (mm) | registered | thesis: help clouds, flight time |\n"
-          "|---|---|---|---|---|---|---|---|---|---|")
+# Tables 5.4-5.5: the cage, under motion capture as the thesis flew it (appendix B), and under the
+# GPS-like model as an extra condition.
 cage = defaultdict(list)
 for run_id, params, _ in runs("cage"):
-    cage[params.get("variant", "?")].append(summary("cage", run_id))
-registered_objects = 0
-for obj in ("cereal", "extinguisher", "head", "dinos", "router"):
-    ss = cage.get(obj, [])
-    if not ss:
-        continue
-    prior = [st.mean(r["prior_error_m"] for r in s["registration"]) * 1000 for s in ss if s["registration"]]
-    refined = [st.mean(r["refined_error_m"] for r in s["registration"]) * 1000 for s in ss if s["registration"]]
-    # Registered: GICP lowered the pose error and the model lies within 1.5 cm of the truth.
-    ok = sum(1 for s, p, q in zip(ss, prior, refined) if q < p and s["model"]["chamfer_m"] < 0.015)
-    registered_objects += ok == len(ss)
-    md.append(f"| {obj} | {len(ss)} | {ms([s['help_clouds'] for s in ss], 1)} | {ms([s['main_clouds'] for s in ss], 1)} | "
-              f"{ms([s['flight_time_s'] for s in ss])} | {ms([100 * s['surface_coverage'] for s in ss], 1)} % | "
-              f"{ms([1000 * s['model']['chamfer_m'] for s in ss], 1)} | {ms(prior, 1)} → {ms(refined, 1)} | "
-              f"{ok}/{len(ss)} | {THESIS_54[obj][0]}, {THESIS_54[obj][1]} s |")
-md.append(f"\nObjects registered in every seed: {registered_objects} of 5 (thesis: 3 of 5 registered with SIFT).\n")
+    cage[(params.get("variant", "?"), params.get("executor.positioning", "gps"))].append(summary("cage", run_id))
+for positioning, title in (("mocap", "motion-capture positioning (1 mm, 0.1°), as the thesis flew"),
+                           ("gps", "GPS-like positioning (3 cm, 1°), beyond the thesis")):
+    md.append(f"\n## Tables 5.4–5.5 — the cage (n = 12, 3 main clouds, {title})\n\n"
+              "| object | seeds | help clouds | main clouds | flight time (s) | F-score 5 mm (main clouds) | "
+              "lenient coverage | Chamfer (mm) | model F-score 5 mm | pose error prior → GICP (mm) | "
+              "(deg) | Chamfer ≤ 15 mm | thesis: help clouds, flight time |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    goal_objects = 0
+    for obj in ("cereal", "extinguisher", "head", "dinos", "router"):
+        ss = cage.get((obj, positioning), [])
+        if not ss:
+            continue
+        prior = [1000 * s["pose_error"]["prior_m"] for s in ss]
+        refined = [1000 * s["pose_error"]["refined_m"] for s in ss]
+        prior_deg = [s["pose_error"]["prior_deg"] for s in ss]
+        refined_deg = [s["pose_error"]["refined_deg"] for s in ss]
+        ok = sum(1 for s in ss if s["model"]["chamfer_m"] <= 0.015)
+        goal_objects += ok >= 4
+        md.append(f"| {obj} | {len(ss)} | {ms([s['help_clouds'] for s in ss], 1)} | "
+                  f"{ms([s['main_clouds'] for s in ss], 1)} | {ms([s['flight_time_s'] for s in ss])} | "
+                  f"{ms([100 * s['views']['fscore_5mm'] for s in ss], 1)} % | "
+                  f"{ms([100 * s['lenient_coverage'] for s in ss], 1)} % | "
+                  f"{ms([1000 * s['model']['chamfer_m'] for s in ss], 1)} | "
+                  f"{ms([100 * s['model']['fscore_5mm'] for s in ss], 1)} % | {ms(prior, 1)} → {ms(refined, 1)} | "
+                  f"{ms(prior_deg, 2)} → {ms(refined_deg, 2)} | {ok}/{len(ss)} | "
+                  f"{THESIS_54[obj][0]}, {THESIS_54[obj][1]} s |")
+    md.append(f"\nObjects with a model Chamfer ≤ 15 mm in at least 4 of 5 seeds: {goal_objects} of 5 "
+              "(thesis: 3 of 5 objects registered with SIFT).\n")
 
 # Ablation beyond the thesis.
 abl = defaultdict(lambda: defaultdict(list))
@@ -169,14 +182,17 @@ for run_id, params, _ in runs("ablation"):
     s = summary("ablation", run_id)
     final[v].append(s)
     for r in iterations("ablation", run_id):
-        abl[v][int(r["iteration"]) + 1].append((float(r["unknown_after"]), float(r["coverage"])))
+        abl[v][int(r["iteration"]) + 1].append((float(r["unknown_after"]), float(r["recall_5mm"])))
 md.append("\n## Ablation beyond the thesis (validation scene, 5 views)\n\n"
-          "| variant | seeds | unknown after 5 views | coverage | Chamfer (mm) | views evaluated | path (m) |\n"
-          "|---|---|---|---|---|---|---|")
+          "| variant | seeds | unknown after 5 views | F-score 5 mm (main clouds) | recall 5 mm | lenient coverage | "
+          "Chamfer (mm) | views evaluated | path (m) |\n"
+          "|---|---|---|---|---|---|---|---|---|")
 for v in sorted(final):
     ss = final[v]
     md.append(f"| {v} | {len(ss)} | {ms([s['unknown_cells_final'] for s in ss])} | "
-              f"{ms([100 * s['surface_coverage'] for s in ss], 1)} % | {ms([1000 * s['model']['chamfer_m'] for s in ss], 1)} | "
+              f"{ms([100 * s['views']['fscore_5mm'] for s in ss], 1)} % | "
+              f"{ms([100 * s['views']['recall_5mm'] for s in ss], 1)} % | "
+              f"{ms([100 * s['lenient_coverage'] for s in ss], 1)} % | {ms([1000 * s['model']['chamfer_m'] for s in ss], 1)} | "
               f"{ms([s['views_evaluated'] for s in ss])} | {ms([s['path_length_m'] for s in ss], 2)} |")
 fig, axes = plt.subplots(1, 2, figsize=(11, 4))
 for v in sorted(abl):
@@ -184,7 +200,7 @@ for v in sorted(abl):
     axes[0].plot(ks, [st.mean(x[0] for x in abl[v][k]) for k in ks], marker="o", label=v)
     axes[1].plot(ks, [st.mean(x[1] for x in abl[v][k]) for k in ks], marker="o", label=v)
 axes[0].set_ylabel("unknown cells in the target")
-axes[1].set_ylabel("surface coverage")
+axes[1].set_ylabel("surface recall at 5 mm (main clouds)")
 for ax in axes:
     ax.set_xlabel("views flown")
     ax.grid(alpha=0.3)

@@ -1,5 +1,6 @@
-# Thesis Tables 5.4-5.5: the five objects in the cage, n = 12, three main clouds, GPS-like
-# positioning: help and main clouds, flight time, coverage and Chamfer distance of the model.
+# Thesis Tables 5.4-5.5: the five objects in the cage, n = 12, three main clouds, under motion
+# capture as the thesis flew (appendix B) and under the GPS-like model: help and main clouds,
+# flight time, F-scores, the model's Chamfer distance and the pose errors before and after GICP.
 name: cage
 base: ../cage_cereal.yaml
 set:
@@ -7,6 +8,8 @@ set:
   output.save_views: false
   output.save_map: false
 seeds: {count: 5, start: 1}
+axes:
+  executor.positioning: [mocap, gps]
 variants:
   - {name: cereal, set: {scene.object: cereal}}
   - {name: extinguisher, set: {scene.object: extinguisher}}

@@ -129,9 +129,11 @@ int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::s
   std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
   std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
               s.target_cells);
-  if (s.surface_coverage)
-    std::printf("  surface coverage     : %.1f %%\n", 100.0 * *s.surface_coverage);
-  else
+  if (s.views_5mm) {
+    std::printf("  main clouds at 5 mm  : F-score %.1f %% (precision %.1f %%, recall %.1f %%)\n",
+                100.0 * s.views_5mm->fscore, 100.0 * s.views_5mm->precision, 100.0 * s.views_5mm->recall);
+    std::printf("  lenient coverage     : %.1f %% (any cloud within a voxel)\n", 100.0 * *s.lenient_coverage);
+  } else
     std::printf("  ground truth         : none (%s)\n", s.no_ground_truth.c_str());
   std::printf("  main / help clouds   : %zu / %zu\n", s.main_clouds, s.help_clouds);
   std::printf("  views evaluated      : %zu\n", s.views_evaluated);
@@ -139,6 +141,10 @@ int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::s
   if (s.model_chamfer_m)
     std::printf("  model chamfer        : %.1f mm (accuracy %.1f mm, completeness %.1f mm)\n",
                 1000 * *s.model_chamfer_m, 1000 * *s.model_accuracy_m, 1000 * *s.model_completeness_m);
+  if (s.model_5mm) std::printf("  model F-score 5 mm   : %.1f %%\n", 100.0 * s.model_5mm->fscore);
+  if (s.prior_error_m)
+    std::printf("  pose error           : %.1f mm / %.2f deg estimated -> %.1f mm / %.2f deg registered\n",
+                1000 * *s.prior_error_m, *s.prior_error_deg, 1000 * *s.refined_error_m, *s.refined_error_deg);
   std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
   if (s.status == MissionStatus::Interrupted) {
     std::printf("  interrupted          : %s\n", s.reason.c_str());

@@ -89,6 +89,25 @@ std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vecto
   return std::size_t(std::count(covered.begin(), covered.end(), char(1)));
 }
 
+FScoreAccumulator::FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples,
+                                     double threshold_m)
+    : scene_(&scene), samples_(&surface_samples), threshold_m_(threshold_m) {}
+
+void FScoreAccumulator::add(const std::vector<Eigen::Vector3f>& points) {
+  points_ += points.size();
+  for (const auto& p : points)
+    if (scene_->distanceToSurface(p, threshold_m_) <= threshold_m_) ++precise_;
+  recalled_ = markCovered(*samples_, points, threshold_m_, covered_);
+}
+
+FScore FScoreAccumulator::result() const {
+  FScore f;
+  if (points_ > 0) f.precision = double(precise_) / double(points_);
+  if (!samples_->empty()) f.recall = double(recalled_) / double(samples_->size());
+  if (f.precision + f.recall > 0) f.fscore = 2 * f.precision * f.recall / (f.precision + f.recall);
+  return f;
+}
+
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& model,
                                     double radius) {
   SurfaceMetrics m;

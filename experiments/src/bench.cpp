@@ -213,13 +213,13 @@ BenchMissionResult benchMission(const BenchMissionOptions& opt, const PluginRegi
         if (!stages.count(stage)) order.push_back(stage);
         stages[stage].push_back(sec);
       }
-      const auto figures =
-          std::make_tuple(s.views_evaluated, s.unknown_cells_final, s.model_chamfer_m, s.surface_coverage);
+      const std::optional<double> fscore = s.views_5mm ? std::optional<double>(s.views_5mm->fscore) : std::nullopt;
+      const auto figures = std::make_tuple(s.views_evaluated, s.unknown_cells_final, s.model_chamfer_m, fscore);
       if (!first) {
         first = figures;
         r.status = toString(s.status);
         r.chamfer_m = s.model_chamfer_m.value_or(-1);
-        r.coverage = s.surface_coverage.value_or(-1);
+        r.fscore_5mm = fscore.value_or(-1);
       } else if (figures != *first) {
         r.same_numbers = false;
       }
@@ -251,7 +251,7 @@ std::string toJson(const BenchMissionResult& r) {
                    {"same_numbers", r.same_numbers},
                    {"status", r.status},
                    {"model_chamfer_m", r.chamfer_m},
-                   {"surface_coverage", r.coverage}};
+                   {"views_fscore_5mm", r.fscore_5mm}};
   return j.dump(2);
 }
 
@@ -268,8 +268,9 @@ std::string toText(const BenchMissionResult& r) {
                   r.median_total_s > 0 ? 100.0 * sec / r.median_total_s : 0.0);
     out += buf;
   }
-  std::snprintf(buf, sizeof buf, "  status %s, model chamfer %.2f mm, coverage %.3f, same numbers every run: %s\n",
-                r.status.c_str(), 1e3 * r.chamfer_m, r.coverage, r.same_numbers ? "yes" : "NO");
+  std::snprintf(buf, sizeof buf,
+                "  status %s, model chamfer %.2f mm, F-score at 5 mm %.3f, same numbers every run: %s\n",
+                r.status.c_str(), 1e3 * r.chamfer_m, r.fscore_5mm, r.same_numbers ? "yes" : "NO");
   out += buf;
   return out;
 }

@@ -25,10 +25,10 @@ namespace {
 struct RunRow {
   std::string id, group;
   std::map<std::string, double> metrics;     // NaN where not measured (no ground truth)
-  std::vector<std::array<double, 4>> curve;  // per view: unknown_after, coverage, cumulative path, views
+  std::vector<std::array<double, 4>> curve;  // per view: unknown_after, recall_5mm, cumulative path, views
 };
 
-// The metrics of the report: the output table's report fields (by column), then coverage_auc.
+// The metrics of the report: the output table's report fields (by column), then recall_5mm_auc.
 std::vector<std::string> reportColumns() {
   std::vector<std::string> c;
   for (const auto& f : summaryFields())
@@ -96,7 +96,7 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
   }
   sqlite3_finalize(st);
   sqlite3_prepare_v2(db,
-                     "SELECT i.run_id, i.unknown_after, i.coverage, i.path_length_m FROM iterations i JOIN runs r ON "
+                     "SELECT i.run_id, i.unknown_after, i.recall_5mm, i.path_length_m FROM iterations i JOIN runs r ON "
                      "r.run_id = i.run_id WHERE r.status = 'success' ORDER BY i.run_id, i.iteration",
                      -1, &st, nullptr);
   std::map<std::string, double> travelled;
@@ -105,8 +105,8 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     const std::string id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     travelled[id] += sqlite3_column_double(st, 3);
     auto& c = curves[id];
-    const double coverage = sqlite3_column_type(st, 2) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(st, 2);
-    c.push_back({sqlite3_column_double(st, 1), coverage, travelled[id], double(c.size() + 1)});
+    const double recall = sqlite3_column_type(st, 2) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(st, 2);
+    c.push_back({sqlite3_column_double(st, 1), recall, travelled[id], double(c.size() + 1)});
   }
   sqlite3_finalize(st);
   sqlite3_close(db);
@@ -135,7 +135,7 @@ std::string writeReport(const std::string& dir, bool plots) {
   std::map<std::string, std::vector<const RunRow*>> groups;
   for (const auto& [id, r] : runs) groups[r.group].push_back(&r);
   std::vector<std::string> metrics = reportColumns();
-  metrics.push_back("coverage_auc");
+  metrics.push_back("recall_5mm_auc");
   std::ostringstream md, csv, curves;
   csv.precision(12);
   curves.precision(12);
@@ -150,7 +150,7 @@ std::string writeReport(const std::string& dir, bool plots) {
   for (std::size_t i = 0; i < axes.size() + 1 + metrics.size(); ++i) md << "---|";
   md << "\n";
   csv << "\n";
-  curves << "group,view,unknown_mean,unknown_sd,coverage_mean,coverage_sd,path_mean,runs\n";
+  curves << "group,view,unknown_mean,unknown_sd,recall_5mm_mean,recall_5mm_sd,path_mean,runs\n";
   int g = 0;
   for (const auto& [key, members] : groups) {
     const nlohmann::json params = nlohmann::json::parse(key);
@@ -166,8 +166,8 @@ std::string writeReport(const std::string& dir, bool plots) {
     for (const auto& m : metrics) {
       std::vector<double> v;
       for (const RunRow* r : members) {
-        if (m == "coverage_auc") {
-          // Area under coverage-vs-views, normalised by the views: the mean coverage over them.
+        if (m == "recall_5mm_auc") {
+          // Area under recall-vs-views, normalised by the views: the mean recall over them.
           double a = 0;
           bool measured = !r->curve.empty();
           for (const auto& c : r->curve) measured = measured && !std::isnan(c[1]), a += c[1];
@@ -208,8 +208,10 @@ std::string writeReport(const std::string& dir, bool plots) {
   writeFileAtomically(out + "/summary.md", [&](std::ostream& o) {
     o << "# Sweep report\n\n"
       << runs.size() << " successful runs from " << files.size()
-      << " database(s), grouped by their swept values (seeds pooled). coverage_auc: the mean surface coverage over "
-         "the views flown (the area under coverage-vs-views, normalised).\n\n"
+      << " database(s), grouped by their swept values (seeds pooled). Headline: the main clouds' F-score "
+         "and recall at 5 mm (views_fscore_5mm, views_recall_5mm); lenient_coverage (any cloud within a voxel) "
+         "saturates. recall_5mm_auc: the mean recall at 5 mm over the views flown (the area under "
+         "recall-vs-views, normalised).\n\n"
       << table << "\nGroups (for the plots): ";
     int k = 0;
     for (const auto& [key, m] : groups) o << (k ? ", " : "") << "g" << k << " = " << key, ++k;

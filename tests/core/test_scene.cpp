@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -144,6 +146,73 @@ TEST(Evaluation, CoverageAndChamferOfKnownSets) {
   EXPECT_NEAR(m.accuracy_m, 0.01, 1e-3);
   EXPECT_NEAR(m.completeness_m, 0.01, 1e-3);
   EXPECT_NEAR(m.coverage, 1.0, 1e-9);
+}
+
+namespace {
+Mesh triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+  Mesh m;
+  m.vertices = {a, b, c};
+  m.triangles = {{0, 1, 2}};
+  return m;
+}
+}  // namespace
+
+TEST(Scene, DistanceToSurfaceIsThePointToTriangleDistance) {
+  Scene s;
+  s.add({"low", triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}), true});
+  s.add({"high", triangle({0, 0, 5}, {1, 0, 5}, {0, 1, 5}), false});
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(s.distanceToSurface({0.2f, 0.2f, 0.3f}, 1.0), 0.3, 1e-6);          // above the face
+  EXPECT_NEAR(s.distanceToSurface({-0.3f, -0.4f, 0.f}, 1.0), 0.5, 1e-6);         // nearest a vertex (3-4-5)
+  EXPECT_NEAR(s.distanceToSurface({0.5f, -0.2f, 0.f}, 1.0), 0.2, 1e-6);          // an edge
+  EXPECT_NEAR(s.distanceToSurface({1.f, 1.f, 0.f}, 1.0), std::sqrt(0.5), 1e-6);  // the hypotenuse
+  EXPECT_NEAR(s.distanceToSurface({0.2f, 0.2f, 4.9f}, 1.0), 0.1, 1e-6);          // the second object
+  EXPECT_EQ(s.distanceToSurface({0.2f, 0.2f, 0.3f}, 0.1), inf);                  // beyond the limit
+}
+
+// A unit square at z = 0 as the target; a 2 mm grid over its half x <= 0.5, a fifth of the grid
+// again 7 mm above it, and points far from any surface. Precision is then a ratio of counts, and
+// recall the share of surface samples whose nearest grid point (found by rounding) is close enough.
+TEST(Evaluation, FScoreOfAHandMadeCloudOnAKnownSurface) {
+  Mesh square;
+  square.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Scene scene;
+  scene.add({"square", square, true});
+  const auto samples = sampleSurface(square, 20000, 7);
+  std::vector<Eigen::Vector3f> cloud;
+  std::size_t on = 0, above = 0, far = 0;
+  for (int i = 0; i <= 250; ++i)
+    for (int j = 0; j <= 500; ++j) {
+      cloud.emplace_back(0.002f * i, 0.002f * j, 0.f), ++on;
+      if ((i * 501 + j) % 5 == 0) cloud.emplace_back(0.002f * i, 0.002f * j, 0.007f), ++above;
+    }
+  for (int k = 0; k < 1000; ++k) cloud.emplace_back(2.f + 0.001f * k, 2.f, 0.f), ++far;
+  const double total = double(on + above + far);
+  auto recalled = [&](double threshold) {
+    std::size_t n = 0;
+    for (const auto& p : samples) {
+      const double gx = std::clamp(std::round(p.x() / 0.002), 0.0, 250.0) * 0.002;
+      const double gy = std::clamp(std::round(p.y() / 0.002), 0.0, 500.0) * 0.002;
+      n += std::hypot(p.x() - gx, p.y() - gy, double(p.z())) <= threshold;
+    }
+    return double(n) / double(samples.size());
+  };
+  // Two batches: the figures accumulate.
+  const std::vector<Eigen::Vector3f> first(cloud.begin(), cloud.begin() + cloud.size() / 2),
+      second(cloud.begin() + cloud.size() / 2, cloud.end());
+  for (const double threshold : {0.005, 0.010}) {
+    FScoreAccumulator acc(scene, samples, threshold);
+    acc.add(first);
+    acc.add(second);
+    const FScore f = acc.result();
+    EXPECT_DOUBLE_EQ(f.precision, threshold < 0.007 ? on / total : (on + above) / total) << threshold;
+    EXPECT_NEAR(f.recall, recalled(threshold), 1e-12) << threshold;
+    EXPECT_NEAR(f.recall, 0.5 + threshold, 0.01) << "the half square and a strip as wide as the threshold";
+    EXPECT_DOUBLE_EQ(f.fscore, 2 * f.precision * f.recall / (f.precision + f.recall));
+  }
+  FScoreAccumulator none(scene, samples, 0.005);
+  EXPECT_EQ(none.result().fscore, 0.0);
 }
 
 TEST(Scene, SceneFilesPlaceMeshesWithPoseAndScale) {

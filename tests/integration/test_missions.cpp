@@ -44,8 +44,21 @@ TEST(Missions, ThesisConfigModelsTheObject) {
   ASSERT_GE(s.iterations.size(), 2u);
   EXPECT_LT(s.iterations[0].unknown_after, 0.45 * s.iterations[0].unknown_before) << "most cells in the first view";
   for (const auto& it : s.iterations) EXPECT_LE(it.unknown_after, it.unknown_before);
-  ASSERT_TRUE(s.surface_coverage);
-  EXPECT_GT(*s.surface_coverage, 0.95);
+  ASSERT_TRUE(s.lenient_coverage);
+  EXPECT_GT(*s.lenient_coverage, 0.95);
+  ASSERT_TRUE(s.views_5mm && s.views_10mm);
+  // The strict figures (main clouds only, 5 mm), measured at seed 1: recall 0.561 after the first
+  // view and 0.831 after five, precision 1.000, F-score 0.907; the lenient figure is 0.687 and 1.0.
+  EXPECT_GT(s.views_5mm->recall, 0.78);
+  EXPECT_LT(s.views_5mm->recall, 0.9) << "the strict recall does not saturate";
+  EXPECT_GT(s.views_5mm->precision, 0.99);
+  EXPECT_LT(s.iterations[0].views_5mm->recall, *s.iterations[0].lenient_coverage);
+  EXPECT_LE(s.views_5mm->recall, s.views_10mm->recall);
+  EXPECT_LE(s.views_5mm->precision, s.views_10mm->precision);
+  ASSERT_EQ(s.iterations.back().views_5mm->fscore, s.views_5mm->fscore);
+  for (std::size_t i = 1; i < s.iterations.size(); ++i)
+    EXPECT_GE(s.iterations[i].views_5mm->recall, s.iterations[i - 1].views_5mm->recall) << "recall never falls";
+  ASSERT_TRUE(s.prior_error_m && s.refined_error_deg && s.model_5mm);
   EXPECT_EQ(s.main_clouds, 5u);
   EXPECT_GT(s.help_clouds, 0u);
   ASSERT_TRUE(s.model_chamfer_m);
@@ -81,7 +94,8 @@ TEST(Missions, SameConfigAndSeedSameNumbers) {
     EXPECT_EQ(a.iterations[i].unknown_after, b.iterations[i].unknown_after);
     EXPECT_TRUE(a.iterations[i].chosen.position_m == b.iterations[i].chosen.position_m);
   }
-  EXPECT_EQ(a.surface_coverage, b.surface_coverage);
+  EXPECT_EQ(a.lenient_coverage, b.lenient_coverage);
+  EXPECT_EQ(a.views_5mm->fscore, b.views_5mm->fscore);
   EXPECT_EQ(a.model_chamfer_m, b.model_chamfer_m);
   auto other = shorter;
   other.push_back({"seed", "2"});
@@ -110,7 +124,7 @@ TEST(Missions, EveryShippedConfigCompletesWithAModel) {
     EXPECT_GE(s.main_clouds, 1u);
     EXPECT_LT(s.unknown_cells_final, s.unknown_cells_initial);
     EXPECT_TRUE(fs::exists(dir + "/model.ply"));
-    EXPECT_GT(s.surface_coverage.value_or(0), 0.3);
+    EXPECT_GT(s.lenient_coverage.value_or(0), 0.3);
   }
 }
 
@@ -214,7 +228,8 @@ TEST(Missions, ReplayRunsWithoutAScene) {
   }
   EXPECT_EQ(s.main_clouds, rec.main_clouds);
   EXPECT_EQ(s.help_clouds, rec.help_clouds);
-  EXPECT_FALSE(s.surface_coverage);
+  EXPECT_FALSE(s.lenient_coverage);
+  EXPECT_FALSE(s.views_5mm);
   EXPECT_FALSE(s.model_chamfer_m);
   // The recording carried the true poses: the registration errors are still measured.
   ASSERT_EQ(s.registrations.size(), rec.registrations.size());
@@ -224,7 +239,8 @@ TEST(Missions, ReplayRunsWithoutAScene) {
   const auto j = nlohmann::json::parse(js);
   EXPECT_FALSE(j["ground_truth"]["available"].get<bool>());
   EXPECT_NE(j["ground_truth"]["why"].get<std::string>().find("no scene"), std::string::npos);
-  EXPECT_FALSE(j.contains("surface_coverage"));
+  EXPECT_FALSE(j.contains("lenient_coverage"));
+  EXPECT_FALSE(j.contains("views"));
   EXPECT_FALSE(j.contains("model"));
   EXPECT_TRUE(fs::exists(dir + "/model.ply"));
 }

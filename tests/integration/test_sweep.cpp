@@ -263,7 +263,7 @@ TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + sharded + " --shard 1/2 --quiet"), 0);
   EXPECT_EQ(query(sharded + "/shards/shard-0-of-2.sqlite", "SELECT run_id FROM runs").size(), 2u);
   const std::string sql =
-      "SELECT run_id, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
+      "SELECT run_id, unknown_cells_final, views_fscore_5mm, model_chamfer_m FROM runs ORDER BY run_id";
   auto merged = query(sharded + "/shards/shard-0-of-2.sqlite", sql);
   for (auto& r : query(sharded + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
   std::sort(merged.begin(), merged.end());
@@ -272,7 +272,7 @@ TEST(Sweep, ShardsMergeToTheLocalResultAndTheReportComputesTheStatistics) {
   std::string out;
   ASSERT_EQ(cli("report " + sharded + " --no-plots", &out), 0) << out;
   ASSERT_EQ(cli("report " + local, &out), 0) << out;
-  for (const char* f : {"summary.md", "summary.csv", "curves.csv", "coverage_vs_views.png", "unknown_vs_path.png"})
+  for (const char* f : {"summary.md", "summary.csv", "curves.csv", "recall_5mm_vs_views.png", "unknown_vs_path.png"})
     EXPECT_TRUE(fs::exists(local + "/report/" + f)) << f;
   // The report's mean and standard deviation of unknown_final per scorer, checked by hand.
   std::map<std::string, std::vector<double>> by;
@@ -336,7 +336,7 @@ TEST(Sweep, SlurmClusterRunsTheJobArray) {
       cli("sweep " + data("tiny_sweep.yaml") + " --out " + cluster + " --slurm --slurm-wait --slurm-shards 2", &out), 0)
       << out;
   const std::string sql =
-      "SELECT run_id, status, unknown_cells_final, surface_coverage, model_chamfer_m FROM runs ORDER BY run_id";
+      "SELECT run_id, status, unknown_cells_final, views_fscore_5mm, model_chamfer_m FROM runs ORDER BY run_id";
   auto merged = query(cluster + "/shards/shard-0-of-2.sqlite", sql);
   for (auto& r : query(cluster + "/shards/shard-1-of-2.sqlite", sql)) merged.push_back(r);
   std::sort(merged.begin(), merged.end());

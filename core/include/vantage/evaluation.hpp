@@ -7,7 +7,8 @@
 namespace vantage {
 namespace sim {
 struct Mesh;
-}
+class Scene;
+}  // namespace sim
 
 /// Area-weighted random samples of the mesh surface. Faces looking straight down (normal z <
 /// -0.99: the face an object rests on) are left out: no camera above the floor can see them.
@@ -28,6 +29,34 @@ double surfaceCoverage(const std::vector<Eigen::Vector3f>& ground_truth, const s
 /// Coverage of clouds that come in batches, without keeping the earlier batches.
 std::size_t markCovered(const std::vector<Eigen::Vector3f>& ground_truth, const std::vector<Eigen::Vector3f>& points,
                         double radius_m, std::vector<char>& covered);
+/// Precision, recall and F-score of points against a true surface at one distance threshold, as
+/// reconstruction benchmarks report them (Knapitsch et al. 2017, "Tanks and Temples"): precision is
+/// the share of points within the threshold of the surface, recall the share of the surface
+/// (its samples) within the threshold of a point, F = 2 P R / (P + R).
+struct FScore {
+  double precision = 0;
+  double recall = 0;
+  double fscore = 0;
+};
+
+/// Precision, recall and F-score at a fixed threshold for points that arrive in batches.
+/// Precision measures exact point-to-surface distances to every object of `scene` (the stand's
+/// top is true surface too); recall counts the `surface_samples` (the target's) a point came near.
+class FScoreAccumulator {
+ public:
+  FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples, double threshold_m);
+  void add(const std::vector<Eigen::Vector3f>& points);
+  FScore result() const;
+  double thresholdM() const { return threshold_m_; }
+
+ private:
+  const sim::Scene* scene_;
+  const std::vector<Eigen::Vector3f>* samples_;
+  double threshold_m_;
+  std::size_t points_ = 0, precise_ = 0, recalled_ = 0;
+  std::vector<char> covered_;
+};
+
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& ground_truth,
                                     const std::vector<Eigen::Vector3f>& model, double radius_m);
 

@@ -13,6 +13,7 @@
 
 #include "vantage/capture.hpp"
 #include "vantage/config.hpp"
+#include "vantage/evaluation.hpp"
 #include "vantage/geometry.hpp"
 #include "vantage/status.hpp"
 
@@ -45,7 +46,11 @@ struct IterationRecord {
   double path_length_m = 0.0;
   double flight_time_s = 0.0;
   int help_clouds = 0;
-  std::optional<double> coverage;  ///< surface coverage by all clouds so far (ground truth only)
+  /// Ground truth only. Lenient: the target's surface share with a point of any cloud (help
+  /// clouds too) within one voxel. Strict: the main clouds so far at their true poses, at 5 and
+  /// 10 mm (evaluation.hpp, FScore).
+  std::optional<double> lenient_coverage;
+  std::optional<FScore> views_5mm, views_10mm;
   double t_score_s = 0, t_optimize_s = 0, t_plan_s = 0, t_execute_s = 0, t_map_s = 0;
 };
 
@@ -73,7 +78,11 @@ struct MissionSummary {
   double flight_time_s = 0.0;
   /// Why there are no ground-truth metrics ("" when there are).
   std::string no_ground_truth;
-  std::optional<double> surface_coverage;
+  std::optional<double> lenient_coverage;       ///< as IterationRecord's, after the last view
+  std::optional<FScore> views_5mm, views_10mm;  ///< the main clouds at their true poses
+  std::optional<FScore> model_5mm, model_10mm;  ///< the modeller's registered, fused cloud
+  /// Means over the clouds whose true pose is known: the executor's estimate, and the modeller's.
+  std::optional<double> prior_error_m, refined_error_m, prior_error_deg, refined_error_deg;
   std::optional<double> model_accuracy_m, model_completeness_m, model_chamfer_m;
   std::vector<std::pair<std::string, std::string>> plugins;  ///< role -> type
   std::vector<RegistrationRecord> registrations;

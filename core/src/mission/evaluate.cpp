@@ -8,35 +8,61 @@ namespace {
 double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 }  // namespace
 
+// The strict thresholds (5 and 10 mm) are those of reconstruction benchmarks at this object size.
 GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m)
-    : scene_(scene), near_target_(target.box()), resolution_m_(resolution_m) {
-  const sim::Mesh& truth = scene.targetMesh();
-  if (!truth.triangles.empty()) samples_ = sampleSurface(truth, 20000, 12345);
+    : scene_(scene),
+      near_target_(target.box()),
+      resolution_m_(resolution_m),
+      samples_(sampleSurface(scene.targetMesh(), 20000, 12345)),
+      views_5mm_(scene, samples_, 0.005),
+      views_10mm_(scene, samples_, 0.010) {
   near_target_.extend(near_target_.min() - Eigen::Vector3d::Constant(2 * resolution_m));
   near_target_.extend(near_target_.max() + Eigen::Vector3d::Constant(2 * resolution_m));
 }
 
-double GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses) {
-  // Only this batch's points are searched: a sample once covered stays covered, so the cost
-  // grows with the new clouds, not with everything captured so far.
-  if (samples_.empty()) return 0.0;
+std::vector<Eigen::Vector3f> GroundTruthEvaluation::nearTarget(const std::vector<Eigen::Vector3f>& points) const {
   std::vector<Eigen::Vector3f> near;
-  for (std::size_t k = 0; k < captures.size() && k < true_poses.size(); ++k)
-    for (const auto& p : toWorld(captures[k].points_camera, true_poses[k]))
-      if (near_target_.contains(p.cast<double>())) near.push_back(p);
-  return double(markCovered(samples_, near, resolution_m_, covered_)) / double(samples_.size());
+  for (const auto& p : points)
+    if (near_target_.contains(p.cast<double>())) near.push_back(p);
+  return near;
 }
 
-void GroundTruthEvaluation::modelMetrics(const std::vector<Eigen::Vector3f>& model, MissionSummary& s) const {
-  if (model.empty() || samples_.empty()) return;
+void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses,
+                                        IterationRecord& row) {
+  // Only this batch's points are searched: a sample once covered stays covered, so the cost
+  // grows with the new clouds, not with everything captured so far.
+  std::vector<Eigen::Vector3f> all, main;
+  for (std::size_t k = 0; k < captures.size() && k < true_poses.size(); ++k) {
+    const auto near = nearTarget(toWorld(captures[k].points_camera, true_poses[k]));
+    all.insert(all.end(), near.begin(), near.end());
+    if (captures[k].kind == CaptureKind::Main) main.insert(main.end(), near.begin(), near.end());
+  }
+  row.lenient_coverage = double(markCovered(samples_, all, resolution_m_, covered_)) / double(samples_.size());
+  views_5mm_.add(main);
+  views_10mm_.add(main);
+  row.views_5mm = views_5mm_.result();
+  row.views_10mm = views_10mm_.result();
+}
+
+void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* model, MissionSummary& s) const {
+  s.lenient_coverage = double(std::count(covered_.begin(), covered_.end(), char(1))) / double(samples_.size());
+  s.views_5mm = views_5mm_.result();
+  s.views_10mm = views_10mm_.result();
+  if (!model || model->empty()) return;
+  const std::vector<Eigen::Vector3f> near = nearTarget(*model);
+  FScoreAccumulator m5(scene_, samples_, 0.005), m10(scene_, samples_, 0.010);
+  m5.add(near);
+  m10.add(near);
+  s.model_5mm = m5.result();
+  s.model_10mm = m10.result();
   // Accuracy against every true surface near the target (the stand's top is real, too).
   sim::Mesh all;
   for (const auto& o : scene_.objects()) all.append(o.mesh);
   std::vector<Eigen::Vector3f> surface;
   for (const auto& p : sampleSurface(all, 400000, 54321))
     if (near_target_.contains(p.cast<double>())) surface.push_back(p);
-  const SurfaceMetrics completeness = compareToGroundTruth(samples_, model, resolution_m_);
-  const SurfaceMetrics accuracy = compareToGroundTruth(surface, model, resolution_m_);
+  const SurfaceMetrics completeness = compareToGroundTruth(samples_, *model, resolution_m_);
+  const SurfaceMetrics accuracy = compareToGroundTruth(surface, *model, resolution_m_);
   s.model_accuracy_m = accuracy.accuracy_m;
   s.model_completeness_m = completeness.completeness_m;
   s.model_chamfer_m = 0.5 * (*s.model_accuracy_m + *s.model_completeness_m);
@@ -63,6 +89,22 @@ std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, co
     out.push_back(r);
   }
   return out;
+}
+
+void meanPoseErrors(MissionSummary& s) {
+  double sum[4] = {0, 0, 0, 0};
+  std::size_t n = 0;
+  for (const RegistrationRecord& r : s.registrations) {
+    if (!r.prior_error_m) continue;
+    sum[0] += *r.prior_error_m, sum[1] += *r.refined_error_m, sum[2] += *r.prior_error_deg,
+        sum[3] += *r.refined_error_deg;
+    ++n;
+  }
+  if (n == 0) return;
+  s.prior_error_m = sum[0] / double(n);
+  s.refined_error_m = sum[1] / double(n);
+  s.prior_error_deg = sum[2] / double(n);
+  s.refined_error_deg = sum[3] / double(n);
 }
 
 }  // namespace vantage::mission

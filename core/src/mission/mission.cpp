@@ -124,8 +124,8 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       sum.no_ground_truth = "the scene has no target object";
     else
       gt.emplace(*world.scene, world.target, map.resolution());
-    std::optional<double> coverage;
-    if (gt) coverage = 0.0;
+    IterationRecord metrics;  // the ground-truth figures after the last flown step
+    if (gt) metrics.lenient_coverage = 0.0, metrics.views_5mm = metrics.views_10mm = FScore{};
 
     sum.unknown_cells_initial = map.countUnknown(world.target.box());
     sum.termination = Termination::MaxViews;
@@ -137,7 +137,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       }
       StepResult step = runStep(i, roles, ctx, map, cfg.termination, views);
       IterationRecord& row = step.record;
-      row.coverage = coverage;  // unchanged unless this step flies
+      // Unchanged unless this step flies.
+      row.lenient_coverage = metrics.lenient_coverage;
+      row.views_5mm = metrics.views_5mm;
+      row.views_10mm = metrics.views_10mm;
       stage.add("score", row.t_score_s);
       stage.add("optimize", row.t_optimize_s);
       if (row.plan_status) stage.add("plan", row.t_plan_s);
@@ -155,7 +158,8 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       }
       if (gt && !ex.captures.empty()) {
         t = Clock::now();
-        row.coverage = coverage = gt->addCaptures(ex.captures, ex.true_poses);
+        gt->addCaptures(ex.captures, ex.true_poses, row);
+        metrics = row;
         stage.add("evaluate", seconds(t));
       }
       captures.insert(captures.end(), ex.captures.begin(), ex.captures.end());
@@ -186,16 +190,14 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       model = roles.modeler->build(captures, dir);
       stage.add("model", seconds(t));
       sum.registrations = registrationRecords(model, captures, truth);
+      meanPoseErrors(sum);
     } else {
       model.status = ModelStatus::Failed;
       model.message = "not modelled: the mission was interrupted";
     }
 
     t = Clock::now();
-    if (gt) {
-      sum.surface_coverage = coverage;
-      if (model.status == ModelStatus::Success) gt->modelMetrics(model.points_world, sum);
-    }
+    if (gt) gt->finalMetrics(model.status == ModelStatus::Success ? &model.points_world : nullptr, sum);
     stage.add("evaluate", seconds(t));
     sum.status = interrupted ? MissionStatus::Interrupted : MissionStatus::Success;
     if (sum.reason.empty()) sum.reason = "completed";
@@ -206,11 +208,11 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       writeSummary(dir, sum);
     }
     spdlog::info(
-        "mission '{}' {}: unknown cells {} -> {}, coverage {}, {} main + {} help clouds, path {:.2f} m, "
+        "mission '{}' {}: unknown cells {} -> {}, F-score at 5 mm {}, {} main + {} help clouds, path {:.2f} m, "
         "flight {:.0f} s, wall {:.1f} s",
         cfg.name, toString(sum.status), sum.unknown_cells_initial, sum.unknown_cells_final,
-        sum.surface_coverage ? fmt::format("{:.1f}%", 100.0 * *sum.surface_coverage) : std::string("n/a"),
-        sum.main_clouds, sum.help_clouds, sum.path_length_m, sum.flight_time_s, sum.wall_time_s);
+        sum.views_5mm ? fmt::format("{:.1f}%", 100.0 * sum.views_5mm->fscore) : std::string("n/a"), sum.main_clouds,
+        sum.help_clouds, sum.path_length_m, sum.flight_time_s, sum.wall_time_s);
     return sum;
   } catch (const std::exception& e) {
     sum.status = MissionStatus::Failed;

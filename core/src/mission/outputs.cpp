@@ -21,6 +21,11 @@ FieldValue opt(const std::optional<T>& v) {
   return v ? FieldValue(double(*v)) : FieldValue();
 }
 FieldValue count(std::size_t n) { return static_cast<long long>(n); }
+// One part of an optional F-score.
+template <class Record>
+auto part(std::optional<FScore> Record::*which, double FScore::*what) {
+  return [which, what](const Record& r) { return (r.*which) ? FieldValue((*(r.*which)).*what) : FieldValue(); };
+}
 }  // namespace
 
 const std::vector<OutputField<MissionSummary>>& summaryFields() {
@@ -56,15 +61,45 @@ const std::vector<OutputField<MissionSummary>>& summaryFields() {
        [](const S& s) { return FieldValue(s.path_length_m); }},
       {"flight_time_s", FieldType::Real, "flight time", false, true,
        [](const S& s) { return FieldValue(s.flight_time_s); }},
-      {"surface_coverage", FieldType::Real,
-       "share of the object's surface samples with a captured point within one voxel (all clouds)", true, true,
-       [](const S& s) { return opt(s.surface_coverage); }},
+      {"views.fscore_5mm", FieldType::Real,
+       "F-score at 5 mm of the main clouds (one per view flown) at their true poses: the headline", true, true,
+       part(&S::views_5mm, &FScore::fscore)},
+      {"views.precision_5mm", FieldType::Real, "share of their points within 5 mm of a true surface", true, false,
+       part(&S::views_5mm, &FScore::precision)},
+      {"views.recall_5mm", FieldType::Real, "share of the object's surface within 5 mm of one of their points", true,
+       true, part(&S::views_5mm, &FScore::recall)},
+      {"views.fscore_10mm", FieldType::Real, "F-score at 10 mm of the main clouds", true, true,
+       part(&S::views_10mm, &FScore::fscore)},
+      {"views.precision_10mm", FieldType::Real, "precision at 10 mm", true, false,
+       part(&S::views_10mm, &FScore::precision)},
+      {"views.recall_10mm", FieldType::Real, "recall at 10 mm", true, false, part(&S::views_10mm, &FScore::recall)},
+      {"lenient_coverage", FieldType::Real,
+       "share of the object's surface within one voxel of a point of any cloud, help clouds too (saturates)", true,
+       true, [](const S& s) { return opt(s.lenient_coverage); }},
+      {"model.fscore_5mm", FieldType::Real, "F-score at 5 mm of the modeller's registered, fused cloud", true, true,
+       part(&S::model_5mm, &FScore::fscore)},
+      {"model.precision_5mm", FieldType::Real, "its precision at 5 mm", true, false,
+       part(&S::model_5mm, &FScore::precision)},
+      {"model.recall_5mm", FieldType::Real, "its recall at 5 mm", true, false, part(&S::model_5mm, &FScore::recall)},
+      {"model.fscore_10mm", FieldType::Real, "its F-score at 10 mm", true, false,
+       part(&S::model_10mm, &FScore::fscore)},
+      {"model.precision_10mm", FieldType::Real, "its precision at 10 mm", true, false,
+       part(&S::model_10mm, &FScore::precision)},
+      {"model.recall_10mm", FieldType::Real, "its recall at 10 mm", true, false, part(&S::model_10mm, &FScore::recall)},
       {"model.accuracy_m", FieldType::Real, "mean distance model -> true surface", true, true,
        [](const S& s) { return opt(s.model_accuracy_m); }},
       {"model.completeness_m", FieldType::Real, "mean distance true surface -> model", true, true,
        [](const S& s) { return opt(s.model_completeness_m); }},
       {"model.chamfer_m", FieldType::Real, "(accuracy + completeness) / 2", true, true,
        [](const S& s) { return opt(s.model_chamfer_m); }},
+      {"pose_error.prior_m", FieldType::Real, "mean translation error of the clouds' estimated poses", true, false,
+       [](const S& s) { return opt(s.prior_error_m); }},
+      {"pose_error.refined_m", FieldType::Real, "mean translation error after registration", true, true,
+       [](const S& s) { return opt(s.refined_error_m); }},
+      {"pose_error.prior_deg", FieldType::Real, "mean rotation error of the estimated poses", true, false,
+       [](const S& s) { return opt(s.prior_error_deg); }},
+      {"pose_error.refined_deg", FieldType::Real, "mean rotation error after registration", true, true,
+       [](const S& s) { return opt(s.refined_error_deg); }},
       {"wall_time_s.total", FieldType::Real, "wall time of the mission", false, true,
        [](const S& s) { return FieldValue(s.wall_time_s); }},
   };
@@ -117,8 +152,14 @@ const std::vector<OutputField<IterationRecord>>& iterationFields() {
        [](const R& r) { return FieldValue(r.flight_time_s); }},
       {"help_clouds", FieldType::Int, "help clouds of the step", false, false,
        [](const R& r) { return FieldValue(static_cast<long long>(r.help_clouds)); }},
-      {"coverage", FieldType::Real, "surface coverage after the step (all clouds so far)", true, true,
-       [](const R& r) { return opt(r.coverage); }},
+      {"fscore_5mm", FieldType::Real, "F-score at 5 mm of the main clouds so far (true poses)", true, true,
+       part(&R::views_5mm, &FScore::fscore)},
+      {"recall_5mm", FieldType::Real, "their recall at 5 mm: the object's surface share seen", true, true,
+       part(&R::views_5mm, &FScore::recall)},
+      {"fscore_10mm", FieldType::Real, "F-score at 10 mm", true, false, part(&R::views_10mm, &FScore::fscore)},
+      {"recall_10mm", FieldType::Real, "recall at 10 mm", true, false, part(&R::views_10mm, &FScore::recall)},
+      {"lenient_coverage", FieldType::Real, "surface share within one voxel of any cloud so far, help clouds too", true,
+       false, [](const R& r) { return opt(r.lenient_coverage); }},
       {"t_score_s", FieldType::Real, "wall time scoring the initial views", false, false,
        [](const R& r) { return FieldValue(r.t_score_s); }},
       {"t_optimize_s", FieldType::Real, "wall time of the optimizer", false, false,

@@ -73,23 +73,28 @@ PlanResult planWithFallback(Roles& roles, const PlanningContext& context, const 
 class GroundTruthEvaluation {
  public:
   GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m);
-  /// Adds captured clouds at their true poses; returns the surface coverage so far.
-  double addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses);
-  /// Model accuracy, completeness and Chamfer distance into `summary`.
-  void modelMetrics(const std::vector<Eigen::Vector3f>& model, MissionSummary& summary) const;
-  bool empty() const { return samples_.empty(); }
+  /// Adds captured clouds at their true poses; writes the coverage and F-scores so far into `row`.
+  void addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses, IterationRecord& row);
+  /// The metrics after the last view, and the model's: accuracy, completeness, Chamfer distance
+  /// and F-scores, into `summary`.
+  void finalMetrics(const std::vector<Eigen::Vector3f>* model, MissionSummary& summary) const;
 
  private:
+  std::vector<Eigen::Vector3f> nearTarget(const std::vector<Eigen::Vector3f>& points) const;
+
   const sim::Scene& scene_;
   Box3d near_target_;
   double resolution_m_;
   std::vector<Eigen::Vector3f> samples_;
-  std::vector<char> covered_;  // per sample: a captured point came within one voxel
+  std::vector<char> covered_;  // per sample: a point of any cloud came within one voxel
+  FScoreAccumulator views_5mm_, views_10mm_;
 };
 /// Per cloud: the modeller's outcome and, where the true pose is known, the translation and
 /// rotation errors of the prior and of the refined pose.
 std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, const std::vector<Capture>& captures,
                                                     const std::vector<std::optional<Pose>>& true_poses);
+/// The means of the summary's registration records that have errors (prior and refined, m and deg).
+void meanPoseErrors(MissionSummary& summary);
 
 /// Stage 5 (outputs.cpp): the run folder's files, each written atomically.
 void writeResolvedConfig(const std::string& dir, const MissionConfig& config);

@@ -16,6 +16,7 @@ namespace vantage::sim {
 struct Scene::Bvh {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  std::vector<const Mesh*> meshes;  // by Embree geometry id
   ~Bvh() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -56,7 +57,8 @@ void Scene::build() const {
     for (std::size_t i = 0; i < o.mesh.triangles.size(); ++i)
       for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(o.mesh.triangles[i][k]);
     rtcCommitGeometry(g);
-    rtcAttachGeometry(bvh->scene, g);
+    bvh->meshes.push_back(&o.mesh);
+    rtcAttachGeometryByID(bvh->scene, g, unsigned(bvh->meshes.size() - 1));
     rtcReleaseGeometry(g);
   }
   rtcCommitScene(bvh->scene);
@@ -83,6 +85,65 @@ double Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(bvh_->scene, &ctx, &rh);
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0 : double(rh.ray.tfar);
+}
+
+namespace {
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5): the
+// Voronoi region of p decides between a vertex, an edge and the face.
+Eigen::Vector3f closestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                  const Eigen::Vector3f& c) {
+  const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const float denom = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+struct ClosestQuery {
+  const std::vector<const Mesh*>* meshes;
+  Eigen::Vector3f p;
+  float distance;
+};
+
+bool closestPrimitive(RTCPointQueryFunctionArguments* args) {
+  auto* q = static_cast<ClosestQuery*>(args->userPtr);
+  const Mesh& m = *(*q->meshes)[args->geomID];
+  const Eigen::Vector3i& t = m.triangles[args->primID];
+  const float d = (closestOnTriangle(q->p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]) - q->p).norm();
+  if (d >= q->distance) return false;
+  q->distance = d;
+  args->query->radius = d;  // Embree prunes the rest of the tree with the shrunk radius
+  return true;
+}
+
+}  // namespace
+
+double Scene::distanceToSurface(const Eigen::Vector3f& p, double max_m) const {
+  if (!bvh_) build();
+  ClosestQuery q{&bvh_->meshes, p, float(max_m)};
+  RTCPointQuery query;
+  query.x = p.x();
+  query.y = p.y();
+  query.z = p.z();
+  query.radius = float(max_m);
+  query.time = 0.f;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(bvh_->scene, &query, &context, closestPrimitive, &q);
+  return q.distance < float(max_m) ? double(q.distance) : std::numeric_limits<double>::infinity();
 }
 
 const std::vector<std::string>& builtinScenes() {

@@ -59,6 +59,9 @@ class Scene {
   /// Distance t along origin + t * dir (dir need not be unit) to the first surface, or < 0.
   /// Thread-safe once built; build() is called lazily.
   double intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const;
+  /// Distance from `p` to the nearest surface of any object when under `max_m`, else infinity.
+  /// Exact (point to triangle), thread-safe once built.
+  double distanceToSurface(const Eigen::Vector3f& p, double max_m) const;
   /// Builds the ray-casting BVH (Embree) now; further add() calls invalidate it.
   void build() const;
 

@@ -51,8 +51,8 @@ struct BenchMissionResult {
   std::vector<double> totals_s;                                ///< per run
   std::vector<std::pair<std::string, double>> median_stage_s;  ///< stage -> median seconds
   double median_total_s = 0;
-  bool same_numbers = true;  ///< every run gave the same summary figures (determinism)
-  double chamfer_m = -1, coverage = -1;
+  bool same_numbers = true;                ///< every run gave the same summary figures (determinism)
+  double chamfer_m = -1, fscore_5mm = -1;  // -1: not measured
   std::string status;
 };
 
