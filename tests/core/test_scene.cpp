@@ -161,6 +161,7 @@ TEST(Scene, DistanceToSurfaceIsThePointToTriangleDistance) {
   Scene s;
   s.add({"low", triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}), true});
   s.add({"high", triangle({0, 0, 5}, {1, 0, 5}, {0, 1, 5}), false});
+  s.add({"sliver", triangle({0, 0, 1}, {1, 0, 1}, {2, 0, 1}), false});  // zero area, as scans have
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_NEAR(s.distanceToSurface({0.2f, 0.2f, 0.3f}, 1.0), 0.3, 1e-6);          // above the face
   EXPECT_NEAR(s.distanceToSurface({-0.3f, -0.4f, 0.f}, 1.0), 0.5, 1e-6);         // nearest a vertex (3-4-5)

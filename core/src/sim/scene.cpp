@@ -123,7 +123,7 @@ bool closestPrimitive(RTCPointQueryFunctionArguments* args) {
   const Mesh& m = *(*q->meshes)[args->geomID];
   const Eigen::Vector3i& t = m.triangles[args->primID];
   const float d = (closestOnTriangle(q->p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]) - q->p).norm();
-  if (d >= q->distance) return false;
+  if (!(d < q->distance)) return false;  // NaN too: a zero-area triangle divides by zero above
   q->distance = d;
   args->query->radius = d;  // Embree prunes the rest of the tree with the shrunk radius
   return true;
