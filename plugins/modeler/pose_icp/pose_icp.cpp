@@ -1,5 +1,6 @@
 // The thesis' future work (§7.1): register every cloud starting from the UAV's recorded pose,
 // refine with ICP (or GICP) against the model built so far, fuse, voxel-filter, remove outliers.
+#include <pcl/common/centroid.h>
 #include <pcl/filters/crop_box.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -94,24 +95,31 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
 
 double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 
-// Rigid transform that best maps the refined camera positions onto the pose priors (Umeyama,
-// no scale); a translation only when the positions are too few or collinear.
+// The rigid transform that puts the registered model (rigid in the first cloud's frame) back
+// into the world: its rotation is the chordal mean of the priors' orientations against the
+// refined ones, its translation the mean offset of the positions after that rotation. Rotating
+// by the positions instead (Umeyama) turns 3 cm position noise over a baseline of a metre or
+// less into degrees of rotation error (measured: 0.99 deg priors -> 2.4 deg on the cage's cereal
+// box under GPS-like noise), while the orientation priors' errors average out over the clouds.
 Eigen::Matrix4d alignToPriors(const std::vector<Pose>& refined, const std::vector<const Capture*>& captures) {
-  const int n = int(refined.size());
-  Eigen::Matrix3Xd src(3, n), dst(3, n);
-  for (int k = 0; k < n; ++k) {
-    src.col(k) = refined[k].translation();
-    dst.col(k) = captures[k]->T_world_camera_estimated.translation();
-  }
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  const std::size_t n = refined.size();
   if (n == 0) return T;
-  const Eigen::Vector3d mean_src = src.rowwise().mean(), mean_dst = dst.rowwise().mean();
-  if (n >= 3) {
-    const Eigen::Matrix3Xd centred = src.colwise() - mean_src;
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(centred * centred.transpose());
-    if (svd.singularValues()(1) > 1e-6 * std::max(1.0, svd.singularValues()(0))) return Eigen::umeyama(src, dst, false);
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < n; ++k)
+    sum += captures[k]->T_world_camera_estimated.linear() * refined[k].linear().transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+  if (R.determinant() < 0) {
+    Eigen::Matrix3d U = svd.matrixU();
+    U.col(2) = -U.col(2);
+    R = U * svd.matrixV().transpose();
   }
-  T.block<3, 1>(0, 3) = mean_dst - mean_src;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < n; ++k)
+    t += captures[k]->T_world_camera_estimated.translation() - R * refined[k].translation();
+  T.block<3, 3>(0, 0) = R;
+  T.block<3, 1>(0, 3) = t / double(n);
   return T;
 }
 }  // namespace
@@ -138,6 +146,15 @@ class PoseIcp : public Modeler {
           "a correction rotating the cloud more than this is rejected (prior kept)")
         .range(0, 180)
         .withUnit("deg");
+    p.add("gate_sigmas", &PoseIcp::gate_sigmas_,
+          "a correction larger than this many standard deviations of two priors' difference (the "
+          "executor's pose error model) is rejected; 0: only the max_correction limits")
+        .range(0, 100);
+    p.add("icp_sigma_deg", &PoseIcp::icp_sigma_deg_,
+          "standard deviation of a correction's own rotation error: its angle is weighted against "
+          "the priors' yaw spread (0: applied in full)")
+        .range(0, 90)
+        .withUnit("deg");
     p.add("model_voxel_m", &PoseIcp::model_voxel_, "voxel size of the fused model").range(1e-4, 1).withUnit("m");
     p.add("outlier_neighbours", &PoseIcp::outlier_k_, "statistical outlier removal: neighbours (0 disables)")
         .range(0, 1000);
@@ -147,6 +164,40 @@ class PoseIcp : public Modeler {
   void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;
     max_corr_rad_ = max_corr_deg_ * M_PI / 180.0;
+  }
+
+  // Two estimates of the same rotation correction: the priors say none (with their yaw
+  // difference's spread), ICP says `d`'s (with its own). Their information-weighted mean scales
+  // the angle by w = s_prior^2 / (s_prior^2 + s_icp^2): near 1 under GPS-like noise, a third
+  // under motion capture, where the priors are about as good as ICP. (Weighting the translation
+  // the same way was tried and measured no better: docs/reproduction.md.)
+  // The angle is scaled about the cloud's centroid `c`, which keeps where ICP moved the cloud.
+  Eigen::Matrix4d blended(const Eigen::Matrix4d& d, const Eigen::Vector3d& c) const {
+    const PoseErrorModel& e = ctx_->poseErrorModel();
+    const double s_icp = icp_sigma_deg_ * M_PI / 180.0;
+    if (e.yaw_sigma_rad <= 0 || s_icp <= 0) return d;  // unknown model: ICP alone
+    const double prior_var = 2 * e.yaw_sigma_rad * e.yaw_sigma_rad;
+    const double w = prior_var / (prior_var + s_icp * s_icp);
+    const Eigen::AngleAxisd aa(Eigen::Matrix3d(d.block<3, 3>(0, 0)));
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(w * aa.angle(), aa.axis()).toRotationMatrix();
+    Eigen::Matrix4d out = Eigen::Matrix4d::Identity();
+    out.block<3, 3>(0, 0) = R;
+    out.block<3, 1>(0, 3) = d.block<3, 3>(0, 0) * c + d.block<3, 1>(0, 3) - R * c;
+    return out;
+  }
+
+  // The largest correction the priors can justify. A cloud is corrected against the model built
+  // from earlier clouds, so the correction estimates the difference of two priors' errors: per
+  // axis sigma * sqrt(2), over three axes sqrt(6) sigma for the translation; the yaw is the only
+  // rotation the error model draws. Larger corrections come from ICP sliding on the shape, not
+  // from the poses (measured under motion capture: 1.6 mm priors corrected to 20 mm errors).
+  void correctionLimits(double& max_m, double& max_rad) const {
+    max_m = max_corr_m_;
+    max_rad = max_corr_rad_;
+    const PoseErrorModel& e = ctx_->poseErrorModel();
+    if (gate_sigmas_ <= 0 || (e.position_sigma_m <= 0 && e.yaw_sigma_rad <= 0)) return;  // unknown model
+    max_m = std::min(max_m, gate_sigmas_ * std::sqrt(6.0) * e.position_sigma_m);
+    max_rad = std::min(max_rad, gate_sigmas_ * std::sqrt(2.0) * e.yaw_sigma_rad);
   }
 
   ModelResult build(const std::vector<Capture>& captures, const std::string& out_dir) override {
@@ -162,6 +213,8 @@ class PoseIcp : public Modeler {
     bool anchored = false;
     std::vector<Pose> refined_poses;
     std::vector<const Capture*> used;
+    double gate_m = 0, gate_rad = 0;
+    correctionLimits(gate_m, gate_rad);
     Progress progress("pose_icp: registering clouds", captures.size());
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
@@ -188,12 +241,16 @@ class PoseIcp : public Modeler {
         }
       }
       // ICP on near-symmetric objects can slide or spin into a wrong minimum: a correction larger
-      // than the pose prior can be wrong by is rejected and the prior kept.
+      // than the pose priors can be wrong by is rejected and the prior kept.
       if (converged && anchored) {
         const Eigen::Matrix4d d = correction.cast<double>();
-        if (d.block<3, 1>(0, 3).norm() > max_corr_m_ || rotationAngle(d.block<3, 3>(0, 0)) > max_corr_rad_) {
+        if (d.block<3, 1>(0, 3).norm() > gate_m || rotationAngle(d.block<3, 3>(0, 0)) > gate_rad) {
           correction.setIdentity();
           converged = false;
+        } else {
+          Eigen::Vector4f centroid;
+          pcl::compute3DCentroid(*ds, centroid);
+          correction = blended(d, centroid.head<3>().cast<double>()).cast<float>();
         }
       }
       anchored = true;
@@ -263,6 +320,7 @@ class PoseIcp : public Modeler {
   float reg_voxel_ = 0.005f, model_voxel_ = 0.003f;
   int max_iter_ = 60, outlier_k_ = 16;
   double max_corr_m_ = 0.15, max_corr_rad_ = 0.17;
+  double gate_sigmas_ = 3.0, icp_sigma_deg_ = 0.2;
 };
 
 }  // namespace vantage::modeler

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <numeric>
 
@@ -11,50 +13,95 @@
 using namespace vantage;
 
 namespace {
-// Mean camera position error over the clouds: of the refined poses, or of the pose priors.
-double mean(const ModelResult& m, const std::vector<Capture>& captures, const std::vector<Pose>& truth, bool refined) {
+// Main clouds from `count` views on a circle around the validation cylinder.
+struct Circle {
+  std::vector<Capture> captures;
+  std::vector<Pose> truth;
+};
+Circle captureCircle(Executor& ex, int count) {
+  Circle c;
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * kPi * i / count;
+    const View v({0.54 * std::cos(a), 0.54 * std::sin(a), 1.31}, a + kPi, deg2rad(30.5));
+    auto r = ex.execute({v}, i);
+    c.captures.push_back(r.captures.back());
+    c.truth.push_back(r.true_poses.back());
+  }
+  return c;
+}
+
+// Mean camera pose error over the clouds, of the refined poses or of the pose priors: the
+// position error in metres, or with `degrees` the rotation angle.
+double mean(const ModelResult& m, const Circle& c, bool refined, bool degrees = false) {
   double s = 0;
   for (const auto& r : m.registrations) {
-    const Pose& T = refined ? r.T_world_camera_refined : captures[std::size_t(r.index)].T_world_camera_estimated;
-    s += (T.translation() - truth[std::size_t(r.index)].translation()).norm();
+    const std::size_t k = std::size_t(r.index);
+    const Pose& T = refined ? r.T_world_camera_refined : c.captures[k].T_world_camera_estimated;
+    if (degrees) {
+      const Eigen::Matrix3d d = T.linear().transpose() * c.truth[k].linear();
+      s += rad2deg(std::acos(std::clamp((d.trace() - 1.0) / 2.0, -1.0, 1.0)));
+    } else {
+      s += (T.translation() - c.truth[k].translation()).norm();
+    }
   }
   return s / double(m.registrations.size());
 }
+
+struct CylinderWorld {
+  WorldModel map;
+  sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
+  PlanningContext ctx;
+  CylinderWorld() : ctx(makeContext(map)) {}
+  static PlanningContext makeContext(const WorldModel& map) {
+    test::ContextSpec spec;
+    spec.uav.start = View({0.6, 0, 1.3}, kPi, deg2rad(30.5));
+    return spec.make(map);
+  }
+};
 }  // namespace
 
 // Clouds captured around the validation cylinder under centimetre-level positioning noise: ICP
 // refinement must lower the pose error below the prior's.
 TEST(PoseIcp, LowersTheRegistrationErrorBelowThePosePrior) {
-  WorldModel map;
-  sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
-  test::ContextSpec spec;
-  spec.uav.start = View({0.6, 0, 1.3}, kPi, deg2rad(30.5));
-  const PlanningContext ctx = spec.make(map);
-  auto ex = test::makeExecutor(ctx, "sim_uav", &scene,
+  CylinderWorld s;
+  auto ex = test::makeExecutor(s.ctx, "sim_uav", &s.scene,
                                "{positioning: custom, position_sigma_m: 0.01, yaw_sigma_deg: 0.5, "
                                "help_clouds: false, pixel_step: 2}");
-  std::vector<Capture> captures;
-  std::vector<Pose> truth;
-  for (int i = 0; i < 12; ++i) {
-    const double a = 2 * kPi * i / 12;
-    const View v({0.54 * std::cos(a), 0.54 * std::sin(a), 1.31}, a + kPi, deg2rad(30.5));
-    auto r = ex->execute({v}, i);
-    captures.push_back(r.captures.back());
-    truth.push_back(r.true_poses.back());
-  }
+  const Circle c = captureCircle(*ex, 12);
   const std::string dir = test::tempDir("model");
-  auto gicp = test::makeModeler(ctx, "pose_icp");
-  const ModelResult m = gicp->build(captures, dir);
+  auto gicp = test::makeModeler(s.ctx, "pose_icp");
+  const ModelResult m = gicp->build(c.captures, dir);
   ASSERT_EQ(m.status, ModelStatus::Success) << m.message;
   ASSERT_EQ(m.registrations.size(), 12u);
-  const double prior = mean(m, captures, truth, false), refined = mean(m, captures, truth, true);
+  const double prior = mean(m, c, false), refined = mean(m, c, true);
   EXPECT_GT(prior, 0.008);  // E|e| for 1 cm per axis is 1.6 cm
   EXPECT_LT(refined, 0.7 * prior) << "prior " << prior << " refined " << refined;
   EXPECT_TRUE(std::filesystem::exists(dir + "/model.ply"));
   EXPECT_GT(m.points_world.size(), 1000u);
-  for (const auto& p : m.points_world) ASSERT_TRUE(ctx.target().contains(p.cast<double>()));
+  for (const auto& p : m.points_world) ASSERT_TRUE(s.ctx.target().contains(p.cast<double>()));
   // The prior alone keeps the errors as they were.
-  auto none = test::makeModeler(ctx, "pose_icp", "{method: none}");
-  const ModelResult n = none->build(captures, "");
-  EXPECT_NEAR(mean(n, captures, truth, true), mean(n, captures, truth, false), 1e-3);
+  auto none = test::makeModeler(s.ctx, "pose_icp", "{method: none}");
+  const ModelResult n = none->build(c.captures, "");
+  EXPECT_NEAR(mean(n, c, true), mean(n, c, false), 1e-3);
+}
+
+// Under motion-capture-like priors (1 mm, 0.1 deg) the priors are about as good as ICP can be on
+// 5 mm voxels. Told the error model, the modeller gates and weights its corrections by it and
+// must not make the poses worse; blind to it (the executor's model unknown), ICP's corrections
+// are applied in full. On the symmetric cylinder ICP can spin it freely about its axis.
+// Measured: prior 1.44 mm / 0.049 deg; told 0.60 mm / 0.050 deg; blind 0.67 mm / 0.060 deg.
+TEST(PoseIcp, DoesNotWorsenMotionCapturePosesWhenToldTheirErrorModel) {
+  CylinderWorld s;
+  auto ex = test::makeExecutor(s.ctx, "sim_uav", &s.scene, "{positioning: mocap, help_clouds: false, pixel_step: 2}");
+  const Circle c = captureCircle(*ex, 8);
+  const ModelResult blind = test::makeModeler(s.ctx, "pose_icp")->build(c.captures, "");
+  s.ctx.setPoseErrorModel(ex->poseErrorModel());
+  ASSERT_NEAR(s.ctx.poseErrorModel().position_sigma_m, 0.001, 1e-12);
+  const ModelResult m = test::makeModeler(s.ctx, "pose_icp")->build(c.captures, "");
+  ASSERT_EQ(m.status, ModelStatus::Success) << m.message;
+  EXPECT_LT(mean(m, c, false), 0.003);
+  EXPECT_LE(mean(m, c, true), 1.05 * mean(m, c, false));
+  EXPECT_LE(mean(m, c, true, true), 1.05 * mean(m, c, false, true));
+  EXPECT_GT(mean(blind, c, true, true), mean(m, c, true, true))
+      << "the error model is what keeps ICP from spinning the cylinder";
 }
