@@ -6,7 +6,8 @@ add_library(vantage_experiments SHARED
   src/slurm.cpp
   src/sweep_database.cpp
   src/sweep_plan.cpp
-  src/sweep_runner.cpp)
+  src/sweep_runner.cpp
+  src/viewer.cpp)
 add_library(vantage::experiments ALIAS vantage_experiments)
 set_target_properties(vantage_experiments PROPERTIES OUTPUT_NAME vantage_experiments EXPORT_NAME experiments
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
@@ -20,6 +21,33 @@ target_link_libraries(vantage_experiments PUBLIC vantage_core
 # The report's plotting script, found next to the executable (../share/vantage).
 configure_file(plot_report.py ${PROJECT_BINARY_DIR}/share/vantage/plot_report.py COPYONLY)
 install(FILES plot_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage)
+
+# The viewer's page and three.js (`vantage view`), found the same way. three.js comes from the npm
+# registry, its version and sha256 pinned; fetched once into the build tree.
+set(VANTAGE_THREE_VERSION 0.160.0)
+set(VANTAGE_THREE_SHA256 1ee2f935c4f555814b388e87b5ef78a44856bd2e9d0feb88643a6e193fb42856)
+set(_viewer ${PROJECT_BINARY_DIR}/share/vantage/viewer)
+configure_file(viewer/view.html ${_viewer}/view.html COPYONLY)
+set(_three ${PROJECT_BINARY_DIR}/_deps/three-${VANTAGE_THREE_VERSION})
+if(NOT EXISTS ${_three}/package/build/three.module.min.js)
+  file(DOWNLOAD https://registry.npmjs.org/three/-/three-${VANTAGE_THREE_VERSION}.tgz ${_three}.tgz
+       EXPECTED_HASH SHA256=${VANTAGE_THREE_SHA256} STATUS _three_status)
+  list(GET _three_status 0 _three_code)
+  if(_three_code EQUAL 0)
+    file(ARCHIVE_EXTRACT INPUT ${_three}.tgz DESTINATION ${_three}
+         PATTERNS package/build/three.module.min.js package/examples/jsm/controls/OrbitControls.js package/LICENSE)
+  else()
+    message(WARNING "three.js ${VANTAGE_THREE_VERSION} could not be fetched (${_three_status}): vantage view will say so")
+  endif()
+endif()
+if(EXISTS ${_three}/package/build/three.module.min.js)
+  configure_file(${_three}/package/build/three.module.min.js ${_viewer}/three.module.min.js COPYONLY)
+  configure_file(${_three}/package/examples/jsm/controls/OrbitControls.js ${_viewer}/OrbitControls.js COPYONLY)
+  configure_file(${_three}/package/LICENSE ${_viewer}/three-LICENSE COPYONLY)
+  install(FILES ${_viewer}/three.module.min.js ${_viewer}/OrbitControls.js ${_viewer}/three-LICENSE
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage/viewer)
+endif()
+install(FILES viewer/view.html DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage/viewer)
 install(TARGETS vantage_experiments EXPORT vantageTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/vantage/experiments DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vantage FILES_MATCHING PATTERN "*.hpp")

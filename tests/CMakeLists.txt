@@ -65,6 +65,7 @@ vantage_test(test_missions LABEL integration SOURCES integration/test_missions.c
 vantage_test(test_cli LABEL integration SOURCES integration/test_cli.cpp)
 vantage_test(test_bad_inputs LABEL integration SOURCES integration/test_bad_inputs.cpp)
 vantage_test(test_bench LABEL integration SOURCES integration/test_bench.cpp)
+vantage_test(test_viewer LABEL integration SOURCES integration/test_viewer.cpp)
 vantage_test(test_sweep LABEL integration SOURCES integration/test_sweep.cpp)
 target_link_libraries(test_sweep PRIVATE SQLite::SQLite3 vantage_experiments)
 

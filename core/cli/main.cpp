@@ -1,4 +1,4 @@
-// The `vantage` command: run, validate, plugins, describe, sweep, report, bench.
+// The `vantage` command: run, validate, plugins, describe, sweep, report, view, bench.
 //
 // Exit codes: 0 success; 2 a configuration, plugin or file error (one message, "vantage: error:
 // ..."); 64 a usage error (unknown option, missing argument); 130 / 143 interrupted by SIGINT /
@@ -22,6 +22,7 @@
 #include "vantage/experiments/report.hpp"
 #include "vantage/experiments/slurm.hpp"
 #include "vantage/experiments/sweep_runner.hpp"
+#include "vantage/experiments/viewer.hpp"
 #include "vantage/mission.hpp"
 #include "vantage/outputs.hpp"
 #include "vantage/registry.hpp"
@@ -233,6 +234,12 @@ int main(int argc, char** argv) {
   report->add_option("dir", report_dir, "sweep directory")->required();
   report->add_flag("--no-plots", no_plots, "tables only");
 
+  std::string view_dir;
+  ViewOptions view_opt;
+  auto* view = app.add_subcommand("view", "write RUN_DIR/view.html: the run in 3-D in any browser (docs/viewer.md)");
+  view->add_option("run_dir", view_dir, "a run folder (vantage run --out)")->required();
+  view->add_option("--out", view_opt.out_file, "the page's path (default RUN_DIR/view.html)");
+
   auto* bench = app.add_subcommand("bench", "benchmarks (see docs/performance.md)");
   bench->require_subcommand(1);
   auto* bench_eval = bench->add_subcommand("eval", "view evaluation: reference vs fast engine, full 65,856-view sweep");
@@ -287,6 +294,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     PluginRegistry registry(searchPath(plugin_dirs));
+    if (*view) {
+      std::cout << "written " << writeView(view_dir, registry, view_opt) << " (open it in a browser)\n";
+      return 0;
+    }
     if (*bench_mission) {
       const BenchMissionResult r = benchMission(bench_mission_opt, registry);
       std::cout << (bench_json ? toJson(r) + "\n" : toText(r));

@@ -116,6 +116,16 @@ class MissionCheck {
   std::map<std::string, std::shared_ptr<const sim::Scene>> scenes_;
 };
 
+/// The world a config describes, built as a mission builds it but without flying: the scene
+/// (nullptr for `scene.name: none`), the target volume's box and the workspace. For readers of a
+/// run (the viewer) that need its geometry.
+struct WorldGeometry {
+  std::shared_ptr<const sim::Scene> scene;
+  Box3d target_box;
+  Box3d workspace;
+};
+WorldGeometry worldGeometry(const MissionConfig& config);
+
 /// Runs one mission. Algorithm outcomes are statuses in the summary; configuration or plugin
 /// errors are recorded (status "failed", reason, summary.json) and then rethrown.
 MissionSummary runMission(const MissionConfig& config, const PluginRegistry& registry, const RunOptions& options);

@@ -87,6 +87,11 @@ void MissionCheck::check(const MissionConfig& cfg, const PluginRegistry& registr
   createRoles(cfg, registry, ctx, world.scene.get());
 }
 
+WorldGeometry worldGeometry(const MissionConfig& config) {
+  const mission::World w = mission::buildWorld(config, mission::buildScene(config), false);
+  return {w.scene, w.target.box(), w.workspace};
+}
+
 MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& registry, const RunOptions& opt) {
   using namespace mission;
   const auto t_start = Clock::now();
