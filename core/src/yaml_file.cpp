@@ -66,6 +66,10 @@ void refuseLeadingComma(const std::string& text, const std::string& source) {
 
 YAML::Node parseYaml(const std::string& text, const std::string& source) {
   std::vector<YAML::Node> docs;
+  // yaml-cpp skips a NUL byte and then hangs on the ',' after it (found by fuzz_config:
+  // "\0,d..."), and YAML is text: refused, whatever follows.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw ConfigError(source + ": holds a NUL byte (at offset " + std::to_string(nul) + "); YAML is a text format");
   refuseLeadingComma(text, source);
   try {
     docs = YAML::LoadAll(text);

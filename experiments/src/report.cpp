@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
-#include <boost/dll/runtime_symbol_info.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include <sstream>
 
 #include "vantage/errors.hpp"
+#include "vantage/experiments/viewer.hpp"
 #include "vantage/io.hpp"
 #include "vantage/outputs.hpp"
 
@@ -83,8 +83,25 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
   std::string sql = "SELECT run_id, params";
   for (const auto& c : cols) sql += ", \"" + c + "\"";
   sql += " FROM runs WHERE status = 'success'";
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
-    throw IoError("'" + path + "' is not a Vantage sweep database: " + sqlite3_errmsg(db));
+  // A database written by another version lacks this version's columns: say so, not "no runs".
+  const auto refuse = [&] {
+    throw IoError("'" + path + "' is not a sweep database of this Vantage version: " + sqlite3_errmsg(db) +
+                  " (its columns are listed by `vantage describe summary|iterations`; rerun the sweep with "
+                  "--rerun-changed into it, or into a new --out)");
+  };
+  // SQLite reads a double-quoted name that is no column as a string literal: a missing column
+  // would report zeros. The columns are checked first.
+  std::vector<std::string> have;
+  if (sqlite3_prepare_v2(db, "SELECT name FROM pragma_table_info('runs')", -1, &st, nullptr) != SQLITE_OK) refuse();
+  while (sqlite3_step(st) == SQLITE_ROW) have.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+  sqlite3_finalize(st);
+  std::string missing;
+  for (const auto& c : cols)
+    if (std::find(have.begin(), have.end(), c) == have.end()) missing += (missing.empty() ? "" : ", ") + c;
+  if (!missing.empty())
+    throw IoError("'" + path + "' is not a sweep database of this Vantage version: its runs table lacks " + missing +
+                  " (written by another version: rerun the sweep with --rerun-changed, or into a new --out)");
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) refuse();
   while (sqlite3_step(st) == SQLITE_ROW) {
     RunRow r;
     r.id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
@@ -95,10 +112,12 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     runs[r.id] = r;  // a run recorded in two files (a rerun shard) counts once
   }
   sqlite3_finalize(st);
-  sqlite3_prepare_v2(db,
-                     "SELECT i.run_id, i.unknown_after, i.recall_5mm, i.path_length_m FROM iterations i JOIN runs r ON "
-                     "r.run_id = i.run_id WHERE r.status = 'success' ORDER BY i.run_id, i.iteration",
-                     -1, &st, nullptr);
+  if (sqlite3_prepare_v2(
+          db,
+          "SELECT i.run_id, i.unknown_after, i.recall_5mm, i.path_length_m FROM iterations i JOIN runs r "
+          "ON r.run_id = i.run_id WHERE r.status = 'success' ORDER BY i.run_id, i.iteration",
+          -1, &st, nullptr) != SQLITE_OK)
+    refuse();
   std::map<std::string, double> travelled;
   std::map<std::string, std::vector<std::array<double, 4>>> curves;
   while (sqlite3_step(st) == SQLITE_ROW) {
@@ -227,12 +246,7 @@ std::string writeReport(const std::string& dir, bool plots) {
   }
   if (plots) {
     // Debian's matplotlib, through /usr/bin/python3 (the python3 first on PATH may not see it).
-    const fs::path exe = boost::dll::program_location().string();
-    std::vector<fs::path> candidates = {exe.parent_path().parent_path() / "share/vantage/plot_report.py",
-                                        exe.parent_path() / "plot_report.py"};
-    fs::path script;
-    for (const auto& c : candidates)
-      if (fs::exists(c)) script = c;
+    const fs::path script = sharedFile("plot_report.py");
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
     if (script.empty()) {
       spdlog::warn("report: plot_report.py not found next to vantage; no plots");

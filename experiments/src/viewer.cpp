@@ -149,15 +149,22 @@ nlohmann::json readMap(const fs::path& path, const Box3d& target) {
   std::vector<float> occupied, unknown;
   for (auto it = tree.begin_leafs(), e = tree.end_leafs(); it != e; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
-    const double size = it.getSize();
+    // A pruned node stands for k^3 leaves: one cube per leaf inside the near box, found by index
+    // range, so a large solid prior costs only what is drawn.
+    const double half = it.getSize() / 2;
     const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-    if (!near.contains(c)) continue;
-    // A pruned inner node stands for several leaves: one cube per leaf keeps the drawing honest.
-    const int k = int(std::lround(size / r));
-    for (int a = 0; a < k; ++a)
-      for (int b = 0; b < k; ++b)
-        for (int d = 0; d < k; ++d) {
-          const Eigen::Vector3d p = c + (Eigen::Vector3d(a, b, d) - Eigen::Vector3d::Constant(0.5 * (k - 1))) * r;
+    const Eigen::Vector3d lo = c - Eigen::Vector3d::Constant(half), hi = c + Eigen::Vector3d::Constant(half);
+    if ((hi.array() < near.min().array()).any() || (lo.array() > near.max().array()).any()) continue;
+    const int k = int(std::lround(2 * half / r));
+    int from[3], to[3];
+    for (int a = 0; a < 3; ++a) {
+      from[a] = std::max(0, int(std::floor((near.min()[a] - lo[a]) / r)));
+      to[a] = std::min(k, int(std::ceil((near.max()[a] - lo[a]) / r)));
+    }
+    for (int a = from[0]; a < to[0]; ++a)
+      for (int b = from[1]; b < to[1]; ++b)
+        for (int d = from[2]; d < to[2]; ++d) {
+          const Eigen::Vector3d p = lo + (Eigen::Vector3d(a, b, d) + Eigen::Vector3d::Constant(0.5)) * r;
           occupied.insert(occupied.end(), {float(p.x()), float(p.y()), float(p.z())});
         }
   }

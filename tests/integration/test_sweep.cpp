@@ -344,3 +344,22 @@ TEST(Sweep, SlurmClusterRunsTheJobArray) {
   ASSERT_EQ(cli("report " + cluster + " --no-plots", &out), 0) << out;
   EXPECT_NE(out.find("| gaussian | 2 |"), std::string::npos) << out;
 }
+
+// SQLite reads a double-quoted name that is no column as a string: a database of another version
+// would have reported zeros. It is refused, naming what it lacks.
+TEST(Report, ADatabaseOfAnotherVersionIsRefusedNotReadAsZeros) {
+  const std::string dir = test::tempDir("report_old");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/results.sqlite").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "CREATE TABLE sweep(key TEXT, value TEXT); CREATE TABLE runs(run_id TEXT, params TEXT, "
+                         "status TEXT, unknown_cells_final INTEGER); INSERT INTO runs VALUES('a', '{}', 'success', 7)",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  std::string out;
+  EXPECT_EQ(cli("report " + dir + " --no-plots", &out), 2) << out;
+  EXPECT_NE(out.find("not a sweep database of this Vantage version"), std::string::npos) << out;
+  EXPECT_NE(out.find("views_fscore_5mm"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/report/summary.md"));
+}

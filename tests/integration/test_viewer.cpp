@@ -33,7 +33,8 @@ std::vector<std::string> lines(const std::string& path) {
 // Chromium as the project runs it: headless, software WebGL, no background network (this
 // machine's network is closed), a fresh profile. `extra` adds --dump-dom or --screenshot.
 std::string chromium(const std::string& url, const std::string& profile, const std::string& extra) {
-  return "timeout 120 chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader "
+  return "timeout 120 chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader "
+         "--enable-unsafe-swiftshader "
          "--disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync "
          "--user-data-dir=" +
          profile + " --window-size=1280,800 --virtual-time-budget=20000 " + extra + " '" + url + "'";

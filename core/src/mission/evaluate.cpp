@@ -37,7 +37,7 @@ void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, co
     all.insert(all.end(), near.begin(), near.end());
     if (captures[k].kind == CaptureKind::Main) main.insert(main.end(), near.begin(), near.end());
   }
-  row.lenient_coverage = double(markCovered(samples_, all, resolution_m_, covered_)) / double(samples_.size());
+  row.lenient_coverage = shareOfSamples(markCovered(samples_, all, resolution_m_, covered_));
   views_5mm_.add(main);
   views_10mm_.add(main);
   row.views_5mm = views_5mm_.result();
@@ -45,7 +45,7 @@ void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, co
 }
 
 void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* model, MissionSummary& s) const {
-  s.lenient_coverage = double(std::count(covered_.begin(), covered_.end(), char(1))) / double(samples_.size());
+  s.lenient_coverage = shareOfSamples(std::size_t(std::count(covered_.begin(), covered_.end(), char(1))));
   s.views_5mm = views_5mm_.result();
   s.views_10mm = views_10mm_.result();
   if (!model || model->empty()) return;

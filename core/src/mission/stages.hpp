@@ -73,6 +73,9 @@ PlanResult planWithFallback(Roles& roles, const PlanningContext& context, const 
 class GroundTruthEvaluation {
  public:
   GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m);
+  // The accumulators point at samples_: a copy would point at the original's.
+  GroundTruthEvaluation(const GroundTruthEvaluation&) = delete;
+  GroundTruthEvaluation& operator=(const GroundTruthEvaluation&) = delete;
   /// Adds captured clouds at their true poses; writes the coverage and F-scores so far into `row`.
   void addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses, IterationRecord& row);
   /// The metrics after the last view, and the model's: accuracy, completeness, Chamfer distance
@@ -81,6 +84,7 @@ class GroundTruthEvaluation {
 
  private:
   std::vector<Eigen::Vector3f> nearTarget(const std::vector<Eigen::Vector3f>& points) const;
+  double shareOfSamples(std::size_t n) const { return samples_.empty() ? 0.0 : double(n) / double(samples_.size()); }
 
   const sim::Scene& scene_;
   Box3d near_target_;
