@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "vantage/capture_log.hpp"
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/io.hpp"
@@ -92,26 +93,15 @@ nlohmann::json readViews(const fs::path& path) {
           {"count", score.size()}};
 }
 
-// clouds/poses.csv: the estimated camera positions of every capture, in capture order.
-nlohmann::json readCaptures(const fs::path& path) {
+// The estimated camera positions of every capture, in capture order (the replay executor's reader).
+nlohmann::json readCaptures(const fs::path& run_dir) {
   std::vector<float> position;
   std::vector<std::int32_t> kind, iteration;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  const auto header = splitCsv(line);
-  auto col = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw IoError(path.string() + ": no column '" + name + "'");
-    return std::size_t(it - header.begin());
-  };
-  const std::size_t ck = col("kind"), ci = col("iteration"), cx = col("est_x");
-  while (std::getline(in, line)) {
-    const auto f = splitCsv(line);
-    if (f.size() < header.size()) continue;
-    for (std::size_t k = 0; k < 3; ++k) position.push_back(std::stof(f[cx + k]));
-    kind.push_back(f[ck] == "main" ? 0 : 1);
-    iteration.push_back(std::stoi(f[ci]));
+  for (const RecordedCapture& r : readCaptureLog(run_dir.string())) {
+    const Eigen::Vector3d t = r.capture.T_world_camera_estimated.translation();
+    position.insert(position.end(), {float(t.x()), float(t.y()), float(t.z())});
+    kind.push_back(r.capture.kind == CaptureKind::Main ? 0 : 1);
+    iteration.push_back(r.capture.iteration);
   }
   return {{"position", base64(position)}, {"kind", base64(kind)}, {"iteration", base64(iteration)}};
 }
@@ -225,7 +215,7 @@ std::string writeView(const std::string& run_dir, const PluginRegistry& registry
           : nlohmann::json{
                 {"pose", ""},       {"score", ""}, {"iteration", ""}, {"kind", ""}, {"kinds", nlohmann::json::array()},
                 {"seed_index", ""}, {"count", 0}};
-  if (fs::is_regular_file(dir / "clouds/poses.csv")) data["captures"] = readCaptures(dir / "clouds/poses.csv");
+  if (fs::is_regular_file(dir / "clouds/poses.csv")) data["captures"] = readCaptures(dir);
   if (fs::is_regular_file(dir / "model.ply")) data["model"] = readModel(dir / "model.ply", options.max_model_points);
   if (fs::is_regular_file(dir / "map_final.bt")) data["map"] = readMap(dir / "map_final.bt", world.target_box);
 
