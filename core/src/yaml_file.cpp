@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 #include <string_view>
+#include <vector>
 
 #include "vantage/errors.hpp"
 
@@ -18,24 +19,51 @@ std::string at(const std::string& source, const YAML::Mark& m) {
   return source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
-// A key given twice in one mapping: yaml-cpp keeps both and a lookup finds the first, so the
-// second would be ignored without a word.
-void checkDuplicates(const YAML::Node& n, const std::string& source, const std::string& path) {
-  if (n.IsMap()) {
-    std::map<std::string, YAML::Mark> seen;
-    for (const auto& kv : n) {
-      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-      const std::string dotted = path.empty() ? k : path + "." + k;
-      auto [it, fresh] = seen.emplace(k, kv.first.Mark());
-      if (!fresh)
-        throw ConfigError(at(source, kv.first.Mark()) + ": duplicate key '" + dotted + "' (first given at line " +
-                          std::to_string(it->second.line + 1) + "); each key may appear once");
-      checkDuplicates(kv.second, source, dotted);
+// Aliases make the document a graph: one that names its own anchor ('c: &c [*c]') is a cycle,
+// and a few nested ones expand a small file into billions of nodes (the "billion laughs").
+// Everything after parsing walks the tree, so both are refused here, where the marks are known.
+constexpr std::size_t kMaxYamlNodes = 100000;
+constexpr std::size_t kMaxYamlDepth = 64;
+
+struct TreeWalk {
+  const std::string& source;
+  std::vector<YAML::Node> ancestors;
+  std::size_t visited = 0;
+
+  // A key given twice in one mapping: yaml-cpp keeps both and a lookup finds the first, so the
+  // second would be ignored without a word.
+  void check(const YAML::Node& n, const std::string& path) {
+    for (const YAML::Node& a : ancestors)
+      if (a.is(n))
+        throw ConfigError(at(source, n.Mark()) + ": '" + (path.empty() ? "(document)" : path) +
+                          "' is an alias of a node that contains it (an anchor used inside itself); YAML " +
+                          "aliases must not form a cycle");
+    if (++visited > kMaxYamlNodes)
+      throw ConfigError(at(source, n.Mark()) + ": the document expands to more than " + std::to_string(kMaxYamlNodes) +
+                        " nodes through its aliases (at '" + path +
+                        "'); a config is small: write the values out or use fewer nested aliases");
+    if (ancestors.size() >= kMaxYamlDepth)
+      throw ConfigError(at(source, n.Mark()) + ": nested more than " + std::to_string(kMaxYamlDepth) +
+                        " levels deep (at '" + path + "')");
+    if (!n.IsMap() && !n.IsSequence()) return;
+    ancestors.push_back(n);
+    if (n.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& kv : n) {
+        const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+        const std::string dotted = path.empty() ? k : path + "." + k;
+        auto [it, fresh] = seen.emplace(k, kv.first.Mark());
+        if (!fresh)
+          throw ConfigError(at(source, kv.first.Mark()) + ": duplicate key '" + dotted + "' (first given at line " +
+                            std::to_string(it->second.line + 1) + "); each key may appear once");
+        check(kv.second, dotted);
+      }
+    } else {
+      for (std::size_t i = 0; i < n.size(); ++i) check(n[i], path + "[" + std::to_string(i) + "]");
     }
-  } else if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) checkDuplicates(n[i], source, path + "[" + std::to_string(i) + "]");
+    ancestors.pop_back();
   }
-}
+};
 // yaml-cpp 0.7 (Debian 12) never returns from a document whose first token is ',' (found by
 // fuzz_config: ",target" spun at 100 % CPU while its memory grew). Refused before parsing.
 void refuseLeadingComma(const std::string& text, const std::string& source) {
@@ -80,7 +108,7 @@ YAML::Node parseYaml(const std::string& text, const std::string& source) {
     throw ConfigError(at(source, docs[1].Mark()) + ": a second YAML document ('---'); a " +
                       "file holds one (the first starts at line " + std::to_string(docs[0].Mark().line + 1) + ")");
   if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
-  checkDuplicates(docs[0], source, "");
+  TreeWalk{source, {}}.check(docs[0], "");
   return docs[0];
 }
 

@@ -85,6 +85,20 @@ cases:
   expect: ["c.yaml:4:3: duplicate key 'scorer.sigma' (first given at line 2)"]
   means: a key appears twice inside a block
   fix: delete one of the two lines
+- name: config_alias_cycle
+  files: {c.yaml: "seed: 1\nextra: &x [1, *x]\n"}
+  args: validate {dir}/c.yaml
+  exit: 2
+  expect: ["c.yaml:2:", "is an alias of a node that contains it"]
+  means: an anchor is used inside the node it names, so the document has no end
+  fix: move the alias out of its own anchor's node
+- name: config_alias_bomb
+  files: {c.yaml: "a: &a [x, x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\nc: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]\nd: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]\ne: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\nf: [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n"}
+  args: validate {dir}/c.yaml
+  exit: 2
+  expect: ["expands to more than 100000 nodes through its aliases"]
+  means: nested aliases blow a small file up to millions of values
+  fix: write the values out, or nest fewer aliases
 - name: config_not_a_mapping
   files: {c.yaml: "- scorer\n- optimizer\n"}
   args: validate {dir}/c.yaml
