@@ -69,6 +69,13 @@ vantage_test(test_viewer LABEL integration SOURCES integration/test_viewer.cpp)
 vantage_test(test_sweep LABEL integration SOURCES integration/test_sweep.cpp)
 target_link_libraries(test_sweep PRIVATE SQLite::SQLite3 vantage_experiments)
 
+if(VANTAGE_WITH_ROS)
+  # Each test starts its own rosmaster (python3-rosmaster) and vantage ros-sim.
+  vantage_test(test_ros LABEL integration SOURCES plugins/executor/ros/test_ros.cpp)
+  add_dependencies(test_ros vantage-ros-sim)
+  target_link_libraries(test_ros PRIVATE nlohmann_json::nlohmann_json)
+endif()
+
 add_subdirectory(fuzz)
 
 # Every README parameter table equals what the plugin declares.

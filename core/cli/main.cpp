@@ -6,12 +6,14 @@
 // bug: please report it).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -154,6 +156,28 @@ int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::s
   return 0;
 }
 
+// The ROS side lives in a program of its own (plugins/executor/ros), so that this one links no
+// ROS library; it is installed beside this one.
+int execRosSim(const char* argv0, const std::vector<std::string>& args) {
+  std::error_code ec;
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) self = argv0;
+  const std::string prog = (self.parent_path() / "vantage-ros-sim").string();
+  if (!std::filesystem::exists(prog)) {
+    std::fprintf(stderr,
+                 "vantage: error: %s: not built; this Vantage was built without ROS 1 (install the ROS packages "
+                 "of scripts/debian-packages.txt, then scripts/setup)\n",
+                 prog.c_str());
+    return kExitError;
+  }
+  std::vector<char*> av{const_cast<char*>(prog.c_str())};
+  for (const auto& a : args) av.push_back(const_cast<char*>(a.c_str()));
+  av.push_back(nullptr);
+  ::execv(prog.c_str(), av.data());
+  std::fprintf(stderr, "vantage: error: cannot run %s: %s\n", prog.c_str(), std::strerror(errno));
+  return kExitError;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -240,6 +264,11 @@ int main(int argc, char** argv) {
   view->add_option("run_dir", view_dir, "a run folder (vantage run --out)")->required();
   view->add_option("--out", view_opt.out_file, "the page's path (default RUN_DIR/view.html)");
 
+  auto* ros_sim = app.add_subcommand(
+      "ros-sim", "a simulated MAVROS UAV and depth camera on ROS topics, for the ros executor (docs/real-uav.md)");
+  ros_sim->prefix_command();
+  ros_sim->set_help_flag();  // vantage-ros-sim answers --help itself
+
   auto* bench = app.add_subcommand("bench", "benchmarks (see docs/performance.md)");
   bench->require_subcommand(1);
   auto* bench_eval = bench->add_subcommand("eval", "view evaluation: reference vs fast engine, full 65,856-view sweep");
@@ -277,6 +306,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   setupLogging(log_level);
+  if (*ros_sim) return execRosSim(argv[0], ros_sim->remaining());
 
   try {
     for (const auto& d : plugin_dirs) {

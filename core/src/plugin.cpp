@@ -96,6 +96,14 @@ std::string keyOf(const Plugin& owner, const std::string& stream) {
 }
 }  // namespace
 
+PoseErrorModel positioningPreset(const std::string& name, double custom_position_sigma_m, double custom_yaw_sigma_deg) {
+  if (name == "gps") return {0.03, deg2rad(1.0)};
+  if (name == "mocap") return {0.001, deg2rad(0.1)};
+  if (name == "none") return {};
+  if (name == "custom") return {custom_position_sigma_m, deg2rad(custom_yaw_sigma_deg)};
+  throw ConfigError("positioning '" + name + "': expected gps, mocap, none or custom");
+}
+
 void checkBudget(double needed, double limit, const std::string& what, const std::string& unit,
                  const std::string& limit_key, const std::string& advice) {
   if (needed <= limit) return;

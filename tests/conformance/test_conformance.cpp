@@ -140,6 +140,9 @@ TEST_P(CollisionCheckerConformance, RespectsWorkspaceAndObstacles) {
 
 VANTAGE_CONFORMANCE_SUITE(ExecutorConformance, Role::Executor);
 TEST_P(ExecutorConformance, CapturesAMainCloudAtTheLastWaypoint) {
+  // The ros executor flies through a ROS master: tests/plugins/executor/ros holds its tests, with
+  // a roscore and vantage ros-sim of their own.
+  if (GetParam() == "ros") GTEST_SKIP() << "needs a ROS master; see tests/plugins/executor/ros/test_ros.cpp";
   World w;
   const std::vector<View> path = {w.ctx.initialViews()[0], w.ctx.initialViews()[1]};
   std::string params = "{}";

@@ -111,7 +111,8 @@ TEST(Missions, EveryShippedConfigCompletesWithAModel) {
     // Mission configs; sweep files (sweeps/, experiments/) and scene files (scenes/) are not missions.
     if (e.path().extension() == ".yaml" && e.path().string().find("/sweeps/") == std::string::npos &&
         e.path().string().find("/experiments/") == std::string::npos &&
-        e.path().string().find("/scenes/") == std::string::npos)
+        e.path().string().find("/scenes/") == std::string::npos &&
+        e.path().filename() != "ros_sim.yaml")  // flies through ROS: tests/plugins/executor/ros
       configs.push_back(fs::relative(e.path(), test::sourcePath("")).string());
   std::sort(configs.begin(), configs.end());
   ASSERT_GE(configs.size(), 28u);

@@ -3,6 +3,7 @@
 // apart from the query). Plugins get it as a const reference in configure(); the mission loop
 // owns it and updates the live parts (initial views, the UAV's estimated view) between stages.
 // It holds no ground truth: only the simulated executor and the evaluation see the scene.
+#include <atomic>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -46,6 +47,10 @@ struct PoseErrorModel {
   double position_sigma_m = 0.0;
   double yaw_sigma_rad = 0.0;
 };
+/// The positioning presets executors offer: "gps" (3 cm, 1 deg), "mocap" (1 mm, 0.1 deg, the
+/// thesis' OptiTrack), "none", or "custom" (the two sigmas given). Throws on another name.
+PoseErrorModel positioningPreset(const std::string& name, double custom_position_sigma_m = 0.0,
+                                 double custom_yaw_sigma_deg = 0.0);
 
 /// Three draws of `dist` as a vector, in a defined order: z, then y, then x. A call such as
 /// Vector3d(d(rng), d(rng), d(rng)) leaves the order to the compiler (GCC and clang differ), and
@@ -85,6 +90,9 @@ class PlanningContext {
   /// The arrival error the executor expects (zero when it does not know); set before scorers
   /// are configured, so a scorer may read it in configure().
   const PoseErrorModel& poseErrorModel() const { return pose_error_; }
+  /// True once the user asked the mission to stop (SIGINT/SIGTERM). Long calls poll it (an
+  /// executor flying a path holds the UAV and returns `interrupted`).
+  bool stopRequested() const { return stop_ && stop_->load(); }
 
   /// An independent, reproducible random stream for plugin instance `owner` (keyed by its
   /// instance name and `stream`): the same seed and names give the same numbers whatever other
@@ -100,6 +108,7 @@ class PlanningContext {
   void setUavView(const View& v) { uav_view_ = v; }
   void setPoseErrorModel(const PoseErrorModel& m) { pose_error_ = m; }
   void setThreads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  void setStopFlag(const std::atomic<bool>* stop) { stop_ = stop; }
 
  private:
   const WorldModel* map_;
@@ -113,6 +122,7 @@ class PlanningContext {
   std::vector<View> initial_views_;
   View uav_view_;
   PoseErrorModel pose_error_;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 }  // namespace vantage

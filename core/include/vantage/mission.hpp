@@ -123,6 +123,7 @@ struct WorldGeometry {
   std::shared_ptr<const sim::Scene> scene;
   Box3d target_box;
   Box3d workspace;
+  UavModel uav;  ///< limits and take-off view
 };
 WorldGeometry worldGeometry(const MissionConfig& config);
 

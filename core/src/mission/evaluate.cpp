@@ -32,8 +32,9 @@ void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, co
   // Only this batch's points are searched: a sample once covered stays covered, so the cost
   // grows with the new clouds, not with everything captured so far.
   std::vector<Eigen::Vector3f> all, main;
-  for (std::size_t k = 0; k < captures.size() && k < true_poses.size(); ++k) {
-    const auto near = nearTarget(toWorld(captures[k].points_camera, true_poses[k]));
+  for (std::size_t k = 0; k < captures.size(); ++k) {
+    const Pose& T = true_poses.empty() ? captures[k].T_world_camera_estimated : true_poses[k];
+    const auto near = nearTarget(toWorld(captures[k].points_camera, T));
     all.insert(all.end(), near.begin(), near.end());
     if (captures[k].kind == CaptureKind::Main) main.insert(main.end(), near.begin(), near.end());
   }

@@ -89,7 +89,7 @@ void MissionCheck::check(const MissionConfig& cfg, const PluginRegistry& registr
 
 WorldGeometry worldGeometry(const MissionConfig& config) {
   const mission::World w = mission::buildWorld(config, mission::buildScene(config), false);
-  return {w.scene, w.target.box(), w.workspace};
+  return {w.scene, w.target.box(), w.workspace, w.uav};
 }
 
 MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& registry, const RunOptions& opt) {
@@ -116,6 +116,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     WorldModel& map = *world.map;
     PlanningContext ctx(map, world.camera, world.target, world.workspace, world.uav, cfg.seed,
                         cfg.threads > 0 ? cfg.threads : hardwareThreads(), cfg.budget);
+    ctx.setStopFlag(opt.stop);
     Roles roles = createRoles(cfg, registry, ctx, world.scene.get());
     sum.target_cells = map.countCells(world.target.box());
     stage.add("initialize", seconds(t));

@@ -62,8 +62,9 @@ const std::vector<OutputField<MissionSummary>>& summaryFields() {
       {"flight_time_s", FieldType::Real, "flight time", false, true,
        [](const S& s) { return FieldValue(s.flight_time_s); }},
       {"views.fscore_5mm", FieldType::Real,
-       "F-score at 5 mm of the main clouds (one per view flown) at their true poses: the headline", true, true,
-       part(&S::views_5mm, &FScore::fscore)},
+       "F-score at 5 mm of the main clouds (one per view flown) at their true poses (the estimated ones where the "
+       "executor knows none: a real UAV): the headline",
+       true, true, part(&S::views_5mm, &FScore::fscore)},
       {"views.precision_5mm", FieldType::Real, "share of their points within 5 mm of a true surface", true, false,
        part(&S::views_5mm, &FScore::precision)},
       {"views.recall_5mm", FieldType::Real, "share of the object's surface within 5 mm of one of their points", true,

@@ -76,7 +76,9 @@ class GroundTruthEvaluation {
   // The accumulators point at samples_: a copy would point at the original's.
   GroundTruthEvaluation(const GroundTruthEvaluation&) = delete;
   GroundTruthEvaluation& operator=(const GroundTruthEvaluation&) = delete;
-  /// Adds captured clouds at their true poses; writes the coverage and F-scores so far into `row`.
+  /// Adds captured clouds at their true poses — at their estimated ones where the executor knows
+  /// no truth (`true_poses` empty: a real UAV, ros-sim) — and writes the coverage and F-scores so
+  /// far into `row`.
   void addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses, IterationRecord& row);
   /// The metrics after the last view, and the model's: accuracy, completeness, Chamfer distance
   /// and F-scores, into `summary`.

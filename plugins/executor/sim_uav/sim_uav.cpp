@@ -38,14 +38,9 @@ class SimUav : public Executor {
       throw PluginError(
           "sim_uav renders its captures from a simulated scene; this mission has none (scene.name: none)");
     ctx_ = &ctx;
-    if (positioning_ == "gps")
-      pos_sigma_ = 0.03, yaw_sigma_ = deg2rad(1.0);
-    else if (positioning_ == "mocap")
-      pos_sigma_ = 0.001, yaw_sigma_ = deg2rad(0.1);
-    else if (positioning_ == "none")
-      pos_sigma_ = 0.0, yaw_sigma_ = 0.0;
-    else
-      pos_sigma_ = custom_position_sigma_m_, yaw_sigma_ = deg2rad(custom_yaw_sigma_deg_);
+    const PoseErrorModel m = positioningPreset(positioning_, custom_position_sigma_m_, custom_yaw_sigma_deg_);
+    pos_sigma_ = m.position_sigma_m;
+    yaw_sigma_ = m.yaw_sigma_rad;
     sim::DepthNoise noise;
     noise.enabled = depth_noise_;
     noise.a_m = noise_a_m_;
