@@ -28,6 +28,7 @@ set(VANTAGE_THREE_VERSION 0.160.0)
 set(VANTAGE_THREE_SHA256 1ee2f935c4f555814b388e87b5ef78a44856bd2e9d0feb88643a6e193fb42856)
 set(_viewer ${PROJECT_BINARY_DIR}/share/vantage/viewer)
 configure_file(viewer/view.html ${_viewer}/view.html COPYONLY)
+configure_file(viewer/report.html ${_viewer}/report.html COPYONLY)
 set(_three ${PROJECT_BINARY_DIR}/_deps/three-${VANTAGE_THREE_VERSION})
 if(NOT EXISTS ${_three}/package/build/three.module.min.js)
   file(DOWNLOAD https://registry.npmjs.org/three/-/three-${VANTAGE_THREE_VERSION}.tgz ${_three}.tgz
@@ -47,7 +48,7 @@ if(EXISTS ${_three}/package/build/three.module.min.js)
   install(FILES ${_viewer}/three.module.min.js ${_viewer}/OrbitControls.js ${_viewer}/three-LICENSE
           DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage/viewer)
 endif()
-install(FILES viewer/view.html DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage/viewer)
+install(FILES viewer/view.html viewer/report.html DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage/viewer)
 install(TARGETS vantage_experiments EXPORT vantageTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/vantage/experiments DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vantage FILES_MATCHING PATTERN "*.hpp")

@@ -257,6 +257,10 @@ int main(int argc, char** argv) {
   auto* report = app.add_subcommand("report", "tables and plots of a sweep directory (merges shard databases)");
   report->add_option("dir", report_dir, "sweep directory")->required();
   report->add_flag("--no-plots", no_plots, "tables only");
+  bool report_html = false;
+  report->add_flag("--html", report_html,
+                   "also DIR/report/report.html: tables and interactive curves, each run's view.html linked "
+                   "(written where missing)");
 
   std::string view_dir;
   ViewOptions view_opt;
@@ -319,11 +323,16 @@ int main(int argc, char** argv) {
       std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
       return 0;
     }
+    PluginRegistry registry(searchPath(plugin_dirs));
     if (*report) {
-      std::cout << writeReport(report_dir, !no_plots) << "\nwritten to " << report_dir << "/report/\n";
+      ReportOptions ro;
+      ro.plots = !no_plots;
+      ro.html = report_html;
+      ro.registry = &registry;
+      std::cout << writeReport(report_dir, ro) << "\nwritten to " << report_dir << "/report/"
+                << (report_html ? " (open report/report.html in a browser)" : "") << "\n";
       return 0;
     }
-    PluginRegistry registry(searchPath(plugin_dirs));
     if (*view) {
       std::cout << "written " << writeView(view_dir, registry, view_opt) << " (open it in a browser)\n";
       return 0;

@@ -135,7 +135,50 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
 
 }  // namespace
 
-std::string writeReport(const std::string& dir, bool plots) {
+namespace {
+
+// report.html: the tables and curves of the sweep as one self-contained page (no network), each
+// run linked to its view.html, written here where a run folder lacks one.
+void writeHtml(const std::string& dir, const std::vector<std::string>& axes, const std::vector<std::string>& metrics,
+               nlohmann::json groups, std::size_t runs, const PluginRegistry* registry) {
+  const fs::path html = sharedFile("viewer/report.html");
+  if (html.empty())
+    throw IoError("the report page's template (share/vantage/viewer/report.html) is missing next to vantage");
+  std::size_t written = 0, total = 0, failed = 0;
+  for (auto& g : groups) {
+    nlohmann::json members = nlohmann::json::array();
+    for (const auto& id : g["members"]) {
+      ++total;
+      const fs::path run = fs::path(dir) / "runs" / id.get<std::string>();
+      bool has_view = fs::is_regular_file(run / "view.html");
+      if (!has_view && registry && fs::is_regular_file(run / "summary.json")) {
+        try {
+          writeView(run.string(), *registry, {});
+          has_view = true;
+          ++written;
+        } catch (const Error& e) {
+          ++failed;
+          spdlog::warn("report: no view.html for run {}: {}", id.get<std::string>(), e.what());
+        }
+      }
+      members.push_back({{"id", id}, {"view", has_view ? "../runs/" + id.get<std::string>() + "/view.html" : ""}});
+      if (total % 10 == 0) spdlog::info("report: run pages {}/{}", total, std::size_t(runs));
+    }
+    g["members"] = members;
+  }
+  if (written)
+    spdlog::info("report: wrote view.html for {} run(s){}", written,
+                 failed ? " (" + std::to_string(failed) + " could not be drawn)" : std::string());
+  nlohmann::json data{{"runs", runs}, {"axes", axes}, {"metrics", metrics}, {"groups", groups}};
+  std::string page = readFile(html);
+  embedJson(page, "VANTAGE_DATA", data);
+  writeFileAtomically(dir + "/report/report.html", [&](std::ostream& o) { o << page; });
+}
+
+}  // namespace
+
+std::string writeReport(const std::string& dir, const ReportOptions& options) {
+  const bool plots = options.plots;
   std::vector<std::string> files;
   for (const std::string sub : {"", "/shards"}) {
     std::error_code ec;
@@ -170,15 +213,24 @@ std::string writeReport(const std::string& dir, bool plots) {
   md << "\n";
   csv << "\n";
   curves << "group,view,unknown_mean,unknown_sd,recall_5mm_mean,recall_5mm_sd,path_mean,runs\n";
+  // The same numbers for report.html (--html): one entry per group.
+  nlohmann::json page_groups = nlohmann::json::array();
   int g = 0;
   for (const auto& [key, members] : groups) {
     const nlohmann::json params = nlohmann::json::parse(key);
     const std::string label = "g" + std::to_string(g++);
+    nlohmann::json pg{{"label", label},
+                      {"params", params},
+                      {"runs", members.size()},
+                      {"cells", nlohmann::json::array()},
+                      {"curve", nlohmann::json::array()},
+                      {"members", nlohmann::json::array()}};
     md << "| ";
     csv << label;
     for (const auto& a : axes) {
       const std::string v = params.contains(a) ? params[a].get<std::string>() : "";
-      md << v << " | ", csv << ",\"" << v << '"';
+      md << v << " | ", csv << ',' << '"' << v << '"';
+      pg["cells"].push_back(v);
     }
     md << members.size() << " | ";
     csv << ',' << members.size();
@@ -199,9 +251,12 @@ std::string writeReport(const std::string& dir, bool plots) {
       if (s.n == 0) {  // not measured (no ground truth)
         md << "n/a | ";
         csv << ",,,";
+        pg["cells"].push_back("n/a");
         continue;
       }
       md << fmt(s.mean) << " ± " << fmt(s.sd) << " [" << fmt(s.mean - s.ci) << ", " << fmt(s.mean + s.ci) << "] | ";
+      pg["cells"].push_back(fmt(s.mean) + " ± " + fmt(s.sd) + " [" + fmt(s.mean - s.ci) + ", " + fmt(s.mean + s.ci) +
+                            "]");
       csv << ',' << s.mean << ',' << s.sd << ',' << s.ci;
     }
     md << "\n";
@@ -219,7 +274,14 @@ std::string writeReport(const std::string& dir, bool plots) {
       const Stat su = stat(unk), sc = stat(cov), sp = stat(path);
       curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',' << sc.mean << ',' << sc.sd << ','
              << sp.mean << ',' << su.n << '\n';
+      pg["curve"].push_back({{"view", k + 1},
+                             {"unknown", {su.mean, su.sd}},
+                             {"recall_5mm", sc.n ? nlohmann::json{sc.mean, sc.sd} : nlohmann::json()},
+                             {"path_m", sp.mean},
+                             {"runs", su.n}});
     }
+    for (const RunRow* r : members) pg["members"].push_back(r->id);
+    page_groups.push_back(std::move(pg));
   }
   const std::string out = dir + "/report";
   ensureDirectory(out);
@@ -244,6 +306,7 @@ std::string writeReport(const std::string& dir, bool plots) {
     for (const auto& [key, m] : groups) legend["g" + std::to_string(k++)] = nlohmann::json::parse(key);
     writeFileAtomically(out + "/groups.json", [&](std::ostream& o) { o << legend.dump(2) << "\n"; });
   }
+  if (options.html) writeHtml(dir, axes, metrics, page_groups, runs.size(), options.registry);
   if (plots) {
     // Debian's matplotlib, through /usr/bin/python3 (the python3 first on PATH may not see it).
     const fs::path script = sharedFile("plot_report.py");

@@ -27,8 +27,6 @@ fs::path sharedFile(const std::string& relative) {
   return {};
 }
 
-namespace {
-
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot read '" + path.string() + "'");
@@ -36,6 +34,17 @@ std::string readFile(const fs::path& path) {
   s << in.rdbuf();
   return s.str();
 }
+
+void embedJson(std::string& page, const std::string& key, const nlohmann::json& data) {
+  // `</` inside a script element would end it early; JSON allows the escaped form.
+  std::string json = data.dump();
+  for (std::size_t at = 0; (at = json.find("</", at)) != std::string::npos; at += 3) json.replace(at, 2, "<\\/");
+  const std::size_t at = page.find(key);
+  if (at == std::string::npos) throw Error("page template: no " + key);
+  page.replace(at, key.size(), json);
+}
+
+namespace {
 
 std::string base64(const void* data, std::size_t size) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -222,10 +231,7 @@ std::string writeView(const std::string& run_dir, const PluginRegistry& registry
   std::string page = readFile(html);
   replaceOnce(page, "VANTAGE_THREE_URL", dataUrl(three));
   replaceOnce(page, "VANTAGE_ORBIT_URL", dataUrl(orbit));
-  // `</` inside a script element would end it early; JSON allows the escaped form.
-  std::string json = data.dump();
-  for (std::size_t at = 0; (at = json.find("</", at)) != std::string::npos; at += 3) json.replace(at, 2, "<\\/");
-  replaceOnce(page, "VANTAGE_DATA", json);
+  embedJson(page, "VANTAGE_DATA", data);
   std::string out = options.out_file.empty() ? (dir / "view.html").string() : options.out_file;
   writeFileAtomically(out, [&](std::ostream& o) { o << page; });
   return out;

@@ -110,3 +110,67 @@ TEST(Viewer, AFolderThatIsNotARunIsRefusedWithItsName) {
   EXPECT_NE(out.find("not a run folder"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/view.html"));
 }
+
+// `vantage report DIR --html`: one page with the sweep's table and curves, each run's view
+// linked (and written); in Chromium a hovered point shows its row of curves.csv, and hiding a
+// group removes its points.
+TEST(Viewer, ASweepReportPageShowsItsTableCurvesAndRunLinks) {
+  const std::string dir = vantage::test::tempDir("report_html");
+  const std::string cli = VANTAGE_CLI;
+  std::ofstream(dir + "/sweep.yaml") << "name: html\nbase: " << vantage::test::sourcePath("configs/thesis.yaml")
+                                     << "\nset:\n  termination.max_views: 2\n  output.save_clouds: false\n"
+                                        "  modeler.use_help_clouds: false\nseeds: [1, 2]\n"
+                                        "axes:\n  scorer.type: [gaussian, unobserved_voxel]\n";
+  auto [out, rc] = run(cli + " --log-level warn sweep " + dir + "/sweep.yaml --out " + dir + "/sweep --jobs 2 --quiet");
+  ASSERT_EQ(rc, 0) << out;
+  std::tie(out, rc) = run(cli + " --log-level warn report " + dir + "/sweep --html --no-plots");
+  ASSERT_EQ(rc, 0) << out;
+  const std::string page = dir + "/sweep/report/report.html";
+  ASSERT_TRUE(fs::exists(page));
+  std::ifstream in(page);
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* remote : {"src=\"http", "href=\"http", "import \"http"})
+    EXPECT_EQ(text.str().find(remote), std::string::npos) << remote;
+  std::size_t views = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/sweep/runs")) views += fs::exists(e.path() / "view.html");
+  EXPECT_EQ(views, 4u) << "every run's view.html is written for the links";
+
+  // g1 (unobserved_voxel) after its 2nd view, as report/curves.csv has it.
+  double mean = -1, sd = -1;
+  int runs = 0;
+  for (const auto& l : lines(dir + "/sweep/report/curves.csv")) {
+    if (l.rfind("g1,2,", 0) == 0) {
+      ASSERT_EQ(std::sscanf(l.c_str(), "g1,2,%lf,%lf,%*f,%*f,%*f,%d", &mean, &sd, &runs), 3);
+    }
+  }
+  ASSERT_EQ(runs, 2) << "curves.csv has no row g1, view 2";
+
+  if (::system("command -v chromium > /dev/null") != 0)
+    FAIL() << "chromium is missing: scripts/setup installs it (scripts/debian-packages.txt)";
+  std::tie(out, rc) = run(chromium("file://" + page + "#selftest=1,2", dir + "/profile", "--dump-dom"));
+  ASSERT_EQ(rc, 0) << out.substr(0, 2000);
+  ASSERT_EQ(attribute(out, "data-ready"), "1") << out.substr(0, 4000);
+  EXPECT_EQ(attribute(out, "data-groups"), "2");
+  EXPECT_EQ(attribute(out, "data-rows"), "2") << "one table row per group";
+  EXPECT_EQ(attribute(out, "data-links"), "4") << "one link per run";
+  EXPECT_EQ(attribute(out, "data-points-initial"), "8") << "2 groups x 2 views x 2 plots";
+  EXPECT_EQ(attribute(out, "data-points-after-hide"), "4") << "g0 hidden";
+  const std::string tip = attribute(out, "data-tip");
+  ASSERT_NE(tip.find("g1"), std::string::npos) << tip;
+  ASSERT_NE(tip.find("view 2"), std::string::npos) << tip;
+  double shown_mean = 0, shown_sd = 0;
+  int shown_runs = 0;
+  const std::size_t at = tip.find("unknown cells ");
+  ASSERT_NE(at, std::string::npos) << tip;
+  ASSERT_EQ(std::sscanf(tip.c_str() + at, "unknown cells %lf ± %lf (%d runs)", &shown_mean, &shown_sd, &shown_runs), 3)
+      << tip;
+  EXPECT_NEAR(shown_mean, mean, 0.5 + 5e-4 * mean) << tip;
+  EXPECT_NEAR(shown_sd, sd, 0.5 + 5e-4 * sd) << tip;
+  EXPECT_EQ(shown_runs, 2);
+
+  const std::string shot = dir + "/report.png";
+  std::tie(out, rc) = run(chromium("file://" + page, dir + "/profile2", "--screenshot=" + shot));
+  EXPECT_EQ(rc, 0) << out.substr(0, 2000);
+  EXPECT_GT(fs::file_size(shot), 20000u);
+}

@@ -123,8 +123,9 @@ inline void waitForMaster(double timeout_s) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
   while (!ros::master::check()) {
     if (ros::WallTime::now() > end)
-      throw IoError("no ROS master answers at " + ros::master::getURI() + " (waited " + std::to_string(timeout_s) +
-                    " s); start roscore, or set ROS_MASTER_URI or the executor's master_uri");
+      throw IoError("no ROS master answers at " + ros::master::getURI() + " (waited " +
+                    std::to_string(int(std::lround(timeout_s * 1000))) +
+                    " ms); start roscore, or set ROS_MASTER_URI or the executor's master_uri");
     ros::WallDuration(0.1).sleep();
   }
 }

@@ -117,8 +117,8 @@ class RosUav : public Executor {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(connect_timeout_s_);
     while (!lastPose()) {
       if (ros::WallTime::now() > end)
-        throw IoError("ros: no pose on " + pose_topic_ + " within " + std::to_string(connect_timeout_s_) +
-                      " s of connecting to " + ros::master::getURI() + " (is MAVROS or vantage ros-sim running?)");
+        throw IoError("ros: no pose on " + pose_topic_ + " within " + num(connect_timeout_s_) + " s of connecting to " +
+                      ros::master::getURI() + " (is MAVROS or vantage ros-sim running?)");
       ros::WallDuration(0.01).sleep();
     }
     holdHere();
@@ -173,6 +173,11 @@ class RosUav : public Executor {
     Pose T_world_body;
   };
 
+  static std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+  }
   static std::string fmt(const Eigen::Vector3d& p) {
     char b[96];
     std::snprintf(b, sizeof b, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
@@ -281,8 +286,8 @@ class RosUav : public Executor {
       const ros::WallTime now = ros::WallTime::now();
       const auto p = lastPose();
       if (!p || (now - p->received).toSec() > pose_timeout_s_) {
-        why = "no pose on " + pose_topic_ + " for " + (p ? std::to_string((now - p->received).toSec()) : "ever") +
-              " s (pose_timeout_s " + std::to_string(pose_timeout_s_) + ")";
+        why = "no pose on " + pose_topic_ + (p ? " for " + num((now - p->received).toSec()) + " s" : " at all") +
+              " (pose_timeout_s " + num(pose_timeout_s_) + ")";
         return ExecutionStatus::Aborted;
       }
       const double d = (p->T_world_body.translation() - w.position_m).norm();
@@ -294,8 +299,8 @@ class RosUav : public Executor {
         inside_since.reset();
       }
       if ((now - start).toSec() > waypoint_timeout_s_) {
-        why = "not reached within waypoint_timeout_s " + std::to_string(waypoint_timeout_s_) + " s (still " +
-              std::to_string(d) + " m and " + std::to_string(rad2deg(dyaw)) + " deg away)";
+        why = "not reached within waypoint_timeout_s " + num(waypoint_timeout_s_) + " s (still " + num(d) + " m and " +
+              num(rad2deg(dyaw)) + " deg away)";
         return ExecutionStatus::Aborted;
       }
       ros::WallDuration(0.005).sleep();
@@ -325,7 +330,8 @@ class RosUav : public Executor {
         std::optional<Pose> T_world_camera;
         if (tf_) {
           try {
-            const auto t = tf_->lookupTransform(frame_id_, c->header.frame_id, c->header.stamp, ros::Duration(1.0));
+            const auto t =
+                tf_->lookupTransform(frame_id_, c->header.frame_id, c->header.stamp, ros::Duration(pose_timeout_s_));
             Pose T = Pose::Identity();
             const auto& q = t.transform.rotation;
             T.linear() = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
@@ -333,7 +339,13 @@ class RosUav : public Executor {
                 Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
             T_world_camera = T;
           } catch (const tf2::TransformException& e) {
-            why = "no transform " + frame_id_ + " -> " + c->header.frame_id + " at the cloud's stamp: " + e.what();
+            // The body's tf comes with the pose: a silent pose topic is the cause to report.
+            const auto p = lastPose();
+            const double age = p ? (ros::WallTime::now() - p->received).toSec() : 1e9;
+            why = age > pose_timeout_s_ ? "no pose on " + pose_topic_ + " for " + num(age) +
+                                              " s while placing the cloud (pose_timeout_s " + num(pose_timeout_s_) + ")"
+                                        : "no transform " + frame_id_ + " -> " + c->header.frame_id +
+                                              " at the cloud's stamp: " + e.what();
             return std::nullopt;
           }
         } else if (const auto T_wb = poseAt(c->header.stamp)) {
@@ -358,8 +370,7 @@ class RosUav : public Executor {
         return cap;
       }
       if ((now - start).toSec() > cloud_timeout_s_) {
-        why = "no cloud on " + cloud_topic_ + " within cloud_timeout_s " + std::to_string(cloud_timeout_s_) +
-              " s of arriving";
+        why = "no cloud on " + cloud_topic_ + " within cloud_timeout_s " + num(cloud_timeout_s_) + " s of arriving";
         return std::nullopt;
       }
       ros::WallDuration(0.005).sleep();

@@ -4,6 +4,7 @@
 // path and captures, the model cloud, an iteration slider and the summary's figures. three.js
 // and the data are inlined; the page opens from disk with no network and no server.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace vantage {
@@ -15,6 +16,10 @@ namespace vantage::experiments {
 /// A file Vantage installs beside the executable (`../share/vantage/<relative>`); empty when
 /// there is none.
 std::filesystem::path sharedFile(const std::string& relative);
+/// The whole file; throws IoError naming it.
+std::string readFile(const std::filesystem::path& path);
+/// Replaces `key` in an HTML page with `data` as JSON, safe inside a <script> element.
+void embedJson(std::string& page, const std::string& key, const nlohmann::json& data);
 
 struct ViewOptions {
   std::string out_file;                   ///< "" = RUN_DIR/view.html
