@@ -155,7 +155,9 @@ class RosUav : public Executor {
       if (reached != ExecutionStatus::Success) return hold(res, reached, "waypoint " + std::to_string(i) + ": " + why);
       if (!last && !help_) continue;
       auto cap = captureAfter(ros::Time::now(), w, iteration, last ? CaptureKind::Main : CaptureKind::Help, why);
-      if (!cap) return hold(res, ExecutionStatus::Aborted, "waypoint " + std::to_string(i) + ": " + why);
+      if (!cap)
+        return hold(res, ctx_->stopRequested() ? ExecutionStatus::Interrupted : ExecutionStatus::Aborted,
+                    "waypoint " + std::to_string(i) + ": " + why);
       res.captures.push_back(std::move(*cap));
       res.path_length_m = flown();
       res.flight_time_s = (ros::WallTime::now() - t0).toSec();
