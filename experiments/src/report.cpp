@@ -178,7 +178,6 @@ void writeHtml(const std::string& dir, const std::vector<std::string>& axes, con
 }  // namespace
 
 std::string writeReport(const std::string& dir, const ReportOptions& options) {
-  const bool plots = options.plots;
   std::vector<std::string> files;
   for (const std::string sub : {"", "/shards"}) {
     std::error_code ec;
@@ -248,15 +247,16 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
         }
       }
       const Stat s = stat(v);
-      if (s.n == 0) {  // not measured (no ground truth)
-        md << "n/a | ";
+      // One cell text for summary.md and report.html.
+      const std::string cell =
+          s.n == 0 ? "n/a"  // not measured (no ground truth)
+                   : fmt(s.mean) + " ± " + fmt(s.sd) + " [" + fmt(s.mean - s.ci) + ", " + fmt(s.mean + s.ci) + "]";
+      md << cell << " | ";
+      pg["cells"].push_back(cell);
+      if (s.n == 0) {
         csv << ",,,";
-        pg["cells"].push_back("n/a");
         continue;
       }
-      md << fmt(s.mean) << " ± " << fmt(s.sd) << " [" << fmt(s.mean - s.ci) << ", " << fmt(s.mean + s.ci) << "] | ";
-      pg["cells"].push_back(fmt(s.mean) + " ± " + fmt(s.sd) + " [" + fmt(s.mean - s.ci) + ", " + fmt(s.mean + s.ci) +
-                            "]");
       csv << ',' << s.mean << ',' << s.sd << ',' << s.ci;
     }
     md << "\n";
@@ -307,7 +307,7 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
     writeFileAtomically(out + "/groups.json", [&](std::ostream& o) { o << legend.dump(2) << "\n"; });
   }
   if (options.html) writeHtml(dir, axes, metrics, page_groups, runs.size(), options.registry);
-  if (plots) {
+  if (options.plots) {
     // Debian's matplotlib, through /usr/bin/python3 (the python3 first on PATH may not see it).
     const fs::path script = sharedFile("plot_report.py");
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
