@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "vantage/errors.hpp"
+#include "vantage/yaml_file.hpp"
 
 namespace vantage {
 
@@ -152,14 +153,8 @@ PluginConfig PluginFactory::config(Role role, const std::string& type, const std
   PluginConfig c;
   c.type = type;
   c.info = &info;
-  YAML::Node node;
-  try {
-    node = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(std::string(toString(role)) + " parameters: YAML syntax error: " + e.msg);
-  }
-  c.params = validateParams(info.schema, node, "<" + std::string(toString(role)) + " " + type + ">", toString(role),
-                            {"type"}, &registry_);
+  const std::string source = "<" + std::string(toString(role)) + " " + type + ">";
+  c.params = validateParams(info.schema, parseYaml(yaml, source), source, toString(role), {"type"}, &registry_);
   return c;
 }
 

@@ -1,11 +1,12 @@
 #include "vantage/yaml_file.hpp"
 
-#include <algorithm>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <string_view>
 #include <vector>
 
 #include "vantage/errors.hpp"
@@ -64,52 +65,61 @@ struct TreeWalk {
     ancestors.pop_back();
   }
 };
-// yaml-cpp 0.7 (Debian 12) never returns from a document whose first token is ',' (found by
-// fuzz_config: ",target" spun at 100 % CPU while its memory grew). Refused before parsing.
-void refuseLeadingComma(const std::string& text, const std::string& source) {
-  bool at_document_start = true;
-  std::size_t line = 0, pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a UTF-8 byte order mark
-  while (pos <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', pos), text.size());
-    std::string_view l(text.data() + pos, end - pos);
-    std::size_t col = 0;
-    if (l.substr(0, 3) == "---" || l.substr(0, 3) == "...") {
-      at_document_start = true;
-      col = 3;
-    } else if (at_document_start && !l.empty() && l[0] == '%') {
-      col = l.size();  // a directive
-    }
-    if (at_document_start) {
-      while (col < l.size() && (l[col] == ' ' || l[col] == '\t' || l[col] == '\r')) ++col;
-      if (col < l.size() && l[col] == ',')
-        throw ConfigError(source + ":" + std::to_string(line + 1) + ":" + std::to_string(col + 1) +
-                          ": YAML syntax error: a document cannot start with ','");
-      if (col < l.size() && l[col] != '#') at_document_start = false;
-    }
-    ++line;
-    pos = end + 1;
+// Only marks where each document starts. yaml-cpp 0.7 (Debian 12) has a token that no rule
+// consumes (',' outside a flow collection, in many contexts): the parser then "starts" an empty
+// document at the same mark for ever, and YAML::LoadAll grows its list until memory runs out
+// (found by fuzz_config and fuzz_scene_file). Counting documents here, at most three, is bounded.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& m) override { starts.push_back(m); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+bool sameMark(const YAML::Mark& a, const YAML::Mark& b) { return a.pos == b.pos; }
+
+// Refuses a second document, and the parser's endless loop, before anything builds nodes.
+void requireOneDocument(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts docs;
+  for (int i = 0; i < 3 && parser.HandleNextDocument(docs); ++i) {
   }
+  const auto& s = docs.starts;
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (sameMark(s[i - 1], s[i])) {
+      const char c = s[i].pos >= 0 && static_cast<std::size_t>(s[i].pos) < text.size() ? text[s[i].pos] : '?';
+      throw ConfigError(at(source, s[i]) + ": YAML syntax error: unexpected '" + std::string(1, c) + "'" +
+                        (c == ',' ? " (a ',' outside [ ] or { } must be quoted)" : ""));
+    }
+  if (s.size() > 1)
+    throw ConfigError(at(source, s[1]) +
+                      ": a second YAML document ('---'); a file holds one (the first starts at line " +
+                      std::to_string(s[0].line + 1) + ")");
 }
 }  // namespace
 
 YAML::Node parseYaml(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> docs;
   // yaml-cpp skips a NUL byte and then hangs on the ',' after it (found by fuzz_config:
   // "\0,d..."), and YAML is text: refused, whatever follows.
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
     throw ConfigError(source + ": holds a NUL byte (at offset " + std::to_string(nul) + "); YAML is a text format");
-  refuseLeadingComma(text, source);
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
+    requireOneDocument(text, source);
+    doc = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(at(source, e.mark) + ": YAML syntax error: " + e.msg);
   }
-  if (docs.size() > 1)
-    throw ConfigError(at(source, docs[1].Mark()) + ": a second YAML document ('---'); a " +
-                      "file holds one (the first starts at line " + std::to_string(docs[0].Mark().line + 1) + ")");
-  if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
-  TreeWalk{source, {}}.check(docs[0], "");
-  return docs[0];
+  TreeWalk{source, {}}.check(doc, "");
+  return doc;
 }
 
 YAML::Node loadYamlFile(const std::string& path, const std::string& what) {

@@ -5,6 +5,7 @@
 #include "test_support.hpp"
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
+#include "vantage/yaml_file.hpp"
 
 using namespace vantage;
 
@@ -118,4 +119,36 @@ TEST(Config, ResolvedConfigRoundTrips) {
   e2 << b.resolved();
   EXPECT_EQ(std::string(e.c_str()), std::string(e2.c_str()));
   EXPECT_EQ(b.role(Role::Initializer).params.getInt("n"), 24);
+}
+
+// yaml-cpp 0.7 loops for ever on a ',' no rule takes (found by fuzz_config and fuzz_scene_file);
+// each of these must be a syntax error at the comma, not a hang.
+TEST(Config, ACommaTheParserCannotTakeIsASyntaxErrorAtTheComma) {
+  struct Case {
+    const char* text;
+    const char* where;
+  };
+  for (const Case& c :
+       {Case{",target\n", "t.yaml:1:1:"}, Case{"# a config\n  , - {a: 1}\n", "t.yaml:2:3:"},
+        Case{"o# A b-ne # A scene file: a table with a b [0.8, 0.6, 0.75], posits{ceion:n [0, 0, 0]}\n , - "
+             "{name: vase, shape: cylaw_d, 0.75], yaw_deg: 20, ta",
+             "t.yaml:2:2:"}}) {
+    std::string msg = "(no error)";
+    try {
+      parseYaml(c.text, "t.yaml");
+    } catch (const ConfigError& e) {
+      msg = e.what();
+    }
+    EXPECT_EQ(msg.rfind(c.where, 0), 0u) << c.text << " -> " << msg;
+    EXPECT_NE(msg.find("YAML syntax error"), std::string::npos) << msg;
+  }
+}
+
+TEST(Config, ASecondDocumentIsNamedWithBothLines) {
+  try {
+    parseYaml("seed: 1\n---\nseed: 2\n", "t.yaml");
+    FAIL() << "two documents were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "t.yaml:2:1: a second YAML document ('---'); a file holds one (the first starts at line 1)");
+  }
 }

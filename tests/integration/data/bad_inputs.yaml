@@ -54,21 +54,21 @@ cases:
   files: {c.yaml: "seed: 1\n---\nseed: 2\n"}
   args: validate {dir}/c.yaml
   exit: 2
-  expect: ["c.yaml:3:1: a second YAML document"]
+  expect: ["c.yaml:2:1: a second YAML document"]
   means: the file holds several YAML documents (separated by ---); only one would be read
   fix: keep one document per config file
 - name: config_starts_with_comma
   files: {c.yaml: "# a config\n,target\n"}
   args: validate {dir}/c.yaml
   exit: 2
-  expect: ["c.yaml:2:1: YAML syntax error: a document cannot start with ','"]
-  means: the first token of the document is a comma (yaml-cpp 0.7 would never return on it; found by fuzzing)
+  expect: ["c.yaml:2:1: YAML syntax error: unexpected ',' (a ',' outside [ ] or { } must be quoted)"]
+  means: a comma outside a flow collection where no YAML rule takes it (yaml-cpp 0.7 would never return on it; found by fuzzing)
   fix: delete the comma, or quote the value
 - name: sweep_starts_with_comma
   files: {s.yaml: ",\n"}
   args: sweep {dir}/s.yaml --out {dir}/o
   exit: 2
-  expect: ["s.yaml:1:1: YAML syntax error: a document cannot start with ','"]
+  expect: ["s.yaml:1:1: YAML syntax error: unexpected ','"]
   means: the sweep file's first token is a comma
   fix: delete the comma
 - name: config_duplicate_top_key
