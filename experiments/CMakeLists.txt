@@ -2,6 +2,7 @@
 # benchmarks. The `vantage` command links it.
 add_library(vantage_experiments SHARED
   src/bench.cpp
+  src/labs.cpp
   src/report.cpp
   src/slurm.cpp
   src/sweep_database.cpp

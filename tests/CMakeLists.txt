@@ -94,3 +94,15 @@ add_dependencies(test_reproduction vantage)
 get_property(_plugins GLOBAL PROPERTY VANTAGE_PLUGIN_TARGETS)
 add_dependencies(test_reproduction ${_plugins})
 gtest_discover_tests(test_reproduction PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+
+# The teaching labs (docs/labs/): each starter builds out of tree and fails its checker with a
+# helpful message; the instructors' solution (tests/labs/labN/) passes it.
+foreach(_lab "1;lab1-first-scorer;Hint: 16 rays each cross 4 never-observed cells"
+             "4;lab4-path-planner;Hint: check the goal with isFree first")
+  list(GET _lab 0 _n)
+  list(GET _lab 1 _folder)
+  list(GET _lab 2 _expected)
+  add_test(NAME labs.Lab${_n}StarterFailsSolutionPasses
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_n} ${_folder} ${_expected})
+  set_tests_properties(labs.Lab${_n}StarterFailsSolutionPasses PROPERTIES LABELS integration TIMEOUT 900)
+endforeach()

@@ -1,9 +1,9 @@
-// The `vantage` command: run, validate, plugins, describe, sweep, report, view, bench.
+// The `vantage` command: run, validate, plugins, describe, sweep, report, view, lab, bench.
 //
 // Exit codes: 0 success; 2 a configuration, plugin or file error (one message, "vantage: error:
 // ..."); 64 a usage error (unknown option, missing argument); 130 / 143 interrupted by SIGINT /
 // SIGTERM (what was collected is written, summary status `interrupted`); 3 an internal error (a
-// bug: please report it).
+// bug: please report it); `vantage lab check` exits 1 when a check fails.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -21,6 +21,7 @@
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/experiments/bench.hpp"
+#include "vantage/experiments/labs.hpp"
 #include "vantage/experiments/report.hpp"
 #include "vantage/experiments/slurm.hpp"
 #include "vantage/experiments/sweep_runner.hpp"
@@ -189,8 +190,9 @@ int main(int argc, char** argv) {
                "  vantage validate configs/cage_router.yaml\n"
                "  vantage plugins\n"
                "  vantage describe hill_climb\n"
+               "  vantage lab check 1 --dir build\n"
                "Exit codes: 0 success, 2 configuration/plugin/file error, 64 usage error, 130/143 interrupted,\n"
-               "3 internal error (docs/errors.md lists every error).",
+               "3 internal error (docs/errors.md lists every error); vantage lab check: 1 when a check fails.",
                "vantage"};
   app.require_subcommand(1);
   std::string log_level = "info";
@@ -273,6 +275,18 @@ int main(int argc, char** argv) {
   ros_sim->prefix_command();
   ros_sim->set_help_flag();  // vantage-ros-sim answers --help itself
 
+  auto* lab = app.add_subcommand("lab", "the teaching labs (docs/labs/): list them, or grade one");
+  lab->require_subcommand(1);
+  auto* lab_list = lab->add_subcommand("list", "the labs that have a checker");
+  auto* lab_check = lab->add_subcommand(
+      "check", "grade a lab: your plugins on hand-made maps, against the shipped ones, in short missions");
+  int lab_number = 0;
+  std::string lab_dir = "build", lab_work;
+  lab_check->add_option("lab", lab_number, "lab number")->required();
+  lab_check->add_option("--dir", lab_dir, "the lab's build folder (holding plugins/), or the plugin folder")
+      ->capture_default_str();
+  lab_check->add_option("--work", lab_work, "where the checks' missions are written (default DIR/check)");
+
   auto* bench = app.add_subcommand("bench", "benchmarks (see docs/performance.md)");
   bench->require_subcommand(1);
   auto* bench_eval = bench->add_subcommand("eval", "view evaluation: reference vs fast engine, full 65,856-view sweep");
@@ -317,6 +331,16 @@ int main(int argc, char** argv) {
       std::error_code ec;
       if (!std::filesystem::is_directory(d, ec))
         throw ConfigError("--plugin-path " + d + ": no such folder (it should hold vantage_<role>_<name>.so files)");
+    }
+    if (*lab_list) {
+      for (const auto& l : labs())
+        std::printf("  %d  %-38s docs/labs/%s (%s)\n", l.number, l.title.c_str(), l.folder.c_str(), l.plugins.c_str());
+      return 0;
+    }
+    if (*lab_check) {
+      const LabResult r = checkLab(lab_number, lab_dir, lab_work);
+      std::cout << toText(r);
+      return r.ok() ? 0 : 1;
     }
     if (*bench_eval) {
       const BenchEvalResult r = benchEval(bench_opt);

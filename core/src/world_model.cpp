@@ -135,9 +135,20 @@ Box3d WorldModel::observedBounds() const {
   return Box3d(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1));
 }
 
+// OctoMap's writeBinaryConst, less its " done." on stderr after every file (Debian's library is
+// built with its debug prints): the same header, then the same node bits.
+void WorldModel::writeBinary(std::ostream& s) const {
+  s << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+    << "id " << tree_->getTreeType() << "\nsize " << tree_->size() << "\nres " << tree_->getResolution() << "\ndata\n";
+  if (tree_->getRoot()) tree_->writeBinaryNode(s, tree_->getRoot());
+}
+
 void WorldModel::saveBinary(const std::string& path) const {
   writeFileAtomicallyVia(path, [&](const std::string& tmp) {
-    if (!tree_->writeBinaryConst(tmp)) throw IoError("cannot write map '" + path + "'");
+    std::ofstream out(tmp, std::ios::binary);
+    writeBinary(out);
+    out.close();
+    if (!out) throw IoError("cannot write map '" + path + "'");
   });
 }
 

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -74,6 +76,16 @@ TEST(WorldModel, SetCellClampsAndBumpsRevision) {
   EXPECT_EQ(map.revision(), 1u);
 }
 
+TEST(WorldModel, WritesTheBytesOctoMapWrites) {
+  WorldModel map;
+  map.insertCloud({kHit, {1.3f, 0.2f, 0.4f}}, kOrigin);
+  std::ostringstream ours, theirs;
+  map.writeBinary(ours);
+  ASSERT_TRUE(map.octree().writeBinaryConst(theirs));
+  EXPECT_GT(ours.str().size(), 200u);
+  EXPECT_EQ(ours.str(), theirs.str());
+}
+
 TEST(WorldModel, SavesAndLoadsBinaryOctoMap) {
   const std::string dir = test::tempDir("map");
   WorldModel map;
@@ -104,8 +116,6 @@ TEST(WorldModel, LoadErrorsNameTheFile) {
     EXPECT_NE(std::string(e.what()).find("garbage.bt' is not an OctoMap"), std::string::npos);
   }
 }
-
-#include <octomap/OcTree.h>
 
 #include "vantage/capture.hpp"
 #include "vantage/sim/depth_camera.hpp"

@@ -2,6 +2,7 @@
 // The world model: an OctoMap occupancy octree (thesis §3.1; docs/method.md).
 #include <Eigen/Core>
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,8 @@ class WorldModel {
   /// Bounding box of everything observed so far (empty box when nothing is).
   Box3d observedBounds() const;
 
+  /// The map in OctoMap's binary (.bt) format, byte for byte what OcTree::writeBinaryConst writes.
+  void writeBinary(std::ostream& out) const;
   /// Writes OctoMap's binary format (.bt: maximum-likelihood occupied/free), atomically.
   void saveBinary(const std::string& path) const;
   /// Loads a .bt file; throws IoError with the path when it is missing or not an OcTree.

@@ -1,0 +1,13 @@
+# Lab 1: the thesis mission (configs/thesis.yaml) scored by your lab_unknown_count.
+#   vantage --plugin-path build/plugins run lab1.yaml --out results/lab1
+#   vantage view results/lab1        (then open results/lab1/view.html)
+name: lab1
+seed: 1
+scene: {name: thesis_validation}
+target: {scale: 1.5, shape: cube}
+termination: {max_views: 5}
+initializer: {type: circular, n: 24}
+scorer: {type: lab_unknown_count}
+optimizer: {type: hill_climb, step_m: 0.1}
+executor: {type: sim_uav, positioning: gps}
+modeler: {type: pose_icp, method: gicp}

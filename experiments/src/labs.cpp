@@ -1,0 +1,515 @@
+#include "vantage/experiments/labs.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iomanip>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include "vantage/config.hpp"
+#include "vantage/context.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/mission.hpp"
+#include "vantage/plugin_factory.hpp"
+#include "vantage/registry.hpp"
+#include "vantage/roles/collision_checker.hpp"
+#include "vantage/roles/look_at.hpp"
+#include "vantage/roles/path_planner.hpp"
+#include "vantage/roles/scorer.hpp"
+#include "vantage/world_model.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vantage::experiments {
+
+const std::vector<LabInfo>& labs() {
+  static const std::vector<LabInfo> all = {
+      {1, "Your first scorer", "lab1-first-scorer", "scorers lab_unknown_count and lab_entropy"},
+      {4, "A path planner with collision checks", "lab4-path-planner", "path planner lab_astar"},
+  };
+  return all;
+}
+
+int LabResult::passed() const {
+  int n = 0;
+  for (const auto& c : checks) n += c.passed;
+  return n;
+}
+
+namespace {
+
+std::string num(double v, int precision = 6) {
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+// What every lab's checks share: the registry over the student's folder, and the record.
+class Grader {
+ public:
+  Grader(LabResult& result, const std::string& work_dir)
+      : result_(result), work_dir_(work_dir), registry_(searchPath(result.plugin_dir)) {}
+
+  bool check(const std::string& name, bool ok, const std::string& detail) {
+    result_.checks.push_back({name, ok, detail});
+    return ok;
+  }
+
+  /// The student's plugin, loaded from their folder (not an installed one of the same name).
+  const PluginInfo* plugin(Role role, const std::string& name) {
+    const PluginInfo* info = registry_.tryFind(role, name);
+    const std::string what = std::string(toString(role)) + " " + name + " is built and loads";
+    if (info && fs::path(info->library).parent_path() == fs::path(result_.plugin_dir)) {
+      check(what, true, info->library);
+      return info;
+    }
+    std::string why = info ? "found only at " + info->library + ", outside " + result_.plugin_dir
+                           : "no plugin '" + name + "' in " + result_.plugin_dir;
+    for (const auto& p : registry_.problems())
+      if (fs::path(p.library).parent_path() == fs::path(result_.plugin_dir))
+        why += "; " + p.library + " did not load: " + p.error;
+    check(what, false,
+          why +
+              ". Build the lab first (cmake --build build) and point --dir at its build folder; the export "
+              "macro's first argument must be '" +
+              name + "'.");
+    return nullptr;
+  }
+
+  const PluginRegistry& registry() const { return registry_; }
+  const std::string& workDir() const { return work_dir_; }
+
+ private:
+  static std::vector<std::string> searchPath(const std::string& dir) {
+    std::vector<std::string> dirs{dir};
+    for (const auto& d : PluginRegistry::defaultSearchPath()) dirs.push_back(d);
+    return dirs;
+  }
+  LabResult& result_;
+  std::string work_dir_;
+  PluginRegistry registry_;
+};
+
+/// Scores `views` with a plugin of the registry; the student's exceptions become the message.
+bool scoreViews(const PluginRegistry& reg, const PlanningContext& ctx, const std::string& type, const std::string& yaml,
+                const std::vector<View>& views, std::vector<double>& scores, std::string& error) {
+  try {
+    PluginFactory f(reg, ctx);
+    auto s = f.scorer(f.config(Role::Scorer, type, yaml));
+    scores.assign(views.size(), 0.0);
+    s->scoreBatch(views, scores);
+    return true;
+  } catch (const std::exception& e) {
+    error = type + " threw: " + e.what();
+    return false;
+  }
+}
+
+/// Flies a mission from YAML text into work_dir/name; the summary, or the error in `error`.
+bool fly(const Grader& g, const std::string& name, const std::string& yaml, MissionSummary& out, std::string& error) {
+  try {
+    const MissionConfig cfg = parseConfig(yaml, "<lab check " + name + ">", g.registry());
+    RunOptions opt;
+    opt.out_dir = (fs::path(g.workDir()) / name).string();
+    opt.overwrite = true;
+    out = runMission(cfg, g.registry(), opt);
+    if (out.status != MissionStatus::Success) {
+      error = std::string("the mission ended '") + toString(out.status) + "': " + out.reason;
+      return false;
+    }
+    return true;
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lab 1: a 4 x 4 x 4 target of 2.5 cm cells at x in [1.0, 1.1], seen along +x by a 4 x 4-pixel
+// camera at (0, 0, 1): each of its 16 rays stays in one column of 4 cells (the pixel rays spread
+// by 0.025 m at x = 1.05, less than a cell at either end), so the answers are counts by hand.
+
+struct HandMap {
+  std::string name;
+  std::function<void(WorldModel&)> edit;
+  double unknown;  // expected lab_unknown_count
+  double entropy;  // expected lab_entropy, bits
+  std::string hint;
+};
+
+double entropyBits(double p) { return -(p * std::log2(p) + (1 - p) * std::log2(1 - p)); }
+
+std::vector<HandMap> lab1Maps() {
+  // The probabilities a cell takes after OctoMap updates with hit 0.7 / miss 0.4.
+  const double free_once = 0.4, occupied = 0.9, ambiguous = 0.518;  // 0.518: two hits, four misses
+  auto layer = [](double x, double p) {
+    return [x, p](WorldModel& m) {
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k) m.setCell({x, -0.0375 + 0.025 * j, 0.9625 + 0.025 * k}, p);
+    };
+  };
+  return {
+      {"empty map (every cell never observed)", [](WorldModel&) {}, 64, 64,
+       "16 rays each cross 4 never-observed cells. A never-observed cell has P exactly 0.5; "
+       "your kernel must return 1 for it"},
+      {"front layer observed free (P = 0.4)", layer(1.0125, free_once), 48, 48 + 16 * entropyBits(free_once),
+       "a cell a ray has passed through once has P = 0.4: it was observed, so it is not unknown; "
+       "its entropy is H(0.4) = 0.971 bits"},
+      {"third layer ambiguous (P = 0.518: two hits, four misses)", layer(1.0625, ambiguous), 48,
+       48 + 16 * entropyBits(ambiguous),
+       "P = 0.518 is close to 0.5 but the cell was observed six times: unknown means exactly 0.5, "
+       "not near it"},
+      {"one occupied cell (P = 0.9) in the second layer",
+       [occupied](WorldModel& m) {
+         m.setCell({1.0375, 0.0125, 1.0125}, occupied);
+       },
+       61, 61 + entropyBits(occupied),
+       "the ray through the occupied cell counts the first cell and the occupied one (P = 0.9 > T = 0.8 "
+       "stops it), so it loses the 2 cells behind"},
+      {"an obstacle in front of the target (outside it)",
+       [](WorldModel& m) {
+         m.setCell({0.5125, 0.0125, 1.0125}, 0.95);
+       },
+       48, 48,
+       "at x = 0.5 the rays are only 1.2 cm apart, so the occupied cell there (outside the target) "
+       "stops 2 x 2 of them before they reach the target: 12 rays x 4 cells remain"},
+  };
+}
+
+PlanningContext lab1Context(const WorldModel& map) {
+  CameraModel cam = CameraModel::fromFov(2 * std::atan(0.05 / 1.05) * 180 / kPi, 2 * std::atan(0.05 / 1.05) * 180 / kPi,
+                                         4, 4, 0.1, 3.0);
+  cam.ray_step_px = 1;
+  const TargetVolume target({{1.05, 0, 1.0}, 0.05, 0.1}, 1.0, TargetVolume::Shape::PerAxis);
+  UavModel uav;
+  uav.start = View({0, 0, 1.0}, 0, 0);
+  return PlanningContext(map, cam, target, Box3d(Eigen::Vector3d(-1, -1, 0.1), Eigen::Vector3d(2, 1, 2)), uav, 1, 1);
+}
+
+// A realistic map over the thesis' 0.3 m target: cells drawn from the values OctoMap updates give.
+WorldModel lab1RandomMap() {
+  WorldModel map;
+  std::mt19937_64 rng(2017);
+  const double values[] = {0.4, 0.3077, 0.2289, 0.7, 0.8448, 0.518, 0.1192, 0.971, 0.6087};
+  std::uniform_int_distribution<int> pick(-4, 8);  // a negative pick leaves the cell unknown
+  for (double x = -0.1625; x < 0.17; x += 0.025)
+    for (double y = -0.1625; y < 0.17; y += 0.025)
+      for (double z = 0.8375; z < 1.17; z += 0.025)
+        if (const int i = pick(rng); i >= 0) map.setCell({x, y, z}, values[i]);
+  map.finishEdits();
+  return map;
+}
+
+std::vector<View> ringViews() {
+  std::vector<View> v;
+  for (double r : {0.9, 1.4})
+    for (double h : {0.6, 1.0, 1.5})
+      for (int a = 0; a < 12; ++a) {
+        const double t = 2 * kPi * a / 12 + 0.1 * h;
+        v.push_back(lookAt({r * std::cos(t), r * std::sin(t), h}, {0, 0, 1.0}));
+      }
+  return v;
+}
+
+void lab1(Grader& g) {
+  const bool have_count = g.plugin(Role::Scorer, "lab_unknown_count") != nullptr;
+  const bool have_entropy = g.plugin(Role::Scorer, "lab_entropy") != nullptr;
+  const View view({0, 0, 1.0}, 0, 0);
+  for (const HandMap& hm : lab1Maps()) {
+    WorldModel map;
+    hm.edit(map);
+    map.finishEdits();
+    const PlanningContext ctx = lab1Context(map);
+    for (int part = 0; part < 2; ++part) {
+      if (!(part == 0 ? have_count : have_entropy)) continue;
+      const std::string type = part == 0 ? "lab_unknown_count" : "lab_entropy";
+      const double want = part == 0 ? hm.unknown : hm.entropy;
+      std::vector<double> s;
+      std::string err;
+      const std::string name = type + ", " + hm.name;
+      if (!scoreViews(g.registry(), ctx, type, "{}", {view}, s, err)) {
+        g.check(name, false, err);
+        continue;
+      }
+      const bool ok = std::abs(s[0] - want) <= 1e-4 * std::max(1.0, want);
+      g.check(name, ok,
+              "expected " + num(want) + ", got " + num(s[0]) +
+                  (ok ? "" : ". Hint: " + (part == 0 ? hm.hint : hm.hint + "; H(p) = -p log2 p - (1-p) log2 (1-p)")));
+    }
+  }
+
+  // Against the shipped scorers on 72 views of a realistic map: the gaussian with sigma 0.001 and
+  // k = sqrt(2 pi) 0.001 is 1 at P = 0.5 and below 1e-20 at every observed value, a count.
+  const WorldModel map = lab1RandomMap();
+  CameraModel cam = CameraModel::primesense();
+  UavModel uav;
+  uav.start = View({2, 0, 0.5}, kPi, 0);
+  const PlanningContext ctx(map, cam, TargetVolume({{0, 0, 1.0}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube),
+                            Box3d(Eigen::Vector3d(-3, -3, 0.1), Eigen::Vector3d(3, 3, 3)), uav, 1, 2);
+  const std::vector<View> views = ringViews();
+  const struct {
+    bool have;
+    const char* type;
+    const char* reference;
+    const char* yaml;
+  } pairs[] = {{have_count, "lab_unknown_count", "gaussian", "{sigma: 0.001, k: 0.0025066282746310002}"},
+               {have_entropy, "lab_entropy", "entropy", "{}"}};
+  for (const auto& p : pairs) {
+    if (!p.have) continue;
+    std::vector<double> mine, ref;
+    std::string err;
+    const std::string name = std::string(p.type) + " equals the shipped " + p.reference + " on " +
+                             std::to_string(views.size()) + " views of a realistic map";
+    if (!scoreViews(g.registry(), ctx, p.type, "{}", views, mine, err) ||
+        !scoreViews(g.registry(), ctx, p.reference, p.yaml, views, ref, err)) {
+      g.check(name, false, err);
+      continue;
+    }
+    std::size_t worst = 0;
+    double worst_rel = 0;
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      const double rel = std::abs(mine[i] - ref[i]) / std::max(1.0, std::abs(ref[i]));
+      if (rel > worst_rel) worst_rel = rel, worst = i;
+    }
+    g.check(name, worst_rel <= 1e-6,
+            "largest relative difference " + num(worst_rel, 3) + " (view " + std::to_string(worst) + ": yours " +
+                num(mine[worst], 10) + ", shipped " + num(ref[worst], 10) + ")" +
+                (worst_rel <= 1e-6 ? "" : ". Hint: compute in double; count only exactly-unknown cells"));
+  }
+
+  // A short mission: the student's scorer must fly the views the shipped count flies.
+  if (!have_count) return;
+  const std::string base =
+      "seed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5, shape: cube}\n"
+      "termination: {max_views: 3}\nexecutor: {type: sim_uav, positioning: none}\n"
+      "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false}\n";
+  MissionSummary mine, ref;
+  std::string err;
+  const std::string name = "a 3-view thesis mission with lab_unknown_count flies the views the shipped count flies";
+  if (!fly(g, "lab1_yours", "name: lab1_yours\n" + base + "scorer: {type: lab_unknown_count}\n", mine, err) ||
+      !fly(g, "lab1_reference",
+           "name: lab1_reference\n" + base + "scorer: {type: gaussian, sigma: 0.001, k: 0.0025066282746310002}\n", ref,
+           err)) {
+    g.check(name, false, err);
+    return;
+  }
+  std::string steps;
+  bool same = mine.iterations.size() == ref.iterations.size();
+  for (std::size_t i = 0; i < std::min(mine.iterations.size(), ref.iterations.size()); ++i) {
+    const Eigen::Vector3d a = mine.iterations[i].chosen.position_m, b = ref.iterations[i].chosen.position_m;
+    same = same && (a - b).norm() < 1e-6;
+    steps += "; view " + std::to_string(i + 1) + ": yours (" + num(a.x(), 3) + ", " + num(a.y(), 3) + ", " +
+             num(a.z(), 3) + "), shipped (" + num(b.x(), 3) + ", " + num(b.y(), 3) + ", " + num(b.z(), 3) + ")";
+  }
+  g.check(name, same,
+          "unknown cells " + std::to_string(mine.unknown_cells_initial) + " -> " +
+              std::to_string(mine.unknown_cells_final) + " (shipped: -> " + std::to_string(ref.unknown_cells_final) +
+              ")" + steps + "; look at it: vantage view " + g.workDir() + "/lab1_yours");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lab 4: a 4 x 4 x 2 m workspace on a 5 cm map, the shipped octomap_clearance checker with
+// 0.2 m clearance. A wall at x in [0, 0.05], y in [-1, 1], from the floor to above the workspace,
+// stands between (-1.5, 0, 1) and (1.5, 0, 1): a path must cross the plane x = 0.025 with
+// |y| > 0.975 + 0.2 (the wall's last cell centre plus the clearance), so it is at least
+// |(-1.5, 0) - (0.025, 1.175)| + |(0.025, 1.175) - (1.5, 0)| = 1.925 + 1.886 = 3.811 m long.
+
+constexpr double kWallBound = 3.811;
+
+void addWall(WorldModel& m) {
+  for (double y = -0.975; y < 1.0; y += 0.05)
+    for (double z = 0.025; z < 2.5; z += 0.05) m.setCell({0.025, y, z}, 0.97);
+}
+void addCage(WorldModel& m, const Eigen::Vector3d& c, double half) {
+  for (double x = -half; x <= half + 1e-9; x += 0.05)
+    for (double y = -half; y <= half + 1e-9; y += 0.05)
+      for (double z = -half; z <= half + 1e-9; z += 0.05)
+        if (std::abs(std::abs(x) - half) < 1e-9 || std::abs(std::abs(y) - half) < 1e-9 ||
+            std::abs(std::abs(z) - half) < 1e-9)
+          m.setCell(c + Eigen::Vector3d(x, y, z), 0.97);
+}
+
+void lab4(Grader& g) {
+  if (!g.plugin(Role::PathPlanner, "lab_astar")) return;
+  MapOptions mo;
+  mo.resolution_m = 0.05;
+  WorldModel map(mo);
+  addWall(map);
+  const Eigen::Vector3d cage(1.5, 1.5, 1.0);
+  addCage(map, cage, 0.375);
+  map.finishEdits();
+  UavModel uav;
+  uav.start = View({-1.5, 0, 1}, 0, 0);
+  const Box3d ws(Eigen::Vector3d(-2, -2, 0.2), Eigen::Vector3d(2, 2, 2.2));
+  const PlanningContext ctx(map, CameraModel::primesense(),
+                            TargetVolume({{-1.5, -1.5, 1.0}, 0.1, 0.2}, 1.0, TargetVolume::Shape::Cube), ws, uav, 1, 1);
+  PluginFactory f(g.registry(), ctx);
+  std::shared_ptr<CollisionChecker> collision;
+  std::shared_ptr<PathPlanner> planner;
+  try {
+    collision = f.collisionChecker(
+        f.config(Role::CollisionChecker, "octomap_clearance", "{clearance_m: 0.2, unknown_is_occupied: false}"));
+    planner = f.pathPlanner(f.config(Role::PathPlanner, "lab_astar"), *collision);
+  } catch (const std::exception& e) {
+    g.check("lab_astar configures", false, e.what());
+    return;
+  }
+
+  struct Case {
+    std::string name;
+    Eigen::Vector3d from, to;
+    PlanStatus want;
+    double min_len, max_len;  // for a success
+    std::string hint;
+  };
+  const Case cases[] = {
+      {"free space: (-1.5, -1.5, 1) to (1.5, -1.5, 1), nothing between",
+       {-1.5, -1.5, 1},
+       {1.5, -1.5, 1},
+       PlanStatus::Success,
+       3.0 - 1e-6,
+       3.0 * 1.05,
+       "with nothing in the way the path should be (nearly) the straight line: try the straight segment "
+       "first, or shorten the grid path with line-of-sight checks"},
+      {"a wall between: (-1.5, 0, 1) to (1.5, 0, 1)",
+       {-1.5, 0, 1},
+       {1.5, 0, 1},
+       PlanStatus::Success,
+       kWallBound * 0.995,
+       kWallBound * 1.15,
+       "the shortest way keeps 0.2 m from the wall's end and is 3.811 m; check every segment you add with "
+       "isSegmentFree, and shorten corners with line-of-sight checks"},
+      {"over the floor and back: (-1.5, 0, 0.3) to (1.5, 0, 2.1)",
+       {-1.5, 0, 0.3},
+       {1.5, 0, 2.1},
+       PlanStatus::Success,
+       0,
+       99,
+       "the path must stay inside the workspace (z in [0.2, 2.2])"},
+      {"a goal inside a closed cage",
+       {-1.5, 0, 1},
+       cage,
+       PlanStatus::Blocked,
+       0,
+       0,
+       "the cage around (1.5, 1.5, 1) has no opening: when the search runs out of grid nodes, return "
+       "PlanStatus::Blocked"},
+      {"a goal inside the wall",
+       {-1.5, 0, 1},
+       {0.025, 0.5, 1},
+       PlanStatus::InvalidGoal,
+       0,
+       0,
+       "check the goal with isFree first and return PlanStatus::InvalidGoal"},
+  };
+  for (const Case& c : cases) {
+    PlanRequest req;
+    req.start = View(c.from, 0, 0);
+    req.goal = View(c.to, 1.0, 0.2);
+    PlanResult r;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      r = planner->plan(req);
+    } catch (const std::exception& e) {
+      g.check(c.name, false, std::string("lab_astar threw: ") + e.what());
+      continue;
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string got = std::string("status ") + toString(r.status) + " in " + num(secs * 1e3, 3) + " ms";
+    if (c.want != PlanStatus::Success) {
+      g.check(c.name, r.status == c.want,
+              "expected " + std::string(toString(c.want)) + ", got " + got +
+                  (r.status == c.want ? "" : ". Hint: " + c.hint));
+      continue;
+    }
+    if (r.status != PlanStatus::Success || r.waypoints.empty()) {
+      g.check(c.name, false, "expected a path, got " + got + (r.message.empty() ? "" : " (" + r.message + ")"));
+      continue;
+    }
+    std::string problem;
+    Eigen::Vector3d prev = c.from;
+    double len = 0;
+    for (std::size_t i = 0; i < r.waypoints.size() && problem.empty(); ++i) {
+      const Eigen::Vector3d p = r.waypoints[i].position_m;
+      if (!collision->isSegmentFree(prev, p))
+        problem = "segment " + std::to_string(i) + " to (" + num(p.x(), 3) + ", " + num(p.y(), 3) + ", " +
+                  num(p.z(), 3) + ") collides or leaves the workspace";
+      len += (p - prev).norm();
+      prev = p;
+    }
+    const View& last = r.waypoints.back();
+    if (problem.empty() &&
+        ((last.position_m - c.to).norm() > 1e-6 || std::abs(last.yaw_rad - req.goal.yaw_rad) > 1e-9 ||
+         std::abs(last.tilt_rad - req.goal.tilt_rad) > 1e-9))
+      problem = "the last waypoint is not the goal view (position, yaw and tilt of the request)";
+    if (problem.empty() && std::abs(len - r.length_m) > 1e-6)
+      problem = "length_m says " + num(r.length_m) + " m but the waypoints measure " + num(len) + " m (pathLength)";
+    if (problem.empty() && (len < c.min_len || len > c.max_len))
+      problem = "length " + num(len, 4) + " m, expected in [" + num(c.min_len, 4) + ", " + num(c.max_len, 4) + "]";
+    g.check(c.name, problem.empty(),
+            got + ", " + std::to_string(r.waypoints.size()) + " waypoints, " + num(len, 4) + " m" +
+                (problem.empty() ? "" : ": " + problem + ". Hint: " + c.hint));
+  }
+
+  // A short mission around the thesis' validation object, planned by lab_astar.
+  const std::string yaml =
+      "name: lab4_yours\nseed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5, shape: cube}\n"
+      "termination: {max_views: 3}\nexecutor: {type: sim_uav, positioning: none}\n"
+      "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false}\npath_planner: {type: lab_astar}\n";
+  MissionSummary s;
+  std::string err;
+  const std::string name = "a 3-view thesis mission planned by lab_astar flies every view";
+  if (!fly(g, "lab4_yours", yaml, s, err)) {
+    g.check(name, false, err);
+    return;
+  }
+  g.check(name, s.main_clouds >= 3,
+          std::to_string(s.main_clouds) + " views flown, " + num(s.path_length_m, 4) +
+              " m in all (the loop ended: " + toString(s.termination) + (s.reason.empty() ? "" : ", " + s.reason) +
+              "); look at it: vantage view " + g.workDir() + "/lab4_yours");
+}
+
+std::string pluginFolder(const std::string& dir) {
+  for (const fs::path& p : {fs::path(dir) / "plugins", fs::path(dir) / "build" / "plugins"})
+    if (fs::is_directory(p)) return fs::canonical(p).string();
+  return fs::canonical(dir).string();
+}
+
+}  // namespace
+
+LabResult checkLab(int number, const std::string& dir, const std::string& work_dir) {
+  LabResult r;
+  bool known = false;
+  for (const auto& l : labs())
+    if (l.number == number) r.lab = l, known = true;
+  if (!known) {
+    std::string list;
+    for (const auto& l : labs()) list += (list.empty() ? "" : ", ") + std::to_string(l.number);
+    throw ConfigError("lab " + std::to_string(number) + ": no such lab (labs with a checker: " + list + ")");
+  }
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw ConfigError("--dir " + dir + ": no such folder (the lab's build folder, e.g. build, holding plugins/)");
+  r.plugin_dir = pluginFolder(dir);
+  Grader g(r, work_dir.empty() ? (fs::path(dir) / "check").string() : work_dir);
+  if (number == 1) lab1(g);
+  if (number == 4) lab4(g);
+  return r;
+}
+
+std::string toText(const LabResult& r) {
+  std::ostringstream o;
+  o << "Lab " << r.lab.number << ": " << r.lab.title << " (plugins from " << r.plugin_dir << ")\n";
+  for (const auto& c : r.checks) {
+    o << (c.passed ? "  PASS  " : "  FAIL  ") << c.name << "\n";
+    if (!c.detail.empty()) o << "        " << c.detail << "\n";
+  }
+  o << r.passed() << " of " << r.checks.size() << " checks passed"
+    << (r.ok() ? ": well done.\n" : ". Fix the first FAIL above, rebuild, and check again.\n");
+  return o.str();
+}
+
+}  // namespace vantage::experiments
