@@ -77,3 +77,6 @@ configure_package_config_file(cmake/vantageConfig.cmake.in ${PROJECT_BINARY_DIR}
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/vantageConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/vantageConfig.cmake ${PROJECT_BINARY_DIR}/vantageConfigVersion.cmake
   cmake/VantagePlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+
+# The teaching labs' folders (pages, starter code, configs), for students to copy (docs/labs/).
+install(DIRECTORY docs/labs DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage)

@@ -17,6 +17,7 @@
 #include "vantage/registry.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/look_at.hpp"
+#include "vantage/roles/optimizer.hpp"
 #include "vantage/roles/path_planner.hpp"
 #include "vantage/roles/scorer.hpp"
 #include "vantage/world_model.hpp"
@@ -28,6 +29,7 @@ namespace vantage::experiments {
 const std::vector<LabInfo>& labs() {
   static const std::vector<LabInfo> all = {
       {1, "Your first scorer", "lab1-first-scorer", "scorers lab_unknown_count and lab_entropy"},
+      {3, "Write an optimizer", "lab3-optimizer", "optimizer lab_compass_search"},
       {4, "A path planner with collision checks", "lab4-path-planner", "path planner lab_astar"},
   };
   return all;
@@ -311,6 +313,172 @@ void lab1(Grader& g) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Lab 3: score landscapes known in closed form, so that the optimum is known exactly. The
+// checker's own scorer and collision checker stand in for the mission's and record every call.
+
+class LandscapeScorer : public Scorer {
+ public:
+  explicit LandscapeScorer(std::function<double(const Eigen::Vector3d&)> f) : f_(std::move(f)) {}
+  void configure(const PlanningContext&) override {}
+  void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      scores[i] = f_(views[i].position_m);
+      scored.push_back(views[i].position_m);
+    }
+  }
+  double at(const Eigen::Vector3d& p) const { return f_(p); }
+  std::vector<Eigen::Vector3d> scored;
+
+ private:
+  std::function<double(const Eigen::Vector3d&)> f_;
+};
+
+class SphereObstacle : public CollisionChecker {
+ public:
+  SphereObstacle(const Box3d& ws, const Eigen::Vector3d& c, double r) : ws_(ws), c_(c), r_(r) {}
+  void configure(const PlanningContext&) override {}
+  bool isFree(const Eigen::Vector3d& p) const override { return ws_.contains(p) && (p - c_).norm() > r_; }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
+    for (int i = 0; i <= 100; ++i)
+      if (!isFree(a + (b - a) * (i / 100.0))) return false;
+    return true;
+  }
+
+ private:
+  Box3d ws_;
+  Eigen::Vector3d c_;
+  double r_;
+};
+
+std::string vec(const Eigen::Vector3d& p) {
+  return "(" + num(p.x(), 4) + ", " + num(p.y(), 4) + ", " + num(p.z(), 4) + ")";
+}
+
+// What every optimizer owes its caller, whatever the landscape: the scores it reports are the
+// scorer's, `evaluations` counts the views it had scored, each of them is in `evaluated`, and no
+// view the collision checker refuses was scored or returned.
+std::string bookkeeping(const OptimizerResult& r, const LandscapeScorer& s, const CollisionChecker& c,
+                        const std::vector<View>& initial) {
+  if (r.seed_index < 0 || std::size_t(r.seed_index) >= initial.size())
+    return "seed_index " + std::to_string(r.seed_index) + " is not an index of the initial views";
+  if (r.evaluations != s.scored.size())
+    return "evaluations says " + std::to_string(r.evaluations) + " but the scorer scored " +
+           std::to_string(s.scored.size()) + " views";
+  if (std::abs(r.best_score - s.at(r.best.position_m)) > 1e-9)
+    return "best_score " + num(r.best_score, 10) + " is not the score of the best view " + vec(r.best.position_m) +
+           " (" + num(s.at(r.best.position_m), 10) + ")";
+  if (!c.isFree(r.best.position_m)) return "the best view " + vec(r.best.position_m) + " collides";
+  for (const auto& p : s.scored)
+    if (!c.isFree(p)) return "the view at " + vec(p) + " was scored though the UAV cannot be there: check isFree first";
+  std::size_t scored = 0;
+  for (const auto& e : r.evaluated) {
+    if (e.kind == ViewKind::Rejected) {
+      if (c.isFree(e.view.position_m)) return "a free view " + vec(e.view.position_m) + " is marked Rejected";
+      continue;
+    }
+    ++scored;
+    if (std::abs(e.score - s.at(e.view.position_m)) > 1e-9)
+      return "evaluated lists " + vec(e.view.position_m) + " with score " + num(e.score, 10) + ", the scorer gave " +
+             num(s.at(e.view.position_m), 10);
+  }
+  if (scored != s.scored.size())
+    return "evaluated lists " + std::to_string(scored) + " scored views, the scorer scored " +
+           std::to_string(s.scored.size());
+  return "";
+}
+
+void lab3(Grader& g) {
+  if (!g.plugin(Role::Optimizer, "lab_compass_search")) return;
+  WorldModel map;
+  UavModel uav;
+  const Box3d ws(Eigen::Vector3d(-3, -3, 0.2), Eigen::Vector3d(3, 3, 3));
+  const PlanningContext ctx(map, CameraModel::primesense(),
+                            TargetVolume({{0, 0, 1.0}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube), ws, uav, 1, 1);
+  // A smooth peak of height 100 and width 0.3 m at p*, off every lattice the search could walk.
+  const Eigen::Vector3d peak(0.337, -0.213, 1.271);
+  auto bowl = [peak](const Eigen::Vector3d& p) { return 100.0 * std::exp(-(p - peak).squaredNorm() / (2 * 0.09)); };
+  std::vector<View> initial;
+  for (int i = 0; i < 8; ++i) {
+    const double t = 2 * kPi * i / 8;
+    initial.push_back(lookAt({std::cos(t), std::sin(t), 1.0}, {0, 0, 1.0}));
+  }
+  struct Case {
+    std::string name;
+    std::string yaml;
+    double obstacle_r;       // a sphere around the peak the UAV may not enter; 0: none
+    double within_m;         // the best view lies this close to the peak (0: not checked)
+    double min_score;        // the best view scores at least this (0: not checked)
+    std::size_t max_scored;  // the scorer may be called for at most this many views
+    std::string hint;
+  };
+  const Case cases[] = {
+      {"climbs to a peak at " + vec(peak), "{}", 0, 0.025, 0, 500,
+       "start from the best initial view and poll +- step along each axis; when no neighbour improves, halve "
+       "the step (down to min_step_m = 0.0125 m): the peak lies between the points a fixed 0.1 m lattice reaches"},
+      {"stops at the obstacle around the peak (a 0.15 m sphere the UAV may not enter)", "{}", 0.15, 0, 80, 500,
+       "views inside the obstacle must be rejected (isFree) and never scored, and the search goes on around them"},
+      {"keeps to max_evaluations: 30", "{max_evaluations: 30}", 0, 0, 0, 30,
+       "stop polling when the views scored reach max_evaluations"},
+  };
+  for (const Case& c : cases) {
+    LandscapeScorer scorer(bowl);
+    SphereObstacle collision(ws, peak, c.obstacle_r);
+    OptimizerResult r;
+    std::vector<double> s0;
+    for (const auto& v : initial) s0.push_back(bowl(v.position_m));
+    try {
+      PluginFactory f(g.registry(), ctx);
+      auto opt = f.optimizer(f.config(Role::Optimizer, "lab_compass_search", c.yaml), scorer, collision);
+      r = opt->optimize(initial, s0);
+    } catch (const std::exception& e) {
+      g.check(c.name, false, std::string("lab_compass_search threw: ") + e.what());
+      continue;
+    }
+    std::string problem = bookkeeping(r, scorer, collision, initial);
+    const double d = (r.best.position_m - peak).norm();
+    if (problem.empty() && r.seed_index != bestIndex(s0))
+      problem = "seed_index " + std::to_string(r.seed_index) + ", but the best initial view is " +
+                std::to_string(bestIndex(s0));
+    if (problem.empty() && scorer.scored.size() > c.max_scored)
+      problem = std::to_string(scorer.scored.size()) + " views scored, more than " + std::to_string(c.max_scored);
+    if (problem.empty() && c.within_m > 0 && d > c.within_m)
+      problem = "the best view is " + num(d, 3) + " m from the peak, expected within " + num(c.within_m, 3) + " m";
+    if (problem.empty() && c.min_score > 0 && r.best_score < c.min_score)
+      problem = "best score " + num(r.best_score, 4) + ", expected at least " + num(c.min_score, 4);
+    g.check(c.name, problem.empty(),
+            "best " + vec(r.best.position_m) + " scores " + num(r.best_score, 5) + ", " + num(d, 3) +
+                " m from the peak, " + std::to_string(r.evaluations) + " views scored" +
+                (problem.empty() ? "" : ": " + problem + ". Hint: " + c.hint));
+  }
+
+  // The thesis' first step on the same map: yours, hill climbing, and the exhaustive grid's maximum.
+  const std::string base =
+      "seed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5, shape: cube}\n"
+      "termination: {max_views: 1}\nexecutor: {type: sim_uav, positioning: none}\n"
+      "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false, save_map: false}\n";
+  const char* optimizers[] = {"lab_compass_search", "hill_climb", "exhaustive_grid"};
+  MissionSummary runs[3];
+  for (int i = 0; i < 3; ++i) {
+    std::string err;
+    const std::string name = std::string("lab3_") + optimizers[i];
+    if (!fly(g, name, "name: " + name + "\n" + base + "optimizer: {type: " + optimizers[i] + "}\n", runs[i], err) ||
+        runs[i].iterations.empty()) {
+      g.check(std::string("the thesis' first step with ") + optimizers[i], false, err);
+      return;
+    }
+  }
+  const double best = runs[2].iterations[0].chosen_score;
+  std::string table;
+  for (int i = 0; i < 3; ++i)
+    table += std::string(i ? "; " : "") + optimizers[i] + " " + num(runs[i].iterations[0].chosen_score, 7) + " (" +
+             num(100 * runs[i].iterations[0].chosen_score / best, 4) + " %) after " +
+             std::to_string(runs[i].iterations[0].views_evaluated) + " views";
+  const double mine = runs[0].iterations[0].chosen_score;
+  g.check("the thesis' first step: at least 95 % of the exhaustive grid's best score", mine >= 0.95 * best,
+          table + (mine >= 0.95 * best ? "" : ". Hint: the search stopped early; does it poll every axis and refine?"));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Lab 4: a 4 x 4 x 2 m workspace on a 5 cm map, the shipped octomap_clearance checker with
 // 0.2 m clearance. A wall at x in [0, 0.05], y in [-1, 1], from the floor to above the workspace,
 // stands between (-1.5, 0, 1) and (1.5, 0, 1): a path must cross the plane x = 0.025 with
@@ -496,6 +664,7 @@ LabResult checkLab(int number, const std::string& dir, const std::string& work_d
   r.plugin_dir = pluginFolder(dir);
   Grader g(r, work_dir.empty() ? (fs::path(dir) / "check").string() : work_dir);
   if (number == 1) lab1(g);
+  if (number == 3) lab3(g);
   if (number == 4) lab4(g);
   return r;
 }

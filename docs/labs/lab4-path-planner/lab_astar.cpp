@@ -49,9 +49,7 @@ class LabAStar : public PathPlanner {
   Eigen::Vector3d gridPoint(int i, int j, int k) const {
     return ctx_->workspace().min() + step_ * Eigen::Vector3d(i, j, k);
   }
-  std::size_t gridIndex(int i, int j, int k, const int n[3]) const {
-    return (std::size_t(k) * n[1] + j) * n[0] + i;
-  }
+  std::size_t gridIndex(int i, int j, int k, const int n[3]) const { return (std::size_t(k) * n[1] + j) * n[0] + i; }
 
   const PlanningContext* ctx_ = nullptr;
   const CollisionChecker* collision_ = nullptr;
