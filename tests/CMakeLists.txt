@@ -107,3 +107,9 @@ foreach(_lab "1;lab1-first-scorer;Hint: 16 rays each cross 4 never-observed cell
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_n} ${_folder} ${_expected})
   set_tests_properties(labs.Lab${_n}StarterFailsSolutionPasses PROPERTIES LABELS integration TIMEOUT 900)
 endforeach()
+
+# The python scorer (plugins/scorer/python), where pybind11 and Debian's Python were found.
+if(VANTAGE_WITH_PYTHON)
+  vantage_test(test_python_scorer LABEL unit SOURCES plugins/scorer/python/test_python_scorer.cpp)
+  target_link_libraries(test_python_scorer PRIVATE nlohmann_json::nlohmann_json)
+endif()

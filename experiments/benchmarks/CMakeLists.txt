@@ -3,6 +3,8 @@ if(benchmark_FOUND)
   add_executable(vantage_bench_pieces bench_pieces.cpp)
   target_link_libraries(vantage_bench_pieces PRIVATE vantage_core benchmark::benchmark)
   target_compile_options(vantage_bench_pieces PRIVATE ${VANTAGE_WARNINGS})
+  target_compile_definitions(vantage_bench_pieces PRIVATE VANTAGE_BUILD_PLUGIN_DIR="${VANTAGE_BUILD_PLUGIN_DIR}"
+    VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()
   message(STATUS "Google Benchmark not found: experiments/benchmarks skipped")
 endif()

@@ -7,7 +7,10 @@
 #include <random>
 
 #include "vantage/capture.hpp"
+#include "vantage/context.hpp"
 #include "vantage/information.hpp"
+#include "vantage/plugin_factory.hpp"
+#include "vantage/registry.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/target_volume.hpp"
@@ -111,6 +114,31 @@ BENCHMARK(BM_ScoreBatch)
     ->ArgNames({"fast", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// A shipped scorer against the same gain as a Python function (plugins/scorer/python, the numpy
+// Gaussian of its test): 1,000 views, one thread each, scores equal to 1e-9 (the test).
+static void BM_GaussianCxxVsPython(benchmark::State& s) {
+  Fixture& f = fixture();
+  static const PluginRegistry registry({VANTAGE_BUILD_PLUGIN_DIR});
+  const bool python = s.range(0) == 1;
+  if (python && !registry.tryFind(Role::Scorer, "python")) {
+    s.SkipWithError("the python scorer is not built");
+    return;
+  }
+  UavModel uav;
+  const PlanningContext ctx(f.map, f.camera, f.target, Box3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)), uav,
+                            1, 1);
+  PluginFactory factory(registry, ctx);
+  const std::string yaml =
+      python ? "{module: numpy_gaussian, path: '" VANTAGE_SOURCE_DIR "/tests/plugins/scorer/python'}" : "{}";
+  auto scorer = factory.scorer(factory.config(Role::Scorer, python ? "python" : "gaussian", yaml));
+  std::vector<View> views(f.views);
+  views.insert(views.end(), f.views.begin(), f.views.begin() + 40);
+  std::vector<double> scores(views.size());
+  for (auto _ : s) scorer->scoreBatch(views, scores);
+  s.SetItemsProcessed(std::int64_t(s.iterations()) * std::int64_t(views.size()));
+}
+BENCHMARK(BM_GaussianCxxVsPython)->Arg(0)->Arg(1)->ArgName("python")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 static void BM_MapUpdate(benchmark::State& s) {
   Fixture& f = fixture();
