@@ -77,11 +77,7 @@ TEST_P(ScorerConformance, ScoresAreNonNegativeDeterministicAndSeeTheTarget) {
   const auto first = w.executor->execute({w.ctx.initialViews()[0]}, 0).captures.back();
   w.map.insertCloud(toWorld(first.points_camera, first.T_world_camera_estimated),
                     first.T_world_camera_estimated.translation(), 2);
-  // The python scorer needs a gain: the numpy Gaussian of its own test.
-  auto s = test::makeScorer(w.ctx, GetParam(),
-                            GetParam() == "python" ? "{module: numpy_gaussian, path: '" +
-                                                         test::sourcePath("tests/plugins/scorer/python") + "'}"
-                                                   : "{}");
+  auto s = test::makeScorer(w.ctx, GetParam(), test::withRequired(GetParam()));
   std::vector<View> views = w.ctx.initialViews();
   views.emplace_back(Eigen::Vector3d(0, 0, 2.9), 0, -deg2rad(60));  // looking up, away from the target
   std::vector<double> a(views.size()), b(views.size());

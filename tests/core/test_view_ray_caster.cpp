@@ -65,8 +65,8 @@ TEST_P(EngineEquality, FastEqualsReference) {
       spec.target =
           TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
     const PlanningContext ctx = spec.make(map);
-    auto fast = test::makeScorer(ctx, GetParam(), "{engine: fast}");
-    auto ref = test::makeScorer(ctx, GetParam(), "{engine: reference}");
+    auto fast = test::makeScorer(ctx, GetParam(), test::withRequired(GetParam(), "{engine: fast}"));
+    auto ref = test::makeScorer(ctx, GetParam(), test::withRequired(GetParam(), "{engine: reference}"));
     const auto views = randomViews(rng, 40);
     std::vector<double> a(views.size()), b(views.size());
     fast->scoreBatch(views, a);

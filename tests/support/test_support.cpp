@@ -49,6 +49,18 @@ std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::stri
   return PluginFactory(registry(), ctx).modeler(configOf(ctx, Role::Modeler, type, yaml));
 }
 
+std::string requiredParams(const std::string& type) {
+  if (type == "python") return "module: numpy_gaussian, path: '" + sourcePath("tests/plugins/scorer/python") + "'";
+  return "";
+}
+
+std::string withRequired(const std::string& type, const std::string& yaml) {
+  const std::string extra = requiredParams(type);
+  if (extra.empty()) return yaml;
+  const std::string inner = yaml.substr(1, yaml.size() - 2);  // yaml is "{...}"
+  return "{" + extra + (inner.find_first_not_of(' ') == std::string::npos ? "" : ", " + inner) + "}";
+}
+
 std::string sourcePath(const std::string& relative) { return std::string(VANTAGE_SOURCE_DIR) + "/" + relative; }
 
 std::string tempDir(const std::string& name) {

@@ -70,6 +70,12 @@ std::shared_ptr<Executor> makeExecutor(const PlanningContext& ctx, const std::st
 std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::string& type,
                                      const std::string& yaml = "{}");
 
+/// Parameters a plugin cannot run without (none for most; the python scorer's numpy Gaussian),
+/// as a YAML mapping's entries: "" or e.g. "module: numpy_gaussian, path: '...'".
+std::string requiredParams(const std::string& type);
+/// `yaml` (a mapping) with requiredParams(type) added.
+std::string withRequired(const std::string& type, const std::string& yaml = "{}");
+
 /// Path of a file in the source tree.
 std::string sourcePath(const std::string& relative);
 /// A fresh, empty temporary directory for one test.

@@ -115,12 +115,20 @@ class PythonScorer : public RayCastingScorer<PythonScorer> {
   }
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
+    // The reference engine reads OctoMap; the snapshot then only names the cells.
     const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views);
     const std::size_t n = views.size();
     std::vector<std::vector<float>> p(n);
     std::vector<std::vector<std::int32_t>> ray(n);
+    const bool reference = caster_.engine() == ViewRayCaster::Engine::Reference;
     parallelFor(n, ctx_->threads(), [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) caster_.scoreView(grid, views[i], CellRecorder{&p[i], &ray[i]});
+      for (std::size_t i = b; i < e; ++i) {
+        const CellRecorder record{&p[i], &ray[i]};
+        if (reference)
+          caster_.scoreViewReference(ctx_->map(), views[i], record);
+        else
+          caster_.scoreView(grid, views[i], record);
+      }
     });
     std::size_t cells = 0;
     for (const auto& v : p) cells += v.size();

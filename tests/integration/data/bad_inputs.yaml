@@ -816,3 +816,29 @@ cases:
   expect: ["--shard 1: expected i/N"]
   means: a shard without its count
   fix: --shard i/N
+- name: lab_unknown
+  args: lab check 2 --dir {dir}
+  exit: 2
+  expect: ["lab 2: no such lab (labs with a checker: 1, 3, 4)"]
+  means: the lab has no checker (see vantage lab list)
+  fix: vantage lab list; check a lab by its number
+- name: lab_dir_missing
+  args: lab check 1 --dir {dir}/nothing
+  exit: 2
+  expect: ["--dir {dir}/nothing: no such folder (the lab's build folder, e.g. build, holding plugins/)"]
+  means: the checker looks for your plugins in the lab's build folder
+  fix: build the lab (cmake -S . -B build && cmake --build build), then --dir build
+- name: python_scorer_without_module
+  files: {c.yaml: "scorer: {type: python}\n"}
+  args: validate {dir}/c.yaml
+  exit: 2
+  expect: ["c.yaml:1:9: scorer", "Violated constraint: module names a Python module (e.g. my_gain)"]
+  means: the python scorer needs the module that defines its gain
+  fix: "scorer: {type: python, module: my_gain, path: folder/of/my_gain.py}"
+- name: python_scorer_module_missing
+  files: {c.yaml: "scorer: {type: python, module: no_such_gain, path: '{dir}'}\n"}
+  args: validate {dir}/c.yaml
+  exit: 2
+  expect: ["python scorer: cannot import 'no_such_gain'", "ModuleNotFoundError: No module named 'no_such_gain'"]
+  means: the module is not in `path` nor on Python's own path
+  fix: set path to the folder holding no_such_gain.py (relative to the current folder)
