@@ -113,3 +113,6 @@ if(VANTAGE_WITH_PYTHON)
   vantage_test(test_python_scorer LABEL unit SOURCES plugins/scorer/python/test_python_scorer.cpp)
   target_link_libraries(test_python_scorer PRIVATE nlohmann_json::nlohmann_json)
 endif()
+add_test(NAME labs.Lab2ExperimentGradedFromTheStudentsOwnSweep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run_experiment.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(labs.Lab2ExperimentGradedFromTheStudentsOwnSweep PROPERTIES LABELS integration TIMEOUT 900)

@@ -281,10 +281,11 @@ int main(int argc, char** argv) {
   auto* lab_check = lab->add_subcommand(
       "check", "grade a lab: your plugins on hand-made maps, against the shipped ones, in short missions");
   int lab_number = 0;
-  std::string lab_dir = "build", lab_work;
+  std::string lab_dir, lab_work;
   lab_check->add_option("lab", lab_number, "lab number")->required();
-  lab_check->add_option("--dir", lab_dir, "the lab's build folder (holding plugins/), or the plugin folder")
-      ->capture_default_str();
+  lab_check->add_option("--dir", lab_dir,
+                        "the lab's build folder (holding plugins/), or the plugin folder; for lab 2 the lab folder "
+                        "(default: build, and . for lab 2)");
   lab_check->add_option("--work", lab_work, "where the checks' missions are written (default DIR/check)");
 
   auto* bench = app.add_subcommand("bench", "benchmarks (see docs/performance.md)");

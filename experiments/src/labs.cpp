@@ -1,11 +1,15 @@
 #include "vantage/experiments/labs.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iomanip>
+#include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
@@ -21,6 +25,7 @@
 #include "vantage/roles/path_planner.hpp"
 #include "vantage/roles/scorer.hpp"
 #include "vantage/world_model.hpp"
+#include "vantage/yaml_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -29,6 +34,7 @@ namespace vantage::experiments {
 const std::vector<LabInfo>& labs() {
   static const std::vector<LabInfo> all = {
       {1, "Your first scorer", "lab1-first-scorer", "scorers lab_unknown_count and lab_entropy"},
+      {2, "The thesis' Gaussian against entropy", "lab2-gaussian-vs-entropy", "a sweep, its report, answers.yaml"},
       {3, "Write an optimizer", "lab3-optimizer", "optimizer lab_compass_search"},
       {4, "A path planner with collision checks", "lab4-path-planner", "path planner lab_astar"},
   };
@@ -310,6 +316,142 @@ void lab1(Grader& g) {
           "unknown cells " + std::to_string(mine.unknown_cells_initial) + " -> " +
               std::to_string(mine.unknown_cells_final) + " (shipped: -> " + std::to_string(ref.unknown_cells_final) +
               ")" + steps + "; look at it: vantage view " + g.workDir() + "/lab1_yours");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lab 2: no code, an experiment. The student's own sweep (results/lab2 in the lab folder) is the
+// measurement; answers.yaml holds the numbers read from its report and runs, and the words.
+
+struct SweepRunFiles {
+  std::string scorer, status;
+  std::uint64_t seed = 0;
+  double unknown_final = 0;
+  std::vector<Eigen::Vector3d> chosen;  // per iteration
+};
+
+std::vector<Eigen::Vector3d> chosenViews(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<Eigen::Vector3d> out;
+  if (!std::getline(in, line)) return out;
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  auto col = [&](const std::string& n) { return std::size_t(std::find(head.begin(), head.end(), n) - head.begin()); };
+  const std::size_t x = col("x"), y = col("y"), z = col("z");
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    if (std::max({x, y, z}) >= f.size()) break;
+    out.emplace_back(std::stod(f[x]), std::stod(f[y]), std::stod(f[z]));
+  }
+  return out;
+}
+
+std::vector<SweepRunFiles> sweepRuns(const fs::path& runs) {
+  std::vector<SweepRunFiles> out;
+  std::error_code ec;
+  for (const auto& d : fs::directory_iterator(runs, ec)) {
+    if (!fs::exists(d.path() / "summary.json")) continue;
+    try {
+      std::ifstream in(d.path() / "summary.json");
+      const auto j = nlohmann::json::parse(in);
+      SweepRunFiles r;
+      r.scorer = j.at("plugins").at("scorer").get<std::string>();
+      r.status = j.at("status").get<std::string>();
+      r.seed = j.at("seed").get<std::uint64_t>();
+      r.unknown_final = j.at("unknown_cells_final").get<double>();
+      r.chosen = chosenViews(d.path() / "iterations.csv");
+      out.push_back(r);
+    } catch (const std::exception&) {
+      // a run folder of another kind: not this sweep's
+    }
+  }
+  return out;
+}
+
+void lab2(Grader& g, const fs::path& lab) {
+  const fs::path sweep = lab / "results" / "lab2";
+  const auto runs = sweepRuns(sweep / "runs");
+  std::map<std::string, std::vector<const SweepRunFiles*>> by;
+  int ok = 0;
+  for (const auto& r : runs) {
+    by[r.scorer].push_back(&r);
+    ok += r.status == "success";
+  }
+  const bool complete = ok == 6 && by["gaussian"].size() == 3 && by["entropy"].size() == 3;
+  if (!g.check("the sweep ran: gaussian and entropy, 3 seeds each, every run a success", complete,
+               std::to_string(runs.size()) + " runs found in " + (sweep / "runs").string() + ", " + std::to_string(ok) +
+                   " succeeded" +
+                   (complete ? "" : ". Hint: in the lab folder, vantage sweep lab2_sweep.yaml --out results/lab2")))
+    return;
+  g.check(
+      "the report was written", fs::exists(sweep / "report" / "summary.md"),
+      (sweep / "report" / "summary.md").string() +
+          (fs::exists(sweep / "report" / "summary.md") ? "" : " is missing. Hint: vantage report results/lab2 --html"));
+
+  YAML::Node a;
+  try {
+    a = loadYamlFile((lab / "answers.yaml").string(), "answers file");
+  } catch (const std::exception& e) {
+    g.check("answers.yaml reads", false, e.what());
+    return;
+  }
+  auto mean = [&](const std::string& scorer) {
+    double m = 0;
+    for (const auto* r : by[scorer]) m += r->unknown_final / 3;
+    return m;
+  };
+  for (const std::string scorer : {"gaussian", "entropy"}) {
+    const double want = mean(scorer);
+    const YAML::Node v = a[scorer] ? a[scorer]["unknown_cells_final"] : YAML::Node();
+    const std::string name = scorer + ".unknown_cells_final (the mean over the 3 seeds)";
+    double got = 0;
+    bool number = false;
+    try {
+      if (v && v.IsScalar()) got = v.as<double>(), number = true;
+    } catch (const YAML::Exception&) {
+    }
+    const bool right = number && std::abs(got - want) <= std::max(1.0, 0.005 * want);
+    g.check(name, right,
+            !number ? "not answered (a number). Hint: the report's table has a row per scorer and a column "
+                      "unknown_cells_final"
+            : right ? "yours " + num(got) + ", measured " + num(want)
+                    : "yours " + num(got) + ", your sweep measured " + num(want) +
+                          ". Hint: the mean of the three seeds' summary.json unknown_cells_final");
+  }
+  const std::string fewer = mean("gaussian") < mean("entropy") ? "gaussian" : "entropy";
+  const std::string said = a["fewer_unknown"] && a["fewer_unknown"].IsScalar() ? a["fewer_unknown"].Scalar() : "";
+  g.check("fewer_unknown", said == fewer,
+          said.empty() ? "not answered (gaussian or entropy)"
+                       : "yours " + said + (said == fewer ? "" : "; your sweep says " + fewer));
+
+  const SweepRunFiles *ga = nullptr, *en = nullptr;
+  for (const auto* r : by["gaussian"]) ga = r->seed == 1 ? r : ga;
+  for (const auto* r : by["entropy"]) en = r->seed == 1 ? r : en;
+  int differ = -1;
+  if (ga && en)
+    for (std::size_t i = 0; i < std::min(ga->chosen.size(), en->chosen.size()) && differ < 0; ++i)
+      if ((ga->chosen[i] - en->chosen[i]).norm() > 1e-3) differ = int(i);
+  const YAML::Node fd = a["first_differing_view"];
+  std::string fd_text = fd && fd.IsScalar() ? fd.Scalar() : "";
+  const std::string want_fd = differ < 0 ? "none" : std::to_string(differ);
+  g.check("first_differing_view (seed 1)", fd_text == want_fd,
+          fd_text.empty() ? "not answered (an iteration number, or none)"
+                          : "yours " + fd_text +
+                                (fd_text == want_fd ? ""
+                                                    : "; in your runs it is " + want_fd +
+                                                          ". Hint: compare the x, y, z columns of the two seed-1 runs' "
+                                                          "iterations.csv, row by row"));
+  for (const std::string key : {"why_same_first_view", "why_different_later"}) {
+    const std::string text = a[key] && a[key].IsScalar() ? a[key].Scalar() : "";
+    std::size_t words = 0;
+    std::stringstream ws(text);
+    for (std::string w; ws >> w;) ++words;
+    g.check(key + " (your teaching assistant reads it)", words >= 15,
+            std::to_string(words) + " words" + (words >= 15 ? "" : "; write at least a few sentences (15 words)"));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -648,7 +790,9 @@ std::string pluginFolder(const std::string& dir) {
 
 }  // namespace
 
-LabResult checkLab(int number, const std::string& dir, const std::string& work_dir) {
+LabResult checkLab(int number, const std::string& dir_given, const std::string& work_dir) {
+  // The code labs are graded from their build folder, the experiment lab from the lab folder.
+  const std::string dir = !dir_given.empty() ? dir_given : number == 2 ? "." : "build";
   LabResult r;
   bool known = false;
   for (const auto& l : labs())
@@ -663,6 +807,7 @@ LabResult checkLab(int number, const std::string& dir, const std::string& work_d
     throw ConfigError("--dir " + dir + ": no such folder (the lab's build folder, e.g. build, holding plugins/)");
   r.plugin_dir = pluginFolder(dir);
   Grader g(r, work_dir.empty() ? (fs::path(dir) / "check").string() : work_dir);
+  if (number == 2) lab2(g, fs::path(r.plugin_dir));
   if (number == 1) lab1(g);
   if (number == 3) lab3(g);
   if (number == 4) lab4(g);
@@ -671,7 +816,7 @@ LabResult checkLab(int number, const std::string& dir, const std::string& work_d
 
 std::string toText(const LabResult& r) {
   std::ostringstream o;
-  o << "Lab " << r.lab.number << ": " << r.lab.title << " (plugins from " << r.plugin_dir << ")\n";
+  o << "Lab " << r.lab.number << ": " << r.lab.title << " (" << r.plugin_dir << ")\n";
   for (const auto& c : r.checks) {
     o << (c.passed ? "  PASS  " : "  FAIL  ") << c.name << "\n";
     if (!c.detail.empty()) o << "        " << c.detail << "\n";

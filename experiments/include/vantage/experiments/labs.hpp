@@ -25,15 +25,17 @@ struct LabCheck {
 
 struct LabResult {
   LabInfo lab;
-  std::string plugin_dir;  ///< where the student's plugins were looked for
+  std::string plugin_dir;  ///< where the student's plugins (lab 2: the sweep and answers) were looked for
   std::vector<LabCheck> checks;
   int passed() const;
   bool ok() const { return passed() == int(checks.size()); }
 };
 
 /// Grades lab `number` with the plugins built in `dir` (a lab build folder holding plugins/, or
-/// the plugin folder itself). `work_dir` receives the missions the checks fly (viewable with
-/// `vantage view`); "" = `dir`/check. Throws ConfigError for an unknown lab or a missing folder.
+/// the plugin folder itself; "" = build), or for the experiment lab 2 the lab folder holding
+/// results/lab2 and answers.yaml ("" = .). `work_dir` receives the missions the checks fly
+/// (viewable with `vantage view`); "" = `dir`/check. Throws ConfigError for an unknown lab or a
+/// missing folder.
 LabResult checkLab(int number, const std::string& dir, const std::string& work_dir = "");
 
 /// The report a student reads: one line per check, the details of the failed ones, a total.

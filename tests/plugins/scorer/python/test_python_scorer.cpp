@@ -117,11 +117,12 @@ TEST(PythonScorer, AMissingModuleOrFunctionIsReportedWhenConfigured) {
 
 TEST(PythonScorer, AGainThatRaisesStopsTheMissionWithItsTracebackAndKeepsWhatWasWritten) {
   const std::string dir = test::tempDir("python_raises");
-  const std::string yaml = "name: raises\nseed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5}\n"
-                           "termination: {max_views: 3}\nexecutor: {type: sim_uav, positioning: none}\n"
-                           "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false}\n"
-                           "scorer: {type: python, module: raising_gain, path: '" +
-                           kModules + "'}\n";
+  const std::string yaml =
+      "name: raises\nseed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5}\n"
+      "termination: {max_views: 3}\nexecutor: {type: sim_uav, positioning: none}\n"
+      "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false}\n"
+      "scorer: {type: python, module: raising_gain, path: '" +
+      kModules + "'}\n";
   const MissionConfig cfg = parseConfig(yaml, "raises.yaml", test::registry());
   RunOptions opt;
   opt.out_dir = dir + "/run";
