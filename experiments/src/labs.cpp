@@ -822,7 +822,7 @@ std::string toText(const LabResult& r) {
     if (!c.detail.empty()) o << "        " << c.detail << "\n";
   }
   o << r.passed() << " of " << r.checks.size() << " checks passed"
-    << (r.ok() ? ": well done.\n" : ". Fix the first FAIL above, rebuild, and check again.\n");
+    << (r.ok() ? ": well done.\n" : ". Fix the first FAIL above (rebuild where it is code) and check again.\n");
   return o.str();
 }
 
