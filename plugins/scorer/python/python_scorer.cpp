@@ -6,8 +6,8 @@
 #include <pybind11/embed.h>
 #include <pybind11/numpy.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -142,8 +142,10 @@ class PythonScorer : public RayCastingScorer<PythonScorer> {
       std::int32_t* vp = va.mutable_data();
       std::int32_t* rp = ra.mutable_data();
       for (std::size_t i = 0; i < n; ++i) {
-        std::memcpy(pp, p[i].data(), p[i].size() * sizeof(float));
-        std::memcpy(rp, ray[i].data(), ray[i].size() * sizeof(std::int32_t));
+        // std::copy, not memcpy: a view whose rays miss the target has empty buffers, and
+        // memcpy from their null data() is undefined (UBSan found it).
+        std::copy(p[i].begin(), p[i].end(), pp);
+        std::copy(ray[i].begin(), ray[i].end(), rp);
         std::fill(vp, vp + p[i].size(), std::int32_t(i));
         pp += p[i].size(), rp += ray[i].size(), vp += p[i].size();
       }
