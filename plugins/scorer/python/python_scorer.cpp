@@ -35,6 +35,11 @@ void startPython() {
       throw PluginError(std::string("python scorer: cannot load ") + VANTAGE_LIBPYTHON + ": " + dlerror());
     py::initialize_interpreter(false);
     PyEval_SaveThread();
+    // The interpreter outlives any registry (it is never finalised) and holds pybind11's
+    // internals, whose code is this library's: keep the library loaded until the process ends.
+    Dl_info self{};
+    if (dladdr(reinterpret_cast<void*>(&startPython), &self) && self.dli_fname)
+      dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
   });
 }
 
