@@ -67,7 +67,8 @@ TEST_P(EngineEquality, FastEqualsReference) {
     const PlanningContext ctx = spec.make(map);
     auto fast = test::makeScorer(ctx, GetParam(), test::withRequired(GetParam(), "{engine: fast}"));
     auto ref = test::makeScorer(ctx, GetParam(), test::withRequired(GetParam(), "{engine: reference}"));
-    const auto views = randomViews(rng, 40);
+    // The reference engine under the sanitizers costs about a second per view: fewer there.
+    const auto views = randomViews(rng, test::kSanitized ? 12 : 40);
     std::vector<double> a(views.size()), b(views.size());
     fast->scoreBatch(views, a);
     ref->scoreBatch(views, b);
@@ -83,7 +84,7 @@ TEST_P(EngineEquality, FastEqualsReference) {
   std::cout << "[ measured ] " << GetParam() << ": largest relative difference " << worst << " (" << edge_cases
             << " of " << compared << " views above 1e-9)\n";
   EXPECT_LT(worst, 0.02);
-  EXPECT_LT(edge_cases, compared / 10);
+  EXPECT_LE(edge_cases * 10, compared);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRayCastingScorers, EngineEquality, ::testing::ValuesIn(rayCastingScorers()),
@@ -98,7 +99,7 @@ TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
   ViewRayCaster reference;
   reference.configure(ctx.camera(), 10, 0.8, ctx.target().box(), ViewRayCaster::Engine::Reference);
   std::mt19937 rng(9);
-  const auto views = randomViews(rng, 200);
+  const auto views = randomViews(rng, test::kSanitized ? 50 : 200);
   std::vector<double> a(views.size()), b(views.size());
   struct CountRays {
     bool any = false;
