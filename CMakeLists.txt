@@ -63,6 +63,7 @@ add_subdirectory(core)
 include(VantagePlugin)
 add_subdirectory(plugins)
 add_subdirectory(experiments)
+add_subdirectory(core/python)
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()

@@ -110,9 +110,21 @@ endforeach()
 
 # The python scorer (plugins/scorer/python), where pybind11 and Debian's Python were found.
 if(VANTAGE_WITH_PYTHON)
+  add_test(NAME labs.Lab1PythonStarterFailsSolutionPasses
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run_python.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(labs.Lab1PythonStarterFailsSolutionPasses PROPERTIES LABELS integration TIMEOUT 900)
   vantage_test(test_python_scorer LABEL unit SOURCES plugins/scorer/python/test_python_scorer.cpp)
   target_link_libraries(test_python_scorer PRIVATE nlohmann_json::nlohmann_json)
 endif()
 add_test(NAME labs.Lab2ExperimentGradedFromTheStudentsOwnSweep
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run_experiment.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(labs.Lab2ExperimentGradedFromTheStudentsOwnSweep PROPERTIES LABELS integration TIMEOUT 900)
+
+# `import vantage` (core/python), with Debian's python3; integration: it flies missions.
+if(TARGET vantage_python)
+  add_test(NAME python.VantageModule
+    COMMAND /usr/bin/python3 -m unittest -v test_vantage_module
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core/python)
+  set_tests_properties(python.VantageModule PROPERTIES LABELS integration TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VANTAGE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -39,6 +39,14 @@ std::vector<std::string> PluginRegistry::defaultSearchPath() {
   boost::dll::fs::error_code ec;
   const fs::path exe = boost::dll::program_location(ec).string();
   if (!ec) dirs.push_back((exe.parent_path().parent_path() / "lib" / "vantage" / "plugins").string());
+  // Beside this library: a host that is not ours (python3 importing the vantage module) finds
+  // the plugins of the build or install tree the library came from.
+  const fs::path self = boost::dll::this_line_location(ec).string();
+  if (!ec) {
+    std::error_code fs_ec;  // canonical: the loader may name the library through an RPATH's ".."
+    const std::string beside = (fs::weakly_canonical(self, fs_ec).parent_path() / "vantage" / "plugins").string();
+    if (std::find(dirs.begin(), dirs.end(), beside) == dirs.end()) dirs.push_back(beside);
+  }
   dirs.push_back(VANTAGE_INSTALL_PLUGIN_DIR);
   if (const char* env = std::getenv("VANTAGE_PLUGIN_PATH")) {
     std::stringstream ss(env);

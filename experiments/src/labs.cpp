@@ -1,6 +1,7 @@
 #include "vantage/experiments/labs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -89,6 +90,7 @@ class Grader {
 
   const PluginRegistry& registry() const { return registry_; }
   const std::string& workDir() const { return work_dir_; }
+  const std::string& folder() const { return result_.plugin_dir; }
 
  private:
   static std::vector<std::string> searchPath(const std::string& dir) {
@@ -222,9 +224,39 @@ std::vector<View> ringViews() {
   return v;
 }
 
+// What lab 1 grades: the student's two C++ plugins, or in the lab's Python variant their two
+// numpy functions in lab1_gains.py, run by the shipped python scorer (docs/labs/lab1-first-scorer/python/).
+struct Lab1Scorer {
+  std::string name;  ///< as the checks call it
+  std::string type, yaml;
+  bool present = false;
+};
+
+std::array<Lab1Scorer, 2> lab1Scorers(Grader& g) {
+  const fs::path py = fs::path(g.folder()) / "lab1_gains.py";
+  if (fs::exists(py)) {
+    g.check("lab1_gains.py is in " + g.folder() + " (the Python variant)", true, py.string());
+    std::string quoted;  // YAML single quotes: '' stands for '
+    for (char c : g.folder()) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+    auto spec = [&](const std::string& function) {
+      return Lab1Scorer{"lab1_gains." + function, "python",
+                        "{module: lab1_gains, function: " + function + ", path: '" + quoted + "'}", true};
+    };
+    return {spec("unknown_count"), spec("entropy")};
+  }
+  return {Lab1Scorer{"lab_unknown_count", "lab_unknown_count", "{}",
+                     g.plugin(Role::Scorer, "lab_unknown_count") != nullptr},
+          Lab1Scorer{"lab_entropy", "lab_entropy", "{}", g.plugin(Role::Scorer, "lab_entropy") != nullptr}};
+}
+
+std::string scorerYaml(const Lab1Scorer& s) {
+  return s.yaml == "{}" ? "{type: " + s.type + "}" : "{type: " + s.type + ", " + s.yaml.substr(1);
+}
+
 void lab1(Grader& g) {
-  const bool have_count = g.plugin(Role::Scorer, "lab_unknown_count") != nullptr;
-  const bool have_entropy = g.plugin(Role::Scorer, "lab_entropy") != nullptr;
+  const auto scorers = lab1Scorers(g);
+  const Lab1Scorer &count = scorers[0], &entropy = scorers[1];
+  const bool have_count = count.present, have_entropy = entropy.present;
   const View view({0, 0, 1.0}, 0, 0);
   for (const HandMap& hm : lab1Maps()) {
     WorldModel map;
@@ -233,12 +265,12 @@ void lab1(Grader& g) {
     const PlanningContext ctx = lab1Context(map);
     for (int part = 0; part < 2; ++part) {
       if (!(part == 0 ? have_count : have_entropy)) continue;
-      const std::string type = part == 0 ? "lab_unknown_count" : "lab_entropy";
+      const Lab1Scorer& mine = part == 0 ? count : entropy;
       const double want = part == 0 ? hm.unknown : hm.entropy;
       std::vector<double> s;
       std::string err;
-      const std::string name = type + ", " + hm.name;
-      if (!scoreViews(g.registry(), ctx, type, "{}", {view}, s, err)) {
+      const std::string name = mine.name + ", " + hm.name;
+      if (!scoreViews(g.registry(), ctx, mine.type, mine.yaml, {view}, s, err)) {
         g.check(name, false, err);
         continue;
       }
@@ -259,19 +291,17 @@ void lab1(Grader& g) {
                             Box3d(Eigen::Vector3d(-3, -3, 0.1), Eigen::Vector3d(3, 3, 3)), uav, 1, 2);
   const std::vector<View> views = ringViews();
   const struct {
-    bool have;
-    const char* type;
+    const Lab1Scorer& student;
     const char* reference;
     const char* yaml;
-  } pairs[] = {{have_count, "lab_unknown_count", "gaussian", "{sigma: 0.001, k: 0.0025066282746310002}"},
-               {have_entropy, "lab_entropy", "entropy", "{}"}};
+  } pairs[] = {{count, "gaussian", "{sigma: 0.001, k: 0.0025066282746310002}"}, {entropy, "entropy", "{}"}};
   for (const auto& p : pairs) {
-    if (!p.have) continue;
+    if (!p.student.present) continue;
     std::vector<double> mine, ref;
     std::string err;
-    const std::string name = std::string(p.type) + " equals the shipped " + p.reference + " on " +
+    const std::string name = p.student.name + " equals the shipped " + p.reference + " on " +
                              std::to_string(views.size()) + " views of a realistic map";
-    if (!scoreViews(g.registry(), ctx, p.type, "{}", views, mine, err) ||
+    if (!scoreViews(g.registry(), ctx, p.student.type, p.student.yaml, views, mine, err) ||
         !scoreViews(g.registry(), ctx, p.reference, p.yaml, views, ref, err)) {
       g.check(name, false, err);
       continue;
@@ -296,8 +326,8 @@ void lab1(Grader& g) {
       "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false}\n";
   MissionSummary mine, ref;
   std::string err;
-  const std::string name = "a 3-view thesis mission with lab_unknown_count flies the views the shipped count flies";
-  if (!fly(g, "lab1_yours", "name: lab1_yours\n" + base + "scorer: {type: lab_unknown_count}\n", mine, err) ||
+  const std::string name = "a 3-view thesis mission with " + count.name + " flies the views the shipped count flies";
+  if (!fly(g, "lab1_yours", "name: lab1_yours\n" + base + "scorer: " + scorerYaml(count) + "\n", mine, err) ||
       !fly(g, "lab1_reference",
            "name: lab1_reference\n" + base + "scorer: {type: gaussian, sigma: 0.001, k: 0.0025066282746310002}\n", ref,
            err)) {

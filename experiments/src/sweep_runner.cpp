@@ -148,7 +148,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   }
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
-  const std::string exe = boost::dll::program_location().string();
+  const std::string exe = opt.program.empty() ? boost::dll::program_location().string() : opt.program;
   struct Running {
     const SweepRun* run;
     std::chrono::steady_clock::time_point start;

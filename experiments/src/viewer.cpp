@@ -22,7 +22,10 @@ namespace vantage::experiments {
 
 fs::path sharedFile(const std::string& relative) {
   const fs::path exe = boost::dll::program_location().string();
-  for (const fs::path& c : {exe.parent_path().parent_path() / "share/vantage" / relative, exe.parent_path() / relative})
+  // Beside this library too: a host that is not ours (python3 importing the vantage module).
+  const fs::path lib = fs::weakly_canonical(boost::dll::this_line_location().string());  // not via an RPATH's ".."
+  for (const fs::path& c : {exe.parent_path().parent_path() / "share/vantage" / relative, exe.parent_path() / relative,
+                            lib.parent_path().parent_path() / "share/vantage" / relative})
     if (fs::exists(c)) return c;
   return {};
 }

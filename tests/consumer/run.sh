@@ -21,3 +21,22 @@ assert s["plugins"]["scorer"] == "unknown_count", s["plugins"]
 assert s["unknown_cells_final"] < s["unknown_cells_initial"], s
 print("consumer plugin ran: unknown cells", s["unknown_cells_initial"], "->", s["unknown_cells_final"])
 PY
+
+# `import vantage` from the installed prefix (where pybind11 was found): the package finds its
+# core library by RPATH and the plugins beside it, the consumer's by VANTAGE_PLUGIN_PATH.
+pkg="$(ls -d "$work"/prefix/lib/python3*/dist-packages 2>/dev/null | head -1)"
+if [ -d "$build_dir/python/vantage" ]; then
+  [ -n "$pkg" ] && [ -f "$pkg/vantage/__init__.py" ] || { echo "the vantage Python package was not installed"; exit 1; }
+  PYTHONPATH="$pkg" /usr/bin/python3 - "$work" "$source_dir/configs/thesis.yaml" <<'PY'
+import sys, numpy as np, vantage
+work, config = sys.argv[1], sys.argv[2]
+assert vantage.__file__.startswith(work + "/prefix/"), vantage.__file__
+names = {p["name"] for p in vantage.plugins("scorer")}
+assert {"gaussian", "unknown_count"} <= names, names
+cfg = vantage.load_config(config)
+views = vantage.initial_views(cfg)
+mine = vantage.Scorer(cfg, scorer="unknown_count").score(views)
+assert mine.shape == (len(views),) and mine.min() > 0, mine
+print("installed vantage module:", vantage.__version__, len(names), "scorers; unknown_count scores", mine[:3])
+PY
+fi

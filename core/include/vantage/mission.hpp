@@ -11,11 +11,13 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/camera_model.hpp"
 #include "vantage/capture.hpp"
 #include "vantage/config.hpp"
 #include "vantage/evaluation.hpp"
 #include "vantage/geometry.hpp"
 #include "vantage/status.hpp"
+#include "vantage/target_volume.hpp"
 
 namespace vantage {
 
@@ -124,8 +126,15 @@ struct WorldGeometry {
   Box3d target_box;
   Box3d workspace;
   UavModel uav;  ///< limits and take-off view
+  TargetVolume target;
+  CameraModel camera;
 };
 WorldGeometry worldGeometry(const MissionConfig& config);
+
+class WorldModel;
+/// The map a mission of `config` starts from: empty, with the environment prior (every scene
+/// surface but the target's) inserted. For scoring views outside a mission (Python, labs).
+std::unique_ptr<WorldModel> startMap(const MissionConfig& config);
 
 /// Runs one mission. Algorithm outcomes are statuses in the summary; configuration or plugin
 /// errors are recorded (status "failed", reason, summary.json) and then rethrown.

@@ -89,7 +89,11 @@ void MissionCheck::check(const MissionConfig& cfg, const PluginRegistry& registr
 
 WorldGeometry worldGeometry(const MissionConfig& config) {
   const mission::World w = mission::buildWorld(config, mission::buildScene(config), false);
-  return {w.scene, w.target.box(), w.workspace, w.uav};
+  return {w.scene, w.target.box(), w.workspace, w.uav, w.target, w.camera};
+}
+
+std::unique_ptr<WorldModel> startMap(const MissionConfig& config) {
+  return mission::buildWorld(config, mission::buildScene(config)).map;
 }
 
 MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& registry, const RunOptions& opt) {

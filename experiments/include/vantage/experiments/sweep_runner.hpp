@@ -13,6 +13,9 @@ struct SweepOptions {
   bool retry_failed = false;
   bool rerun_changed = false;  ///< runs recorded with another config or version: run again (else refuse)
   bool quiet = false;          ///< no progress line
+  /// The `vantage` executable each run starts; "" = this process's own (a host that is not
+  /// the CLI, such as python3 importing the module, names it).
+  std::string program;
 };
 
 struct SweepOutcome {
