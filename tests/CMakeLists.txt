@@ -99,7 +99,8 @@ gtest_discover_tests(test_reproduction PROPERTIES LABELS slow DISCOVERY_TIMEOUT 
 # helpful message; the instructors' solution (tests/labs/labN/) passes it.
 foreach(_lab "1;lab1-first-scorer;Hint: 16 rays each cross 4 never-observed cells"
              "3;lab3-optimizer;Hint: start from the best initial view and poll"
-             "4;lab4-path-planner;Hint: check the goal with isFree first")
+             "4;lab4-path-planner;Hint: check the goal with isFree first"
+             "5;lab5-noise;Hint: a point of the cloud is in the camera's frame")
   list(GET _lab 0 _n)
   list(GET _lab 1 _folder)
   list(GET _lab 2 _expected)

@@ -22,6 +22,7 @@
 #include "vantage/registry.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/look_at.hpp"
+#include "vantage/roles/modeler.hpp"
 #include "vantage/roles/optimizer.hpp"
 #include "vantage/roles/path_planner.hpp"
 #include "vantage/roles/scorer.hpp"
@@ -38,6 +39,7 @@ const std::vector<LabInfo>& labs() {
       {2, "The thesis' Gaussian against entropy", "lab2-gaussian-vs-entropy", "a sweep, its report, answers.yaml"},
       {3, "Write an optimizer", "lab3-optimizer", "optimizer lab_compass_search"},
       {4, "A path planner with collision checks", "lab4-path-planner", "path planner lab_astar"},
+      {5, "Noise: a model from noisy poses", "lab5-noise", "modeler lab_fuse"},
   };
   return all;
 }
@@ -812,6 +814,200 @@ void lab4(Grader& g) {
               "); look at it: vantage view " + g.workDir() + "/lab4_yours");
 }
 
+// ---------------------------------------------------------------------------------------------
+// Lab 5: a modeller that places each cloud at the UAV's estimated pose, crops it to the target
+// volume grown by a margin and fuses on a voxel grid. Hand-placed points whose world positions
+// and voxel means are worked out in the comments; then missions without and with positioning noise.
+
+Capture captureAt(const Pose& T, std::vector<Eigen::Vector3f> points, CaptureKind kind = CaptureKind::Main) {
+  Capture c;
+  c.kind = kind;
+  c.points_camera = std::move(points);
+  c.T_world_camera_estimated = T;
+  return c;
+}
+
+Pose translation(const Eigen::Vector3d& t) {
+  Pose T = Pose::Identity();
+  T.translation() = t;
+  return T;
+}
+
+struct FuseCase {
+  std::string name;
+  Eigen::Vector3d target_center;  ///< the target box: this centre +- 0.05 m
+  std::vector<Capture> captures;
+  std::string yaml;                       ///< the modeller's parameters
+  std::vector<Eigen::Vector3d> expected;  ///< the model's points, any order
+  std::string hint;
+};
+
+std::vector<FuseCase> lab5Cases() {
+  std::vector<FuseCase> cases;
+  // A camera only moved: (0.1, 0.2, 0.3) in its frame is (0.5, 0, 1) + that in the world.
+  cases.push_back({"a cloud from a camera moved to (0.5, 0, 1), not turned",
+                   {0.6, 0.2, 1.3},
+                   {captureAt(translation({0.5, 0, 1}), {{0.1f, 0.2f, 0.3f}})},
+                   "{}",
+                   {{0.6, 0.2, 1.3}},
+                   "a point of the cloud is in the camera's frame: the world point is T_world_camera_estimated * p"});
+  // Looking along +y (yaw 90 deg) from (1, 2, 1): the camera's x (right) is world +x, y (down)
+  // world -z, z (forward) world +y, so (0.1, 0.2, 0.5) lands at (1.1, 2.5, 0.8).
+  cases.push_back({"a cloud from a camera at (1, 2, 1) looking along +y",
+                   {1.1, 2.5, 0.8},
+                   {captureAt(View({1, 2, 1}, kPi / 2, 0).T_world_camera(), {{0.1f, 0.2f, 0.5f}})},
+                   "{}",
+                   {{1.1, 2.5, 0.8}},
+                   "rotate as well as translate: toWorld(points, T) or T * p, not p + T.translation()"});
+  // The margin: 0.04 m outside the box is kept (margin 0.05), 0.06 m is not.
+  cases.push_back({"points near the target are kept, points beyond the margin dropped",
+                   {0, 0, 1},
+                   {captureAt(translation({0, 0, 1}), {{0, 0, 0}, {0.09f, 0, 0}, {0, 0, -0.11f}})},
+                   "{}",
+                   {{0, 0, 1}, {0.09, 0, 1}},
+                   "keep a point when it lies inside the target box grown by crop_margin_m on every side: "
+                   "(0.09, 0, 1) is 0.04 m outside the box, (0, 0, 0.89) 0.06 m"});
+  // Help clouds are left out unless use_help_clouds.
+  const std::vector<Capture> main_and_help = {captureAt(translation({0, 0, 1}), {{0.01f, 0, 0}}),
+                                              captureAt(translation({0, 0, 1}), {{-0.01f, 0, 0}}, CaptureKind::Help)};
+  cases.push_back({"the help cloud is left out by default",
+                   {0, 0, 1},
+                   main_and_help,
+                   "{}",
+                   {{0.01, 0, 1}},
+                   "skip captures whose kind is CaptureKind::Help unless use_help_clouds"});
+  cases.push_back({"with use_help_clouds the help cloud is fused too",
+                   {0, 0, 1},
+                   main_and_help,
+                   "{use_help_clouds: true}",
+                   {{0.01, 0, 1}, {-0.01, 0, 1}},
+                   "with use_help_clouds: true every capture is fused"});
+  // A 10 x 10 x 10 grid of points 1 cm apart, at 0.505 + 0.01 k: twice at the same pose it is
+  // still 1000 points at 3 mm voxels; at 2 cm voxels ([0.5 + 0.02 j, ...)) each voxel holds 8,
+  // whose mean is at 0.51 + 0.02 j: 125 points.
+  std::vector<Eigen::Vector3f> grid;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) grid.emplace_back(0.005f + 0.01f * i, 0.005f + 0.01f * j, 0.005f + 0.01f * k);
+  const std::vector<Capture> twice = {captureAt(translation({0.5, 0.5, 0.5}), grid),
+                                      captureAt(translation({0.5, 0.5, 0.5}), grid)};
+  std::vector<Eigen::Vector3d> fine, coarse;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) fine.emplace_back(0.505 + 0.01 * i, 0.505 + 0.01 * j, 0.505 + 0.01 * k);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) coarse.emplace_back(0.51 + 0.02 * i, 0.51 + 0.02 * j, 0.51 + 0.02 * k);
+  cases.push_back({"two copies of a 1000-point cloud fuse to 1000 points (3 mm voxels)",
+                   {0.55, 0.55, 0.55},
+                   twice,
+                   "{}",
+                   fine,
+                   "one point per voxel: the key of a point is (floor(x / voxel_m), floor(y / voxel_m), "
+                   "floor(z / voxel_m)); two points with the same key become one"});
+  cases.push_back({"at 2 cm voxels each model point is the mean of the 8 points of its voxel",
+                   {0.55, 0.55, 0.55},
+                   twice,
+                   "{voxel_m: 0.02}",
+                   coarse,
+                   "the model point of a voxel is the mean of the points in it (sum them, count them, divide), "
+                   "not the first point or the voxel's centre"});
+  return cases;
+}
+
+// Each expected point matched by a model point within 1e-5 m, and as many points as expected.
+std::string compareModel(const std::vector<Eigen::Vector3f>& got, const std::vector<Eigen::Vector3d>& want) {
+  if (got.size() != want.size())
+    return "the model has " + std::to_string(got.size()) + " point(s), expected " + std::to_string(want.size());
+  for (const auto& w : want) {
+    double best = 1e9;
+    for (const auto& p : got) best = std::min(best, (p.cast<double>() - w).norm());
+    if (best > 1e-5) return "no model point at " + vec(w) + " (the nearest is " + num(best, 3) + " m away)";
+  }
+  return "";
+}
+
+void lab5(Grader& g) {
+  if (!g.plugin(Role::Modeler, "lab_fuse")) return;
+  for (const FuseCase& c : lab5Cases()) {
+    WorldModel map;
+    UavModel uav;
+    const PlanningContext ctx(map, CameraModel::primesense(),
+                              TargetVolume({c.target_center, 0.05, 0.1}, 1.0, TargetVolume::Shape::Cube),
+                              Box3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)), uav, 1, 1);
+    ModelResult r;
+    try {
+      PluginFactory f(g.registry(), ctx);
+      r = f.modeler(f.config(Role::Modeler, "lab_fuse", c.yaml))->build(c.captures, "");
+    } catch (const std::exception& e) {
+      g.check(c.name, false, std::string("lab_fuse threw: ") + e.what());
+      continue;
+    }
+    std::string problem = compareModel(r.points_world, c.expected);
+    // Every fused capture is reported, at the pose it was placed with, as not refined.
+    std::size_t fused = 0;
+    for (const auto& cap : c.captures)
+      fused += cap.kind == CaptureKind::Main || c.yaml.find("use_help") != std::string::npos;
+    if (problem.empty() && r.registrations.size() != fused)
+      problem = std::to_string(r.registrations.size()) + " registration(s), expected one per fused capture (" +
+                std::to_string(fused) + ")";
+    for (const auto& reg : r.registrations)
+      if (problem.empty() &&
+          (reg.index < 0 || std::size_t(reg.index) >= c.captures.size() ||
+           !reg.T_world_camera_refined.isApprox(c.captures[std::size_t(reg.index)].T_world_camera_estimated) ||
+           reg.converged))
+        problem = "registration of capture " + std::to_string(reg.index) +
+                  ": expected its estimated pose, converged = false (nothing was refined)";
+    g.check(c.name, problem.empty(),
+            problem.empty() ? std::to_string(r.points_world.size()) + " point(s), as expected"
+                            : problem + ". Hint: " + c.hint);
+  }
+
+  // Missions: the thesis scene, three views, without and with GPS-like positioning noise. Without
+  // noise the fused clouds must model the object as well as the shipped modeller at its prior
+  // poses; with it the same clouds land 3 cm apart and the model must be worse.
+  const std::string base =
+      "seed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5, shape: cube}\n"
+      "termination: {max_views: 3}\noutput: {save_clouds: false}\n";
+  MissionSummary exact, ref, noisy;
+  std::string err;
+  const std::string name = "without positioning noise your model is as good as pose_icp's at the prior poses";
+  if (!fly(g, "lab5_no_noise",
+           "name: lab5_no_noise\n" + base + "executor: {type: sim_uav, positioning: none}\nmodeler: {type: lab_fuse}\n",
+           exact, err) ||
+      !fly(g, "lab5_reference",
+           "name: lab5_reference\n" + base +
+               "executor: {type: sim_uav, positioning: none}\nmodeler: {type: pose_icp, method: none, use_help_clouds: "
+               "false, crop_margin_m: 0.05, outlier_neighbours: 0}\n",
+           ref, err)) {
+    g.check(name, false, err);
+    return;
+  }
+  const double f_exact = exact.model_5mm ? exact.model_5mm->fscore : 0,
+               f_ref = ref.model_5mm ? ref.model_5mm->fscore : 0;
+  auto pr = [](const MissionSummary& m) {
+    return m.model_5mm ? " (precision " + num(100 * m.model_5mm->precision, 3) + " %, recall " +
+                             num(100 * m.model_5mm->recall, 3) + " %)"
+                       : std::string();
+  };
+  g.check(name, f_exact >= f_ref - 0.05,
+          "model F-score at 5 mm: yours " + num(100 * f_exact, 3) + " %" + pr(exact) +
+              ", pose_icp at the prior poses with the same clouds " + num(100 * f_ref, 3) + " %" + pr(ref) +
+              " (yours may be at most 5 points lower); look at it: vantage view " + g.workDir() + "/lab5_no_noise");
+  const std::string noisy_name = "with GPS-like noise (3 cm, 1 deg) your model is further from the object";
+  if (!fly(g, "lab5_gps",
+           "name: lab5_gps\n" + base + "executor: {type: sim_uav, positioning: gps}\nmodeler: {type: lab_fuse}\n",
+           noisy, err)) {
+    g.check(noisy_name, false, err);
+    return;
+  }
+  const double c_exact = exact.model_chamfer_m.value_or(0), c_noisy = noisy.model_chamfer_m.value_or(0);
+  g.check(noisy_name, c_noisy > c_exact,
+          "model Chamfer distance: " + num(1000 * c_exact, 3) + " mm without noise, " + num(1000 * c_noisy, 3) +
+              " mm with it; camera pose error " + num(1000 * noisy.prior_error_m.value_or(0), 3) + " mm, " +
+              num(noisy.prior_error_deg.value_or(0), 3) + " deg (README.md's questions start here)");
+}
+
 std::string pluginFolder(const std::string& dir) {
   for (const fs::path& p : {fs::path(dir) / "plugins", fs::path(dir) / "build" / "plugins"})
     if (fs::is_directory(p)) return fs::canonical(p).string();
@@ -841,6 +1037,7 @@ LabResult checkLab(int number, const std::string& dir_given, const std::string& 
   if (number == 1) lab1(g);
   if (number == 3) lab3(g);
   if (number == 4) lab4(g);
+  if (number == 5) lab5(g);
   return r;
 }
 

@@ -817,9 +817,9 @@ cases:
   means: a shard without its count
   fix: --shard i/N
 - name: lab_unknown
-  args: lab check 5 --dir {dir}
+  args: lab check 6 --dir {dir}
   exit: 2
-  expect: ["lab 5: no such lab (labs with a checker: 1, 2, 3, 4)"]
+  expect: ["lab 6: no such lab (labs with a checker: 1, 2, 3, 4, 5)"]
   means: the lab has no checker (see vantage lab list)
   fix: vantage lab list; check a lab by its number
 - name: lab_dir_missing
