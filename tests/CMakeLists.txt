@@ -109,13 +109,15 @@ foreach(_lab "1;lab1-first-scorer;Hint: 16 rays each cross 4 never-observed cell
   set_tests_properties(labs.Lab${_n}StarterFailsSolutionPasses PROPERTIES LABELS integration TIMEOUT 900)
 endforeach()
 
-# The python scorer (plugins/scorer/python), where pybind11 and Debian's Python were found.
+# The python plugins (plugins/scorer/python, plugins/initializer/python), where pybind11 and
+# Debian's Python were found.
 if(VANTAGE_WITH_PYTHON)
   add_test(NAME labs.Lab1PythonStarterFailsSolutionPasses
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run_python.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(labs.Lab1PythonStarterFailsSolutionPasses PROPERTIES LABELS integration TIMEOUT 900)
   vantage_test(test_python_scorer LABEL unit SOURCES plugins/scorer/python/test_python_scorer.cpp)
   target_link_libraries(test_python_scorer PRIVATE nlohmann_json::nlohmann_json)
+  vantage_test(test_python_initializer LABEL unit SOURCES plugins/initializer/python/test_python_initializer.cpp)
 endif()
 add_test(NAME labs.Lab2ExperimentGradedFromTheStudentsOwnSweep
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labs/run_experiment.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

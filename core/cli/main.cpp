@@ -228,8 +228,8 @@ int main(int argc, char** argv) {
   auto* describe = app.add_subcommand("describe", "show a plugin's parameters (or a core section's)");
   describe
       ->add_option("name", name,
-                   "plugin name, a core section (scene, camera, map, ...), or the output fields (summary, "
-                   "iterations)")
+                   "plugin name (ROLE/NAME where two roles share it, e.g. scorer/python), a core section "
+                   "(scene, camera, map, ...), or the output fields (summary, iterations)")
       ->required();
   bool markdown = false;
   describe->add_flag("--markdown", markdown, "print the parameter table in Markdown (as in the READMEs)");
@@ -441,7 +441,25 @@ int main(int argc, char** argv) {
         printSchemaTable(CoreSections::schema(name));
         return 0;
       }
-      auto found = registry.findAnyRole(name);
+      // ROLE/NAME picks one role's plugin where two roles share a name (scorer/python).
+      std::vector<const PluginInfo*> found;
+      if (const auto slash = name.find('/'); slash != std::string::npos) {
+        Role role;
+        if (!parseRole(name.substr(0, slash), role))
+          throw PluginError("describe " + name + ": '" + name.substr(0, slash) +
+                            "' is not a role (initializer, scorer, optimizer, path_planner, collision_checker, "
+                            "executor, modeler)");
+        if (const PluginInfo* p = registry.tryFind(role, name.substr(slash + 1))) found.push_back(p);
+      } else {
+        found = registry.findAnyRole(name);
+      }
+      if (markdown && found.size() > 1) {
+        std::string roles;
+        for (const auto* p : found)
+          roles += (roles.empty() ? "" : " or ") + std::string(toString(p->role)) + "/" + name;
+        throw PluginError("describe " + name + " --markdown: plugins of several roles are named '" + name +
+                          "'; say which: " + roles);
+      }
       if (found.empty()) {
         std::string all;
         for (const auto& p : registry.plugins()) all += (all.empty() ? "" : ", ") + p.name;

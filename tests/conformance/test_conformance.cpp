@@ -57,14 +57,15 @@ std::string nameOf(const ::testing::TestParamInfo<std::string>& i) { return i.pa
 VANTAGE_CONFORMANCE_SUITE(InitializerConformance, Role::Initializer);
 TEST_P(InitializerConformance, ProducesFiniteViewsInsideTheWorkspace) {
   World w;
-  auto init = test::makeInitializer(w.ctx, GetParam());
+  auto init = test::makeInitializer(w.ctx, GetParam(), test::withRequired(Role::Initializer, GetParam()));
   const auto a = init->initialViews();
   ASSERT_FALSE(a.empty());
   for (const auto& v : a) {
     EXPECT_TRUE(v.position_m.allFinite());
     EXPECT_TRUE(std::isfinite(v.yaw_rad) && std::isfinite(v.tilt_rad));
   }
-  const auto b = test::makeInitializer(w.ctx, GetParam())->initialViews();
+  const auto b =
+      test::makeInitializer(w.ctx, GetParam(), test::withRequired(Role::Initializer, GetParam()))->initialViews();
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].position_m.isApprox(b[i].position_m));  // same seed
 }
@@ -77,7 +78,7 @@ TEST_P(ScorerConformance, ScoresAreNonNegativeDeterministicAndSeeTheTarget) {
   const auto first = w.executor->execute({w.ctx.initialViews()[0]}, 0).captures.back();
   w.map.insertCloud(toWorld(first.points_camera, first.T_world_camera_estimated),
                     first.T_world_camera_estimated.translation(), 2);
-  auto s = test::makeScorer(w.ctx, GetParam(), test::withRequired(GetParam()));
+  auto s = test::makeScorer(w.ctx, GetParam(), test::withRequired(Role::Scorer, GetParam()));
   std::vector<View> views = w.ctx.initialViews();
   views.emplace_back(Eigen::Vector3d(0, 0, 2.9), 0, -deg2rad(60));  // looking up, away from the target
   std::vector<double> a(views.size()), b(views.size());

@@ -65,8 +65,8 @@ TEST_P(EngineEquality, FastEqualsReference) {
       spec.target =
           TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);  // off the cell grid
     const PlanningContext ctx = spec.make(map);
-    auto fast = test::makeScorer(ctx, GetParam(), test::withRequired(GetParam(), "{engine: fast}"));
-    auto ref = test::makeScorer(ctx, GetParam(), test::withRequired(GetParam(), "{engine: reference}"));
+    auto fast = test::makeScorer(ctx, GetParam(), test::withRequired(Role::Scorer, GetParam(), "{engine: fast}"));
+    auto ref = test::makeScorer(ctx, GetParam(), test::withRequired(Role::Scorer, GetParam(), "{engine: reference}"));
     // The reference engine under the sanitizers costs about a second per view: fewer there.
     const auto views = randomViews(rng, test::kSanitized ? 12 : 40);
     std::vector<double> a(views.size()), b(views.size());

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "vantage/errors.hpp"
+
 namespace vantage::test {
 
 const PluginRegistry& registry() {
@@ -49,13 +51,33 @@ std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::stri
   return PluginFactory(registry(), ctx).modeler(configOf(ctx, Role::Modeler, type, yaml));
 }
 
-std::string requiredParams(const std::string& type) {
-  if (type == "python") return "module: numpy_gaussian, path: '" + sourcePath("tests/plugins/scorer/python") + "'";
+std::string quickMissionYaml(const std::string& name, int max_views) {
+  return "name: " + name +
+         "\nseed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5}\ntermination: {max_views: " +
+         std::to_string(max_views) +
+         "}\nexecutor: {type: sim_uav, positioning: none}\nmodeler: {type: pose_icp, method: none}\n"
+         "output: {save_clouds: false}\n";
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string requiredParams(Role role, const std::string& type) {
+  if (type != "python") return "";
+  if (role == Role::Scorer) return "module: numpy_gaussian, path: '" + sourcePath("tests/plugins/scorer/python") + "'";
+  if (role == Role::Initializer)
+    return "module: ring_views, path: '" + sourcePath("tests/plugins/initializer/python") + "'";
   return "";
 }
 
-std::string withRequired(const std::string& type, const std::string& yaml) {
-  const std::string extra = requiredParams(type);
+std::string withRequired(Role role, const std::string& type, const std::string& yaml) {
+  const std::string extra = requiredParams(role, type);
   if (extra.empty()) return yaml;
   const std::string inner = yaml.substr(1, yaml.size() - 2);  // yaml is "{...}"
   return "{" + extra + (inner.find_first_not_of(' ') == std::string::npos ? "" : ", " + inner) + "}";

@@ -2,6 +2,7 @@
 // Shared helpers for the tests: the real plugin registry, a planning context and plugin makers.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -70,11 +71,17 @@ std::shared_ptr<Executor> makeExecutor(const PlanningContext& ctx, const std::st
 std::shared_ptr<Modeler> makeModeler(const PlanningContext& ctx, const std::string& type,
                                      const std::string& yaml = "{}");
 
-/// Parameters a plugin cannot run without (none for most; the python scorer's numpy Gaussian),
-/// as a YAML mapping's entries: "" or e.g. "module: numpy_gaussian, path: '...'".
-std::string requiredParams(const std::string& type);
-/// `yaml` (a mapping) with requiredParams(type) added.
-std::string withRequired(const std::string& type, const std::string& yaml = "{}");
+/// A short thesis mission's YAML without its plugins' lines: the validation scene, `max_views`
+/// views, exact positioning, the prior-pose modeller, no clouds written. Append the roles to try.
+std::string quickMissionYaml(const std::string& name, int max_views);
+/// The message of the vantage::Error `f` throws ("(no error)" when it throws none).
+std::string errorOf(const std::function<void()>& f);
+
+/// Parameters a plugin cannot run without (none for most; the python plugins' test modules), as
+/// a YAML mapping's entries: "" or e.g. "module: numpy_gaussian, path: '...'".
+std::string requiredParams(Role role, const std::string& type);
+/// `yaml` (a mapping) with requiredParams(role, type) added.
+std::string withRequired(Role role, const std::string& type, const std::string& yaml = "{}");
 
 /// Path of a file in the source tree.
 std::string sourcePath(const std::string& relative);

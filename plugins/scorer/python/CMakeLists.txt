@@ -1,28 +1,3 @@
-# Scorers written in Python (numpy), run by an interpreter embedded with pybind11. Debian's
-# python3 (not a python3 earlier on PATH, e.g. pyenv's): its numpy is the one the gain imports.
-set(VANTAGE_PYTHON AUTO CACHE STRING "Build the python scorer: AUTO (when pybind11 and Python are found), ON, OFF")
-set_property(CACHE VANTAGE_PYTHON PROPERTY STRINGS AUTO ON OFF)
-if(VANTAGE_PYTHON STREQUAL "OFF")
-  return()
-endif()
-set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the python scorer embeds")
-find_package(Python3 COMPONENTS Interpreter Development.Embed QUIET)
-find_package(pybind11 CONFIG QUIET)
-if(NOT Python3_FOUND OR NOT pybind11_FOUND)
-  if(VANTAGE_PYTHON STREQUAL "ON")
-    message(FATAL_ERROR "VANTAGE_PYTHON=ON but pybind11 or Python 3 was not found (scripts/debian-packages.txt)")
-  endif()
-  message(STATUS "pybind11 or Python 3 not found: the python scorer is not built")
-  return()
-endif()
-message(STATUS "Python ${Python3_VERSION} (${Python3_EXECUTABLE}) with pybind11 ${pybind11_VERSION}: building the python scorer")
-set(VANTAGE_WITH_PYTHON ON CACHE INTERNAL "the python scorer is built")
-vantage_add_plugin(scorer python SOURCES python_scorer.cpp LIBRARIES pybind11::embed ${CMAKE_DL_LIBS})
-# Extension modules (numpy) look up Python's C API in the global namespace, which a library
-# loaded with RTLD_LOCAL does not join: the plugin reopens libpython globally, by this name.
-get_target_property(_libpython Python3::Python IMPORTED_LOCATION)
-if(NOT _libpython)
-  set(_libpython ${Python3_LIBRARIES})
-endif()
-get_filename_component(_libpython_real ${_libpython} REALPATH)
-target_compile_definitions(vantage_scorer_python PRIVATE VANTAGE_LIBPYTHON="${_libpython_real}")
+# Scorers written in Python (numpy), run by an interpreter embedded with pybind11 (see
+# plugins/CMakeLists.txt: built where pybind11 and Debian's Python are found).
+vantage_add_python_plugin(scorer python python_scorer.cpp)

@@ -2,18 +2,15 @@
 // threads; per batch the function receives numpy arrays of every target cell the rays reach
 // (probability, view, ray) and returns one score per view, so a vectorised gain, or a learned
 // model, scores a batch in one call instead of one per voxel.
-#include <dlfcn.h>
-#include <pybind11/embed.h>
 #include <pybind11/numpy.h>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "python_host.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/information.hpp"
 #include "vantage/parallel.hpp"
@@ -23,38 +20,6 @@ namespace py = pybind11;
 namespace vantage::scorer {
 
 namespace {
-
-// One interpreter per process, never finalised (numpy cannot be initialised twice). Its signal
-// handlers stay off: Ctrl-C is the mission's. The GIL is released once set up, so that missions
-// on several threads (a sweep's jobs) each take it for their calls.
-void startPython() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (Py_IsInitialized()) return;  // a host that is Python already
-    if (!dlopen(VANTAGE_LIBPYTHON, RTLD_NOW | RTLD_GLOBAL))
-      throw PluginError(std::string("python scorer: cannot load ") + VANTAGE_LIBPYTHON + ": " + dlerror());
-    py::initialize_interpreter(false);
-    PyEval_SaveThread();
-    // The interpreter outlives any registry (it is never finalised) and holds pybind11's
-    // internals, whose code is this library's: keep the library loaded until the process ends.
-    Dl_info self{};
-    if (dladdr(reinterpret_cast<void*>(&startPython), &self) && self.dli_fname)
-      dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
-  });
-}
-
-/// The Python exception being handled, with its traceback, as the user's own Python prints it.
-std::string describe(py::error_already_set& e) {
-  try {
-    py::object lines = py::module_::import("traceback").attr("format_exception")(e.type(), e.value(), e.trace());
-    std::string out;
-    for (const auto& l : lines) out += l.cast<std::string>();
-    while (!out.empty() && out.back() == '\n') out.pop_back();
-    return out;
-  } catch (const std::exception&) {
-    return e.what();
-  }
-}
 
 // Records the counted cells of one view's rays, in ray order; scores nothing itself.
 struct CellRecorder {
@@ -83,7 +48,7 @@ class PythonScorer : public RayCastingScorer<PythonScorer> {
     declareRayParameters(p);
     p.require(
         "module names a Python module (e.g. my_gain)",
-        [](const PythonScorer& s) { return s.module_ && validName(*s.module_); }, &PythonScorer::module_);
+        [](const PythonScorer& s) { return s.module_ && python::validModuleName(*s.module_); }, &PythonScorer::module_);
   }
 
   ~PythonScorer() override {
@@ -93,25 +58,9 @@ class PythonScorer : public RayCastingScorer<PythonScorer> {
   }
 
   void configureKernel(const PlanningContext&) {
-    startPython();
+    python::start("python scorer");
     py::gil_scoped_acquire gil;
-    try {
-      const std::string dir = path_.empty() ? std::filesystem::current_path().string()
-                                            : std::filesystem::absolute(path_).lexically_normal().string();
-      py::list sys_path = py::module_::import("sys").attr("path");
-      if (!sys_path.contains(dir)) sys_path.insert(0, dir);
-      py::module_ m = py::module_::import(module_->c_str());
-      if (!py::hasattr(m, function_.c_str()))
-        throw PluginError("python scorer: module '" + *module_ + "' (" +
-                          py::str(m.attr("__file__")).cast<std::string>() + ") has no function '" + function_ + "'");
-      py::object f = m.attr(function_.c_str());
-      if (!PyCallable_Check(f.ptr()))
-        throw PluginError("python scorer: " + *module_ + "." + function_ + " is not callable");
-      function_obj_ = std::make_unique<py::object>(std::move(f));
-    } catch (py::error_already_set& e) {
-      throw PluginError("python scorer: cannot import '" + *module_ + "' (searched first in " +
-                        (path_.empty() ? std::string("the current folder") : path_) + "):\n" + describe(e));
-    }
+    function_obj_ = std::make_unique<py::object>(python::importFunction("python scorer", *module_, function_, path_));
   }
 
   /// Unused: scoreBatch hands the cells to Python instead of summing a kernel.
@@ -168,18 +117,11 @@ class PythonScorer : public RayCastingScorer<PythonScorer> {
         scores[i] = s[i];
       }
     } catch (py::error_already_set& e) {
-      throw PluginError("python scorer: " + *module_ + "." + function_ + " raised:\n" + describe(e));
+      throw PluginError("python scorer: " + *module_ + "." + function_ + " raised:\n" + python::describe(e));
     }
   }
 
  private:
-  static bool validName(const std::string& s) {
-    if (s.empty()) return false;
-    for (char c : s)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.')) return false;
-    return !std::isdigit(static_cast<unsigned char>(s[0]));
-  }
-
   std::optional<std::string> module_;
   std::string function_ = "score", path_;
   std::unique_ptr<py::object> function_obj_;

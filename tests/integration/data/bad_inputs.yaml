@@ -842,3 +842,16 @@ cases:
   expect: ["python scorer: cannot import 'no_such_gain'", "ModuleNotFoundError: No module named 'no_such_gain'"]
   means: the module is not in `path` nor on Python's own path
   fix: set path to the folder holding no_such_gain.py (relative to the current folder)
+- name: describe_ambiguous_markdown
+  args: describe python --markdown
+  exit: 2
+  expect: ["plugins of several roles are named 'python'; say which: initializer/python or scorer/python"]
+  means: a README table needs one plugin, and two roles have one by that name
+  fix: vantage describe scorer/python --markdown
+- name: python_initializer_raises
+  files: {c.yaml: "initializer: {type: python, module: views_that_raise, path: '{dir}'}\n", views_that_raise.py: "def views(world):\n    raise ValueError('no views today')\n"}
+  args: run {dir}/c.yaml --out {dir}/run --set termination.max_views=1
+  exit: 2
+  expect: ["python initializer: views_that_raise.views raised:", "Traceback (most recent call last):", "ValueError: no views today"]
+  means: the Python function proposing the initial views raised; its traceback follows
+  fix: fix the function (the traceback names the line); run it by hand with a world dict to debug

@@ -45,14 +45,6 @@ std::vector<View> ring(int n) {
   return v;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 }  // namespace
 
 TEST(PythonScorer, NumpyGaussianGivesTheCxxScoresTo1e9) {
@@ -93,40 +85,37 @@ TEST(PythonScorer, ABadResultIsAnErrorNamingTheFunction) {
   const PlanningContext ctx = test::ContextSpec().make(map);
   std::vector<double> s(3);
   auto wrong = test::makeScorer(ctx, "python", pythonScorer("wrong_length"));
-  EXPECT_EQ(errorOf([&] { wrong->scoreBatch(ring(3), s); }),
+  EXPECT_EQ(test::errorOf([&] { wrong->scoreBatch(ring(3), s); }),
             "python scorer: numpy_gaussian.wrong_length returned array([0., 0., 0., 0.]); expected 3 scores, one per "
             "view (a 1-D array of numbers)");
   auto negative = test::makeScorer(ctx, "python", pythonScorer("negative"));
-  EXPECT_EQ(errorOf([&] { negative->scoreBatch(ring(3), s); }),
+  EXPECT_EQ(test::errorOf([&] { negative->scoreBatch(ring(3), s); }),
             "python scorer: numpy_gaussian.negative gave view 0 the score -1.000000; scores are finite and >= 0");
 }
 
 TEST(PythonScorer, AMissingModuleOrFunctionIsReportedWhenConfigured) {
   const WorldModel map;
   const PlanningContext ctx = test::ContextSpec().make(map);
-  const std::string missing = errorOf([&] { test::makeScorer(ctx, "python", pythonScorer("score", "no_such_gain")); });
+  const std::string missing =
+      test::errorOf([&] { test::makeScorer(ctx, "python", pythonScorer("score", "no_such_gain")); });
   EXPECT_NE(missing.find("python scorer: cannot import 'no_such_gain' (searched first in " + kModules + ")"),
             std::string::npos)
       << missing;
   EXPECT_NE(missing.find("ModuleNotFoundError: No module named 'no_such_gain'"), std::string::npos) << missing;
-  const std::string no_function = errorOf([&] { test::makeScorer(ctx, "python", pythonScorer("scor")); });
+  const std::string no_function = test::errorOf([&] { test::makeScorer(ctx, "python", pythonScorer("scor")); });
   EXPECT_NE(no_function.find("has no function 'scor'"), std::string::npos) << no_function;
-  const std::string no_module = errorOf([&] { test::makeScorer(ctx, "python", "{}"); });
+  const std::string no_module = test::errorOf([&] { test::makeScorer(ctx, "python", "{}"); });
   EXPECT_NE(no_module.find("module names a Python module"), std::string::npos) << no_module;
 }
 
 TEST(PythonScorer, AGainThatRaisesStopsTheMissionWithItsTracebackAndKeepsWhatWasWritten) {
   const std::string dir = test::tempDir("python_raises");
   const std::string yaml =
-      "name: raises\nseed: 1\nscene: {name: thesis_validation}\ntarget: {scale: 1.5}\n"
-      "termination: {max_views: 3}\nexecutor: {type: sim_uav, positioning: none}\n"
-      "modeler: {type: pose_icp, method: none}\noutput: {save_clouds: false}\n"
-      "scorer: {type: python, module: raising_gain, path: '" +
-      kModules + "'}\n";
+      test::quickMissionYaml("raises", 3) + "scorer: {type: python, module: raising_gain, path: '" + kModules + "'}\n";
   const MissionConfig cfg = parseConfig(yaml, "raises.yaml", test::registry());
   RunOptions opt;
   opt.out_dir = dir + "/run";
-  const std::string err = errorOf([&] { runMission(cfg, test::registry(), opt); });
+  const std::string err = test::errorOf([&] { runMission(cfg, test::registry(), opt); });
   EXPECT_NE(err.find("python scorer: raising_gain.score raised:\nTraceback (most recent call last):"),
             std::string::npos)
       << err;
