@@ -25,16 +25,17 @@ namespace py = pybind11;
 inline void start(const char* who) {
   static std::once_flag once;
   std::call_once(once, [who] {
+    // The interpreter outlives any registry and holds objects whose code is this library's
+    // (pybind11's internals and types): keep the library loaded until the process ends, whoever
+    // started the interpreter (another python plugin, or python3 importing vantage).
+    Dl_info self{};
+    if (dladdr(reinterpret_cast<void*>(&start), &self) && self.dli_fname)
+      dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
     if (Py_IsInitialized()) return;
     if (!dlopen(VANTAGE_LIBPYTHON, RTLD_NOW | RTLD_GLOBAL))
       throw PluginError(std::string(who) + ": cannot load " + VANTAGE_LIBPYTHON + ": " + dlerror());
     py::initialize_interpreter(false);
     PyEval_SaveThread();
-    // The interpreter outlives any registry and holds pybind11's internals, whose code is this
-    // library's: keep the library loaded until the process ends.
-    Dl_info self{};
-    if (dladdr(reinterpret_cast<void*>(&start), &self) && self.dli_fname)
-      dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
   });
 }
 
