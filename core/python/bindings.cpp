@@ -27,7 +27,10 @@
 #include "vantage/parallel.hpp"
 #include "vantage/plugin_factory.hpp"
 #include "vantage/registry.hpp"
+#include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/initializer.hpp"
+#include "vantage/roles/optimizer.hpp"
+#include "vantage/roles/path_planner.hpp"
 #include "vantage/roles/scorer.hpp"
 #include "vantage/sim/scene.hpp"
 #include "vantage/version.hpp"
@@ -175,6 +178,7 @@ class PlanningSetup {
   }
   const PluginFactory& factory() const { return *factory_; }
   const MissionConfig& config() const { return *cfg_; }
+  PlanningContext& context() { return *ctx_; }
   const MapPtr& map() const { return map_; }
 
  private:
@@ -204,6 +208,138 @@ class PyScorer {
  private:
   PlanningSetup setup_;
   std::shared_ptr<Scorer> scorer_;
+};
+
+std::vector<Eigen::Vector3d> pointsOf(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                      const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != 3) throw ConfigError(std::string(what) + " must be an array of shape (N, 3)");
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(a.shape(0)));
+  const auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[static_cast<std::size_t>(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+  return out;
+}
+
+View viewOf(const std::vector<double>& v, const char* what) {
+  if (v.size() != 5) throw ConfigError(std::string(what) + " is a view: x, y, z (m), yaw, tilt (rad)");
+  return View(Eigen::Vector3d(v[0], v[1], v[2]), v[3], v[4]);
+}
+
+// The collision checker, planner and optimizer a mission would hold, on the config's world and
+// a map; the initializer's views are the context's initial views (planners use them as waypoints).
+class PyRoles {
+ public:
+  PyRoles(ConfigPtr cfg, MapPtr map, const py::object& checker) : setup_(std::move(cfg), std::move(map)) {
+    const PluginFactory& f = setup_.factory();
+    setup_.context().setInitialViews(
+        f.initializer(pluginConfig(f, setup_.config(), Role::Initializer, py::none()))->initialViews());
+    collision_ = f.collisionChecker(pluginConfig(f, setup_.config(), Role::CollisionChecker, checker));
+  }
+  PlanningSetup& setup() { return setup_; }
+  const CollisionChecker& collision() const { return *collision_; }
+
+ private:
+  PlanningSetup setup_;
+  std::shared_ptr<CollisionChecker> collision_;
+};
+
+class PyCollisionChecker {
+ public:
+  PyCollisionChecker(ConfigPtr cfg, MapPtr map, const py::object& checker)
+      : roles_(std::move(cfg), std::move(map), checker) {}
+  py::array_t<bool> isFree(const py::array_t<double, py::array::c_style | py::array::forcecast>& pts) const {
+    const auto p = pointsOf(pts, "points");
+    py::array_t<bool> out(static_cast<py::ssize_t>(p.size()));
+    auto w = out.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < p.size(); ++i) w(static_cast<py::ssize_t>(i)) = roles_.collision().isFree(p[i]);
+    return out;
+  }
+  py::array_t<bool> segmentFree(const py::array_t<double, py::array::c_style | py::array::forcecast>& a_in,
+                                const py::array_t<double, py::array::c_style | py::array::forcecast>& b_in) const {
+    const auto a = pointsOf(a_in, "a"), b = pointsOf(b_in, "b");
+    if (a.size() != b.size()) throw ConfigError("a and b must hold as many points");
+    py::array_t<bool> out(static_cast<py::ssize_t>(a.size()));
+    auto w = out.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < a.size(); ++i)
+      w(static_cast<py::ssize_t>(i)) = roles_.collision().isSegmentFree(a[i], b[i]);
+    return out;
+  }
+
+ private:
+  PyRoles roles_;
+};
+
+class PyPathPlanner {
+ public:
+  PyPathPlanner(ConfigPtr cfg, MapPtr map, const py::object& planner, const py::object& checker)
+      : roles_(std::move(cfg), std::move(map), checker) {
+    const PluginFactory& f = roles_.setup().factory();
+    planner_ = f.pathPlanner(pluginConfig(f, roles_.setup().config(), Role::PathPlanner, planner), roles_.collision());
+  }
+  py::dict plan(const std::vector<double>& start, const std::vector<double>& goal) {
+    PlanRequest req;
+    req.start = viewOf(start, "start");
+    req.goal = viewOf(goal, "goal");
+    PlanResult r;
+    {
+      py::gil_scoped_release release;
+      r = planner_->plan(req);
+    }
+    py::dict d;
+    d["status"] = toString(r.status);
+    d["message"] = r.message;
+    d["waypoints"] = arrayOf(r.waypoints);
+    d["length_m"] = r.length_m;
+    return d;
+  }
+
+ private:
+  PyRoles roles_;
+  std::shared_ptr<PathPlanner> planner_;
+};
+
+class PyOptimizer {
+ public:
+  PyOptimizer(ConfigPtr cfg, MapPtr map, const py::object& optimizer, const py::object& scorer)
+      : roles_(std::move(cfg), std::move(map), py::none()) {
+    const PluginFactory& f = roles_.setup().factory();
+    scorer_ = f.scorer(pluginConfig(f, roles_.setup().config(), Role::Scorer, scorer));
+    optimizer_ =
+        f.optimizer(pluginConfig(f, roles_.setup().config(), Role::Optimizer, optimizer), *scorer_, roles_.collision());
+  }
+  py::dict optimize(const py::array_t<double, py::array::c_style | py::array::forcecast>& initial_in,
+                    const std::vector<double>& scores) {
+    const std::vector<View> initial = viewsOf(initial_in);
+    if (scores.size() != initial.size()) throw ConfigError("one score per initial view");
+    OptimizerResult r;
+    {
+      py::gil_scoped_release release;
+      r = optimizer_->optimize(initial, scores);
+    }
+    std::vector<View> evaluated;
+    std::vector<double> evaluated_scores;
+    std::vector<std::string> kinds;
+    for (const auto& e : r.evaluated) {
+      evaluated.push_back(e.view);
+      evaluated_scores.push_back(e.score);
+      kinds.emplace_back(toString(e.kind));
+    }
+    py::dict d;
+    d["status"] = toString(r.status);
+    d["message"] = r.message;
+    d["best"] = arrayOf({r.best}).attr("reshape")(5);
+    d["best_score"] = r.best_score;
+    d["seed_index"] = r.seed_index;
+    d["evaluations"] = r.evaluations;
+    d["evaluated"] = arrayOf(evaluated);
+    d["evaluated_scores"] = evaluated_scores;
+    d["evaluated_kinds"] = kinds;
+    return d;
+  }
+
+ private:
+  PyRoles roles_;
+  std::shared_ptr<Scorer> scorer_;
+  std::shared_ptr<Optimizer> optimizer_;
 };
 
 py::dict paramDict(const ParamSpec& s) {
@@ -501,6 +637,34 @@ PYBIND11_MODULE(_core, m) {
       .def("score", &PyScorer::score, py::arg("views"),
            "Scores an (N, 5) array of views (x, y, z in m, yaw, tilt in rad: the columns of views.csv).")
       .def_property_readonly("map", &PyScorer::map);
+
+  py::class_<PyCollisionChecker>(m, "CollisionChecker", "A collision checker plugin on a config's world and a map")
+      .def(py::init([](const ConfigPtr& c, const MapPtr& map, const py::object& checker) {
+             return std::make_unique<PyCollisionChecker>(c, map, checker);
+           }),
+           py::arg("config"), py::arg("map") = MapPtr(), py::arg("checker") = py::none(),
+           "checker: None (the config's), a type name, or a dict {'type': ..., parameters}.")
+      .def("is_free", &PyCollisionChecker::isFree, py::arg("points"),
+           "Whether the UAV may be at each of an (N, 3) array of positions.")
+      .def("segment_free", &PyCollisionChecker::segmentFree, py::arg("a"), py::arg("b"),
+           "Whether the UAV may fly each straight segment a[i] -> b[i].");
+  py::class_<PyPathPlanner>(m, "PathPlanner", "A path planner plugin with the config's collision checker")
+      .def(py::init([](const ConfigPtr& c, const MapPtr& map, const py::object& planner, const py::object& checker) {
+             return std::make_unique<PyPathPlanner>(c, map, planner, checker);
+           }),
+           py::arg("config"), py::arg("map") = MapPtr(), py::arg("planner") = py::none(),
+           py::arg("checker") = py::none())
+      .def("plan", &PyPathPlanner::plan, py::arg("start"), py::arg("goal"),
+           "A path between two views (x, y, z, yaw, tilt): {status, message, waypoints (M, 5), length_m}.");
+  py::class_<PyOptimizer>(m, "Optimizer", "An optimizer plugin with a scorer and the config's collision checker")
+      .def(py::init([](const ConfigPtr& c, const MapPtr& map, const py::object& optimizer, const py::object& scorer) {
+             return std::make_unique<PyOptimizer>(c, map, optimizer, scorer);
+           }),
+           py::arg("config"), py::arg("map") = MapPtr(), py::arg("optimizer") = py::none(),
+           py::arg("scorer") = py::none())
+      .def("optimize", &PyOptimizer::optimize, py::arg("initial"), py::arg("scores"),
+           "From scored initial views (N, 5) to the best view: {status, best, best_score, seed_index,\n"
+           "evaluations, evaluated (K, 5), evaluated_scores, evaluated_kinds, message}.");
 
   m.def(
       "initial_views",

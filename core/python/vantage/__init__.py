@@ -19,11 +19,14 @@ import tempfile
 import numpy as np
 
 from ._core import (  # noqa: F401  (the public API)
+    CollisionChecker,
     Config,
     ConfigError,
     Error,
     IoError,
     Map,
+    Optimizer,
+    PathPlanner,
     PluginError,
     Scorer,
     __version__,
@@ -41,7 +44,8 @@ from ._core import (  # noqa: F401  (the public API)
 from . import _core
 
 __all__ = [
-    "Config", "ConfigError", "Error", "IoError", "Map", "PluginError", "Run", "Scorer", "Table",
+    "CollisionChecker", "Config", "ConfigError", "Error", "IoError", "Map", "Optimizer", "PathPlanner",
+    "PluginError", "Run", "Scorer", "Table",
     "check", "geometry", "initial_views", "load_config", "parse_config", "plugins", "read_run",
     "read_sweep", "report", "run", "set_log_level", "sweep", "view",
 ]

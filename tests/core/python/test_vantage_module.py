@@ -139,6 +139,41 @@ class Scoring(Workdir):
         self.assertIn("unknown scorer 'gausian'; available: area_factor", str(e.exception))
 
 
+class Roles(Workdir):
+    def test_the_optimizer_reproduces_the_missions_first_step(self):
+        cfg = vantage.load_config(THESIS, set=QUICK)
+        it = vantage.run(cfg, out=os.path.join(self.dir, "run")).iterations
+        views = vantage.initial_views(cfg)
+        r = vantage.Optimizer(cfg).optimize(views, vantage.Scorer(cfg).score(views))
+        self.assertEqual(r["status"], "success")
+        np.testing.assert_allclose(r["best_score"], it["chosen_score"][0], rtol=1e-8)
+        np.testing.assert_allclose(r["best"][:3], [it["x"][0], it["y"][0], it["z"][0]], atol=1e-8)
+        self.assertEqual(r["seed_index"], it["seed_index"][0])
+        self.assertEqual(len(views) + r["evaluations"], it["views_evaluated"][0])
+        self.assertEqual(len(r["evaluated_scores"]), len(r["evaluated"]))
+
+    def test_the_checker_refuses_an_occupied_cell_and_the_segments_through_it(self):
+        cfg = vantage.load_config(THESIS)
+        m = vantage.Map(0.025)
+        m.set_cells(np.array([[0.5125, 0.5125, 1.0125]]), np.array([0.97]))
+        cc = vantage.CollisionChecker(cfg, map=m)
+        self.assertEqual(list(cc.is_free(np.array([[0.51, 0.51, 1.01], [2.0, 2.0, 1.0]]))), [False, True])
+        a = np.array([[0.0, 0.51, 1.01], [0.0, 2.0, 1.0]])
+        b = np.array([[1.0, 0.51, 1.01], [1.0, 2.0, 1.0]])
+        self.assertEqual(list(cc.segment_free(a, b)), [False, True])
+
+    def test_a_planned_path_ends_at_the_goal_on_free_legs(self):
+        cfg = vantage.load_config(THESIS)
+        start = vantage.geometry(cfg)["start"][0]
+        goal = vantage.initial_views(cfg)[0]
+        r = vantage.PathPlanner(cfg).plan(start, goal)
+        self.assertEqual(r["status"], "success", r["message"])
+        np.testing.assert_allclose(r["waypoints"][-1], goal, atol=1e-9)
+        self.assertGreaterEqual(r["length_m"], np.linalg.norm(goal[:3] - start[:3]) - 1e-9)
+        legs = np.vstack([start[:3], r["waypoints"][:, :3]])
+        self.assertTrue(vantage.CollisionChecker(cfg).segment_free(legs[:-1], legs[1:]).all())
+
+
 class Missions(Workdir):
     def test_a_run_reads_back_as_arrays_equal_to_its_files(self):
         run = vantage.run(THESIS, out=os.path.join(self.dir, "run"), set=QUICK, seed=2)
