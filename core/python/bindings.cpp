@@ -82,6 +82,8 @@ std::vector<Override> overridesOf(const py::object& set, const py::object& seed)
 }
 
 using ConfigPtr = std::shared_ptr<MissionConfig>;
+/// A numpy array of numbers taken as input (converted to C-ordered float64 where it is not).
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using MapPtr = std::shared_ptr<WorldModel>;
 
 // Runs `work` on a worker thread with the GIL released; the caller's thread keeps answering
@@ -110,7 +112,7 @@ auto interruptible(std::atomic<bool>& stop, F work) {
   return result;
 }
 
-std::vector<View> viewsOf(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+std::vector<View> viewsOf(const Array& a) {
   if (a.ndim() != 2 || a.shape(1) != 5)
     throw ConfigError("views must be an array of shape (N, 5): x, y, z (m), yaw, tilt (rad), as in views.csv; got " +
                       std::to_string(a.ndim()) + " dimension(s)" +
@@ -194,7 +196,7 @@ class PyScorer {
   PyScorer(ConfigPtr cfg, MapPtr map, const py::object& spec) : setup_(std::move(cfg), std::move(map)) {
     scorer_ = setup_.factory().scorer(pluginConfig(setup_.factory(), setup_.config(), Role::Scorer, spec));
   }
-  py::array_t<double> score(const py::array_t<double, py::array::c_style | py::array::forcecast>& views_in) {
+  py::array_t<double> score(const Array& views_in) {
     const std::vector<View> views = viewsOf(views_in);
     std::vector<double> scores(views.size());
     {
@@ -210,8 +212,7 @@ class PyScorer {
   std::shared_ptr<Scorer> scorer_;
 };
 
-std::vector<Eigen::Vector3d> pointsOf(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                                      const char* what) {
+std::vector<Eigen::Vector3d> pointsOf(const Array& a, const char* what) {
   if (a.ndim() != 2 || a.shape(1) != 3) throw ConfigError(std::string(what) + " must be an array of shape (N, 3)");
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(a.shape(0)));
   const auto r = a.unchecked<2>();
@@ -246,15 +247,14 @@ class PyCollisionChecker {
  public:
   PyCollisionChecker(ConfigPtr cfg, MapPtr map, const py::object& checker)
       : roles_(std::move(cfg), std::move(map), checker) {}
-  py::array_t<bool> isFree(const py::array_t<double, py::array::c_style | py::array::forcecast>& pts) const {
+  py::array_t<bool> isFree(const Array& pts) const {
     const auto p = pointsOf(pts, "points");
     py::array_t<bool> out(static_cast<py::ssize_t>(p.size()));
     auto w = out.mutable_unchecked<1>();
     for (std::size_t i = 0; i < p.size(); ++i) w(static_cast<py::ssize_t>(i)) = roles_.collision().isFree(p[i]);
     return out;
   }
-  py::array_t<bool> segmentFree(const py::array_t<double, py::array::c_style | py::array::forcecast>& a_in,
-                                const py::array_t<double, py::array::c_style | py::array::forcecast>& b_in) const {
+  py::array_t<bool> segmentFree(const Array& a_in, const Array& b_in) const {
     const auto a = pointsOf(a_in, "a"), b = pointsOf(b_in, "b");
     if (a.size() != b.size()) throw ConfigError("a and b must hold as many points");
     py::array_t<bool> out(static_cast<py::ssize_t>(a.size()));
@@ -306,8 +306,7 @@ class PyOptimizer {
     optimizer_ =
         f.optimizer(pluginConfig(f, roles_.setup().config(), Role::Optimizer, optimizer), *scorer_, roles_.collision());
   }
-  py::dict optimize(const py::array_t<double, py::array::c_style | py::array::forcecast>& initial_in,
-                    const std::vector<double>& scores) {
+  py::dict optimize(const Array& initial_in, const std::vector<double>& scores) {
     const std::vector<View> initial = viewsOf(initial_in);
     if (scores.size() != initial.size()) throw ConfigError("one score per initial view");
     OptimizerResult r;
@@ -564,13 +563,11 @@ PYBIND11_MODULE(_core, m) {
       .def("write", &WorldModel::saveBinary, py::arg("path"), "Writes OctoMap's .bt format, atomically.")
       .def(
           "insert_cloud",
-          [](WorldModel& map, const py::array_t<float, py::array::c_style | py::array::forcecast>& pts,
-             const std::vector<double>& origin) {
-            if (pts.ndim() != 2 || pts.shape(1) != 3) throw ConfigError("points must be an array of shape (N, 3)");
+          [](WorldModel& map, const Array& pts, const std::vector<double>& origin) {
             if (origin.size() != 3) throw ConfigError("the sensor origin is 3 coordinates");
-            std::vector<Eigen::Vector3f> p(static_cast<std::size_t>(pts.shape(0)));
-            const auto r = pts.unchecked<2>();
-            for (py::ssize_t i = 0; i < pts.shape(0); ++i) p[static_cast<std::size_t>(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+            std::vector<Eigen::Vector3f> p;
+            p.reserve(static_cast<std::size_t>(pts.shape(0)));
+            for (const auto& q : pointsOf(pts, "points")) p.push_back(q.cast<float>());
             py::gil_scoped_release release;
             map.insertCloud(p, Eigen::Vector3d(origin[0], origin[1], origin[2]), hardwareThreads());
           },
@@ -578,31 +575,23 @@ PYBIND11_MODULE(_core, m) {
           "Log-odds update along each ray from the sensor origin to each point (world frame, m).")
       .def(
           "set_cells",
-          [](WorldModel& map, const py::array_t<double, py::array::c_style | py::array::forcecast>& pts,
-             const py::array_t<double, py::array::c_style | py::array::forcecast>& prob) {
-            if (pts.ndim() != 2 || pts.shape(1) != 3 || prob.ndim() != 1 || prob.shape(0) != pts.shape(0))
-              throw ConfigError("set_cells takes points of shape (N, 3) and probabilities of shape (N,)");
-            const auto r = pts.unchecked<2>();
-            const auto q = prob.unchecked<1>();
-            for (py::ssize_t i = 0; i < pts.shape(0); ++i) {
-              if (!(q(i) >= 0 && q(i) <= 1)) throw ConfigError("probabilities lie in [0, 1]");
-              map.setCell({r(i, 0), r(i, 1), r(i, 2)}, q(i));
+          [](WorldModel& map, const Array& pts, const std::vector<double>& prob) {
+            const auto p = pointsOf(pts, "points");
+            if (prob.size() != p.size()) throw ConfigError("set_cells takes one probability per point");
+            for (std::size_t i = 0; i < p.size(); ++i) {
+              if (!(prob[i] >= 0 && prob[i] <= 1)) throw ConfigError("probabilities lie in [0, 1]");
+              map.setCell(p[i], prob[i]);
             }
             map.finishEdits();
           },
           py::arg("points"), py::arg("probabilities"), "Sets the cells holding each point (clamped as the map clamps).")
       .def(
           "occupancy",
-          [](const WorldModel& map, const py::array_t<double, py::array::c_style | py::array::forcecast>& pts) {
-            if (pts.ndim() != 2 || pts.shape(1) != 3) throw ConfigError("points must be an array of shape (N, 3)");
-            py::array_t<double> out(pts.shape(0));
-            auto w = out.mutable_unchecked<1>();
-            const auto r = pts.unchecked<2>();
-            for (py::ssize_t i = 0; i < pts.shape(0); ++i) {
-              const Eigen::Vector3d p(r(i, 0), r(i, 1), r(i, 2));
-              w(i) = map.isObserved(p) ? map.occupancy(p) : std::numeric_limits<double>::quiet_NaN();
-            }
-            return out;
+          [](const WorldModel& map, const Array& pts) {
+            std::vector<double> out;
+            for (const auto& p : pointsOf(pts, "points"))
+              out.push_back(map.isObserved(p) ? map.occupancy(p) : std::numeric_limits<double>::quiet_NaN());
+            return py::array_t<double>(static_cast<py::ssize_t>(out.size()), out.data());
           },
           py::arg("points"), "Occupancy probability at each point; NaN where the map never observed it.")
       .def(
