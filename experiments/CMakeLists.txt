@@ -18,6 +18,11 @@ target_include_directories(vantage_experiments PUBLIC
 target_compile_options(vantage_experiments PRIVATE ${VANTAGE_WARNINGS})
 target_link_libraries(vantage_experiments PUBLIC vantage_core
   PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 spdlog::spdlog)
+# The live viewer's HTTP server: Debian's cpp-httplib is a compiled library, so its header must
+# see the same feature flags as the build (pkg-config has them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(vantage_experiments PRIVATE PkgConfig::HTTPLIB)
 
 # The report's plotting script, found next to the executable (../share/vantage).
 configure_file(plot_report.py ${PROJECT_BINARY_DIR}/share/vantage/plot_report.py COPYONLY)

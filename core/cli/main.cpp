@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
@@ -46,6 +47,11 @@ extern "C" void onStopSignal(int sig) {
   g_signal = sig;
   g_stop.store(true);
   std::signal(sig, SIG_DFL);
+}
+
+// Until SIGINT or SIGTERM (the live page's server runs on its own threads meanwhile).
+void waitForStop() {
+  while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
 std::vector<std::string> searchPath(const std::vector<std::string>& extra) {
@@ -211,6 +217,18 @@ int main(int argc, char** argv) {
   run->add_flag("--overwrite", overwrite, "clear the run directory first when it holds a previous run");
   run->add_option("--set", sets, "override a config value, e.g. --set scorer.sigma=0.2 (repeatable)");
   run->add_option("--seed", seed, "override the config's seed");
+  ServeOptions serve_opt;
+  bool run_view = false;
+  run->add_flag("--view", run_view,
+                "serve the run's page while it flies (http://127.0.0.1:8765/ by default), then until Ctrl-C");
+  auto serveOptions = [&](CLI::App* cmd) {
+    cmd->add_option("--port", serve_opt.port, "the page's port (0: any free one)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 65535));
+    cmd->add_option("--bind", serve_opt.bind, "the address to listen on (0.0.0.0: every interface)")
+        ->capture_default_str();
+  };
+  serveOptions(run);
 
   auto* validate = app.add_subcommand(
       "validate", "check a config without running it (loads its scene and meshes, configures every plugin)");
@@ -269,6 +287,9 @@ int main(int argc, char** argv) {
   auto* view = app.add_subcommand("view", "write RUN_DIR/view.html: the run in 3-D in any browser (docs/viewer.md)");
   view->add_option("run_dir", view_dir, "a run folder (vantage run --out)")->required();
   view->add_option("--out", view_opt.out_file, "the page's path (default RUN_DIR/view.html)");
+  bool view_serve = false;
+  view->add_flag("--serve", view_serve, "serve the page over HTTP instead of writing it (until Ctrl-C)");
+  serveOptions(view);
 
   auto* ros_sim = app.add_subcommand(
       "ros-sim", "a simulated MAVROS UAV and depth camera on ROS topics, for the ros executor (docs/real-uav.md)");
@@ -359,7 +380,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*view) {
-      std::cout << "written " << writeView(view_dir, registry, view_opt) << " (open it in a browser)\n";
+      if (!view_serve) {
+        std::cout << "written " << writeView(view_dir, registry, view_opt) << " (open it in a browser)\n";
+        return 0;
+      }
+      PageServer server(serve_opt);
+      server.publish(viewData(view_dir, registry, view_opt), true);
+      std::signal(SIGINT, onStopSignal);
+      std::signal(SIGTERM, onStopSignal);
+      std::cout << "serving " << view_dir << " at " << server.url() << " (Ctrl-C ends)" << std::endl;
+      waitForStop();
       return 0;
     }
     if (*bench_mission) {
@@ -492,10 +522,24 @@ int main(int argc, char** argv) {
     opt.out_dir = out_dir;
     opt.overwrite = overwrite;
     opt.stop = &g_stop;
+    std::unique_ptr<PageServer> server;
+    std::unique_ptr<LiveRunData> live;
+    if (run_view) {
+      server = std::make_unique<PageServer>(serve_opt);
+      live = std::make_unique<LiveRunData>(cfg);
+      opt.on_progress = [&](const MissionProgress& p) { server->publish(live->update(p), p.done); };
+      std::cout << "live view at " << server->url() << " (open it in a browser)" << std::endl;
+    }
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
     const MissionSummary s = runMission(cfg, registry, opt);
-    return printMission(cfg, s, out_dir);
+    const int rc = printMission(cfg, s, out_dir);
+    if (server && rc == 0) {
+      std::cout << "  page                 : " << writeView(out_dir, registry) << "\nthe live page stays at "
+                << server->url() << " until Ctrl-C" << std::endl;
+      waitForStop();
+    }
+    return rc;
   } catch (const Error& e) {
     std::fprintf(stderr, "vantage: error: %s\n", e.what());
     return kExitError;

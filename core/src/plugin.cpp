@@ -57,6 +57,15 @@ const char* toString(ViewKind kind) {
   return "?";
 }
 
+bool parse(const std::string& word, ViewKind& out) {
+  for (ViewKind k : {ViewKind::Initial, ViewKind::Climb, ViewKind::Grid, ViewKind::Sample, ViewKind::Rejected})
+    if (word == toString(k)) {
+      out = k;
+      return true;
+    }
+  return false;
+}
+
 const char* toString(CaptureKind kind) { return kind == CaptureKind::Main ? "main" : "help"; }
 
 double pathLength(const View& start, const std::vector<View>& waypoints) {

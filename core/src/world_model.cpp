@@ -127,6 +127,15 @@ std::size_t WorldModel::countCells(const Box3d& box) const {
   return n;
 }
 
+std::vector<Eigen::Vector3d> WorldModel::cellCentres(const Box3d& box) const {
+  std::vector<Eigen::Vector3d> centres;
+  forEachCellKey(*tree_, box, [&](const octomap::OcTreeKey& k) {
+    const octomap::point3d p = tree_->keyToCoord(k);
+    centres.emplace_back(p.x(), p.y(), p.z());
+  });
+  return centres;
+}
+
 Box3d WorldModel::observedBounds() const {
   if (tree_->size() == 0) return Box3d();
   double x0, y0, z0, x1, y1, z1;

@@ -4,6 +4,7 @@
 // Its stages are named functions in core/src/mission/ (docs/architecture.md walks through them).
 #include <array>
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "vantage/config.hpp"
 #include "vantage/evaluation.hpp"
 #include "vantage/geometry.hpp"
+#include "vantage/roles/optimizer.hpp"
 #include "vantage/status.hpp"
 #include "vantage/target_volume.hpp"
 
@@ -93,6 +95,26 @@ struct MissionSummary {
   double wall_time_s = 0.0;
 };
 
+/// One row of views.csv: a view the step evaluated.
+struct ViewRow {
+  int iteration;
+  EvaluatedView v;
+};
+
+class WorldModel;
+
+/// What a mission has done so far, handed to `RunOptions::on_progress` (the live viewer): once
+/// before the first step (no iterations, the start map), after every step, and once at the end
+/// (`done`, with the model). Valid only during the call.
+struct MissionProgress {
+  const MissionSummary& summary;  ///< iterations so far; the final figures once `done`
+  const std::vector<ViewRow>& views;
+  const std::vector<Capture>& captures;
+  const WorldModel& map;                      ///< after the last step's captures
+  const std::vector<Eigen::Vector3f>* model;  ///< the modeller's cloud, once done (nullptr before)
+  bool done = false;
+};
+
 struct RunOptions {
   /// "" = write nothing. Must be new or empty: a folder holding a previous run is refused unless
   /// `overwrite`, which clears it first (never a mix of two runs' files).
@@ -101,6 +123,8 @@ struct RunOptions {
   /// Polled between stages: when it turns true the mission stops at the next safe point, writes
   /// what it collected and ends with status `interrupted`.
   const std::atomic<bool>* stop = nullptr;
+  /// Called on the mission's thread (see MissionProgress); an exception from it fails the mission.
+  std::function<void(const MissionProgress&)> on_progress;
 };
 
 /// What validating the YAML cannot check, without flying: loads the scene file and meshes, checks
@@ -131,7 +155,6 @@ struct WorldGeometry {
 };
 WorldGeometry worldGeometry(const MissionConfig& config);
 
-class WorldModel;
 /// The map a mission of `config` starts from: empty, with the environment prior (every scene
 /// surface but the target's) inserted. For scoring views outside a mission (Python, labs).
 std::unique_ptr<WorldModel> startMap(const MissionConfig& config);

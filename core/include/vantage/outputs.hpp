@@ -4,6 +4,7 @@
 // report are all generated from these tables, so a renamed field is renamed everywhere, and a
 // field a summary lacks is an error where it is read (never a silent default).
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <variant>
 #include <vector>
@@ -33,6 +34,9 @@ struct OutputField {
 const std::vector<OutputField<MissionSummary>>& summaryFields();
 /// Columns of iterations.csv, entries of summary.json's `iterations`, the `iterations` table.
 const std::vector<OutputField<IterationRecord>>& iterationFields();
+
+/// summary.json's content (also a mission in progress: the iterations so far).
+nlohmann::json summaryJson(const MissionSummary& summary);
 
 /// "model.chamfer_m" -> "model_chamfer_m".
 std::string columnName(const std::string& field);

@@ -55,6 +55,8 @@ class WorldModel {
   std::size_t countUnknown(const Box3d& box) const;
   /// Number of leaf cells whose centre lies inside `box`.
   std::size_t countCells(const Box3d& box) const;
+  /// The centres of those cells (x fastest, then y, then z).
+  std::vector<Eigen::Vector3d> cellCentres(const Box3d& box) const;
 
   /// Incremented by every map update; lets consumers cache snapshots (see OccupancyGrid).
   std::uint64_t revision() const { return revision_; }

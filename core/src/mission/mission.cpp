@@ -138,6 +138,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     if (gt) metrics.lenient_coverage = 0.0, metrics.views_5mm = metrics.views_10mm = FScore{};
 
     sum.unknown_cells_initial = map.countUnknown(world.target.box());
+    auto progress = [&](const std::vector<Eigen::Vector3f>* model, bool done) {
+      if (opt.on_progress) opt.on_progress(MissionProgress{sum, views, captures, map, model, done});
+    };
+    progress(nullptr, false);
     sum.termination = Termination::MaxViews;
     for (int i = 0; i < cfg.termination.max_views; ++i) {
       if (stopRequested()) {
@@ -174,6 +178,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       }
       captures.insert(captures.end(), ex.captures.begin(), ex.captures.end());
       sum.iterations.push_back(row);
+      progress(nullptr, false);
       if (step.stop != Termination::None) {
         sum.termination = step.stop;
         sum.reason = step.reason;
@@ -217,6 +222,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       if (cfg.output.save_views) writeViews(dir, views);
       writeSummary(dir, sum);
     }
+    progress(model.status == ModelStatus::Success ? &model.points_world : nullptr, true);
     spdlog::info(
         "mission '{}' {}: unknown cells {} -> {}, F-score at 5 mm {}, {} main + {} help clouds, path {:.2f} m, "
         "flight {:.0f} s, wall {:.1f} s",

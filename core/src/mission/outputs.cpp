@@ -294,8 +294,15 @@ void writeIterations(const std::string& dir, const std::vector<IterationRecord>&
 }
 
 void writeSummary(const std::string& dir, const MissionSummary& s) {
+  const nlohmann::json j = summaryJson(s);
+  writeFileAtomically(dir + "/summary.json", [&](std::ostream& o) { o << std::setw(2) << j << "\n"; });
+}
+
+}  // namespace mission
+
+nlohmann::json summaryJson(const MissionSummary& s) {
   const bool gt = s.no_ground_truth.empty();
-  nlohmann::json j = recordJson(summaryFields(), s, gt);
+  nlohmann::json j = mission::recordJson(summaryFields(), s, gt);
   j["ground_truth"] =
       gt ? nlohmann::json{{"available", true}} : nlohmann::json{{"available", false}, {"why", s.no_ground_truth}};
   j["plugins"] = nlohmann::json::object();
@@ -314,11 +321,9 @@ void writeSummary(const std::string& dir, const MissionSummary& s) {
   j["registration"] = regs;
   for (const auto& [stage, sec] : s.stage_seconds) j["wall_time_s"][stage] = sec;
   nlohmann::json its = nlohmann::json::array();
-  for (const auto& it : s.iterations) its.push_back(recordJson(iterationFields(), it, gt));
+  for (const auto& it : s.iterations) its.push_back(mission::recordJson(iterationFields(), it, gt));
   j["iterations"] = its;
-  writeFileAtomically(dir + "/summary.json", [&](std::ostream& o) { o << std::setw(2) << j << "\n"; });
+  return j;
 }
-
-}  // namespace mission
 
 }  // namespace vantage

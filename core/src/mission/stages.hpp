@@ -46,11 +46,6 @@ Roles createRoles(const MissionConfig& config, const PluginRegistry& registry, P
                   const sim::Scene* ground_truth);
 
 /// A view evaluated in a step (a row of views.csv).
-struct ViewRow {
-  int iteration;
-  EvaluatedView v;
-};
-
 /// What one step did.
 struct StepResult {
   IterationRecord record;

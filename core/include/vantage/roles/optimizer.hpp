@@ -14,6 +14,7 @@ namespace vantage {
 /// Why a view was evaluated (views.csv column `kind`).
 enum class ViewKind { Initial, Climb, Grid, Sample, Rejected };
 const char* toString(ViewKind kind);
+bool parse(const std::string& word, ViewKind& out);  ///< toString's word back; false when it is none
 
 struct EvaluatedView {
   View view;
