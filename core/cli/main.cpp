@@ -219,16 +219,18 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "override the config's seed");
   ServeOptions serve_opt;
   bool run_view = false;
-  run->add_flag("--view", run_view,
-                "serve the run's page while it flies (http://127.0.0.1:8765/ by default), then until Ctrl-C");
-  auto serveOptions = [&](CLI::App* cmd) {
+  auto* run_view_flag = run->add_flag(
+      "--view", run_view, "serve the run's page while it flies (http://127.0.0.1:8765/ by default), then until Ctrl-C");
+  auto serveOptions = [&](CLI::App* cmd, CLI::Option* needs) {
     cmd->add_option("--port", serve_opt.port, "the page's port (0: any free one)")
         ->capture_default_str()
-        ->check(CLI::Range(0, 65535));
+        ->check(CLI::Range(0, 65535))
+        ->needs(needs);
     cmd->add_option("--bind", serve_opt.bind, "the address to listen on (0.0.0.0: every interface)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs(needs);
   };
-  serveOptions(run);
+  serveOptions(run, run_view_flag);
 
   auto* validate = app.add_subcommand(
       "validate", "check a config without running it (loads its scene and meshes, configures every plugin)");
@@ -288,8 +290,8 @@ int main(int argc, char** argv) {
   view->add_option("run_dir", view_dir, "a run folder (vantage run --out)")->required();
   view->add_option("--out", view_opt.out_file, "the page's path (default RUN_DIR/view.html)");
   bool view_serve = false;
-  view->add_flag("--serve", view_serve, "serve the page over HTTP instead of writing it (until Ctrl-C)");
-  serveOptions(view);
+  serveOptions(view,
+               view->add_flag("--serve", view_serve, "serve the page over HTTP instead of writing it (until Ctrl-C)"));
 
   auto* ros_sim = app.add_subcommand(
       "ros-sim", "a simulated MAVROS UAV and depth camera on ROS topics, for the ros executor (docs/real-uav.md)");

@@ -58,6 +58,11 @@ std::string attribute(const std::string& dom, const std::string& name) {
   return m[1];
 }
 
+// The page records console errors (and uncaught ones) in data-errors; present and empty = none.
+bool noConsoleErrors(const std::string& dom) {
+  return std::regex_search(dom, std::regex("id=\"vantage-status\"[^>]*data-errors=\"\""));
+}
+
 std::vector<std::string> fields(const std::string& row) {
   std::vector<std::string> f;
   std::stringstream ss(row);
@@ -142,6 +147,7 @@ TEST(Viewer, APageOfARunDrawsItsViewsAndShowsAPickedViewsRow) {
       run(chromium("file://" + page + "#selftest=" + std::to_string(pick), dir + "/profile", "--dump-dom"));
   ASSERT_EQ(rc, 0) << out.substr(0, 2000);
   ASSERT_EQ(attribute(out, "data-ready"), "1") << out.substr(0, 4000);
+  EXPECT_TRUE(noConsoleErrors(out)) << attribute(out, "data-errors");
   EXPECT_EQ(attribute(out, "data-views"), std::to_string(rows.size() - 1)) << "every row of views.csv";
   EXPECT_EQ(attribute(out, "data-iterations"), "2");
   EXPECT_GT(std::stoi(attribute(out, "data-drawn")), 8) << "of 64 sampled pixels, these are not background";
@@ -176,6 +182,7 @@ TEST(Viewer, APageOfARunDrawsItsViewsAndShowsAPickedViewsRow) {
   std::tie(out, rc) = run(chromium("file://" + page + "#hovertest=1", dir + "/profile3", "--dump-dom"));
   ASSERT_EQ(rc, 0) << out.substr(0, 2000);
   ASSERT_EQ(attribute(out, "data-ready"), "1") << out.substr(0, 4000);
+  EXPECT_TRUE(noConsoleErrors(out)) << attribute(out, "data-errors");
   EXPECT_EQ(attribute(out, "data-iteration"), "1");
   std::size_t step1 = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) step1 += rows[i].rfind("1,", 0) == 0;
@@ -293,6 +300,7 @@ TEST(Viewer, AnExhaustiveStepShowsEveryViewAndTheChosenOneUnderThePointer) {
   std::tie(out, rc) = run(chromium("file://" + dir + "/run/view.html#hovertest=0", dir + "/profile", "--dump-dom"));
   ASSERT_EQ(rc, 0) << out.substr(0, 2000);
   ASSERT_EQ(attribute(out, "data-ready"), "1") << out.substr(0, 4000);
+  EXPECT_TRUE(noConsoleErrors(out)) << attribute(out, "data-errors");
   EXPECT_EQ(attribute(out, "data-shown-views"), std::to_string(rows.size() - 1));
   EXPECT_EQ(attribute(out, "data-glyph"), "line");
   const std::string hovered = attribute(out, "data-hovered");
@@ -305,6 +313,11 @@ TEST(Viewer, AnExhaustiveStepShowsEveryViewAndTheChosenOneUnderThePointer) {
   std::tie(out, rc) = run(chromium("file://" + dir + "/run/view.html", dir + "/profile2", "--dump-dom", false));
   std::printf("exhaustive step: page loaded and first frame drawn in %s ms, a frame %s ms\n",
               attribute(out, "data-load-ms").c_str(), attribute(out, "data-frame-ms").c_str());
+  // For the docs (docs/images/viewer_exhaustive.png is a copy).
+  const std::string shot = dir + "/exhaustive.png";
+  std::tie(out, rc) = run(chromium("file://" + dir + "/run/view.html", dir + "/profile3", "--screenshot=" + shot));
+  EXPECT_EQ(rc, 0) << out.substr(0, 2000);
+  EXPECT_GT(fs::file_size(shot), 20000u);
 }
 
 // `vantage run --view`: the page served while the mission flies redraws in place as steps end,
@@ -342,6 +355,7 @@ TEST(Viewer, TheLivePageFollowsTheMissionAndStaysServedAfterIt) {
   ASSERT_EQ(waitExit(browser, 150), 0) << slurp(dir + "/dom.html").substr(0, 2000);
   const std::string dom = slurp(dir + "/dom.html");
   ASSERT_EQ(attribute(dom, "data-ready"), "1") << dom.substr(0, 4000);
+  EXPECT_TRUE(noConsoleErrors(dom)) << attribute(dom, "data-errors");
   EXPECT_EQ(attribute(dom, "data-live-done"), "1") << slurp(log);
   const std::string seen = attribute(dom, "data-live-seen");
   EXPECT_EQ(seen.substr(0, 2), "0,") << seen << ": the page opened before the first step";
@@ -367,6 +381,7 @@ TEST(Viewer, TheLivePageFollowsTheMissionAndStaysServedAfterIt) {
   std::tie(out, rc) = run(chromium(urlIn(dir + "/serve.log"), dir + "/profile2", "--dump-dom"));
   ASSERT_EQ(rc, 0) << out.substr(0, 2000);
   EXPECT_EQ(attribute(out, "data-ready"), "1") << out.substr(0, 4000);
+  EXPECT_TRUE(noConsoleErrors(out)) << attribute(out, "data-errors");
   EXPECT_EQ(attribute(out, "data-live-done"), "1");
   EXPECT_EQ(attribute(out, "data-iterations"), "2");
   ::kill(server, SIGINT);
