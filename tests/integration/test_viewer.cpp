@@ -197,6 +197,17 @@ TEST(Viewer, APageOfARunDrawsItsViewsAndShowsAPickedViewsRow) {
   const auto cx = column(dir + "/run/iterations.csv", "x"), cy = column(dir + "/run/iterations.csv", "y");
   EXPECT_NEAR(std::stod(row.at(1)), std::stod(cx.at(1)), 1e-4) << "the hovered view is the one step 1 chose";
   EXPECT_NEAR(std::stod(row.at(2)), std::stod(cy.at(1)), 1e-4);
+  // Highlighted: step 1's initial views (the circle) and the one its chosen view grew from.
+  std::size_t initial1 = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    initial1 += rows[i].rfind("1,", 0) == 0 && fields(rows[i]).at(7) == "initial";
+  EXPECT_EQ(attribute(out, "data-initial-views"), std::to_string(initial1));
+  ASSERT_NE(attribute(out, "data-seed-view"), "-1") << "no seed view highlighted";
+  const auto seed = fields(rows.at(std::stoul(attribute(out, "data-seed-view")) + 1));
+  EXPECT_EQ(seed.at(0), "1");
+  EXPECT_EQ(seed.at(7), "initial");
+  EXPECT_EQ(seed.at(8), column(dir + "/run/iterations.csv", "seed_index").at(1));
+  EXPECT_EQ(attribute(out, "data-captures"), std::to_string(lines(dir + "/run/clouds/poses.csv").size() - 1));
   const std::string tip = attribute(out, "data-hover");
   std::snprintf(xyz, sizeof xyz, "x %.4f  y %.4f  z %.4f", std::stod(row[1]), std::stod(row[2]), std::stod(row[3]));
   EXPECT_NE(tip.find(xyz), std::string::npos) << tip;

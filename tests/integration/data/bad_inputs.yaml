@@ -634,6 +634,18 @@ cases:
   expect: ["vantage: error:", "--jobs"]
   means: a negative number of jobs
   fix: 0 (the cores) or more
+- name: usage_port_without_view
+  args: run {src}/configs/thesis.yaml --port 9000
+  exit: 64
+  expect: ["vantage: error:", "--port requires --view"]
+  means: --port and --bind set where the live page is served, which only --view does
+  fix: add --view (or drop --port)
+- name: usage_port_out_of_range
+  args: run {src}/configs/thesis.yaml --view --port 70000
+  exit: 64
+  expect: ["vantage: error:", "--port", "70000"]
+  means: a TCP port is 0 to 65535
+  fix: a free port, or 0 for any free one
 # --- run folders ---------------------------------------------------------------------------------
 - name: run_folder_not_empty
   files: {out/summary.json: "{}"}
