@@ -392,7 +392,7 @@ struct PageServer::Impl {
   nlohmann::json data;
   std::string page;  // the page with the data of `version` embedded
   std::uint64_t version = 0;
-  bool done = false, stopping = false;
+  bool stopping = false;
   std::atomic<int> pages_served{0};
 };
 
@@ -470,7 +470,6 @@ void PageServer::publish(nlohmann::json data, bool done) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->data = std::move(data);
     impl_->page = std::move(page);
-    impl_->done = done;
     ++impl_->version;
   }
   impl_->changed.notify_all();
