@@ -277,16 +277,6 @@ void MapHistory::add(const WorldModel& map) {
     }
 }
 
-std::size_t MapHistory::unknownAt(int snapshot) const {
-  return std::size_t(std::count_if(known_at_.begin(), known_at_.end(), [&](int k) { return k > snapshot; }));
-}
-
-std::size_t MapHistory::occupiedAt(int snapshot) const {
-  std::size_t n = 0;
-  for (const auto& t : toggles_) n += (std::upper_bound(t.begin(), t.end(), snapshot) - t.begin()) % 2;
-  return n;
-}
-
 nlohmann::json MapHistory::json() const {
   std::vector<float> occupied, unknown;
   std::vector<std::int32_t> start{0}, toggles;
@@ -456,8 +446,6 @@ PageServer::~PageServer() {
 }
 
 const std::string& PageServer::url() const { return impl_->url; }
-
-int PageServer::pagesServed() const { return impl_->pages_served.load(); }
 
 void PageServer::publish(nlohmann::json data, bool done) {
   std::string page;

@@ -53,9 +53,6 @@ class MapHistory {
   static constexpr int kNever = 1 << 30;
   MapHistory(const Box3d& target, double resolution);
   void add(const WorldModel& map);
-  int snapshots() const { return snapshots_; }
-  std::size_t unknownAt(int snapshot) const;   ///< = map.countUnknown(target) at that snapshot
-  std::size_t occupiedAt(int snapshot) const;  ///< occupied leaves near the target
   nlohmann::json json() const;
 
  private:
@@ -99,7 +96,6 @@ class PageServer {
   const std::string& url() const;
   /// Replaces the data (the page's `live.version` counts the calls; `done`: no more will come).
   void publish(nlohmann::json data, bool done);
-  int pagesServed() const;
 
  private:
   struct Impl;
