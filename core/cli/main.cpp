@@ -321,6 +321,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   bench_eval->add_option("--reference-views", bench_opt.reference_subset, "views of the sweep the reference scores")
       ->check(CLI::Range(1, 1000000));
+  auto* bench_scale = bench->add_subcommand(
+      "scale", "cost per view and per map update against resolution, target size and rays, beside OctoMap's");
+  BenchScaleOptions bench_scale_opt;
+  bench_scale->add_flag("--json", bench_json, "machine-readable output");
+  bench_scale->add_option("--resolutions", bench_scale_opt.resolutions_m, "map resolutions (m) to vary")
+      ->check(CLI::Range(0.001, 1.0));
+  bench_scale->add_option("--targets", bench_scale_opt.targets_m, "target widths (m) to vary")
+      ->check(CLI::Range(0.05, 100.0));
+  bench_scale->add_option("--ray-steps", bench_scale_opt.ray_steps, "pixel steps to vary (640 x 480 / step rays)")
+      ->check(CLI::Range(1, 64));
+  bench_scale->add_option("--reference-views", bench_scale_opt.reference_views, "views OctoMap's way scores a point")
+      ->check(CLI::Range(1, 24));
+  bench_scale->add_option("--threads", bench_scale_opt.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
   auto* bench_mission =
       bench->add_subcommand("mission", "one mission repeated in this process: median wall time per stage");
   BenchMissionOptions bench_mission_opt;
@@ -365,6 +379,11 @@ int main(int argc, char** argv) {
       const LabResult r = checkLab(lab_number, lab_dir, lab_work);
       std::cout << toText(r);
       return r.ok() ? 0 : 1;
+    }
+    if (*bench_scale) {
+      const BenchScaleResult r = benchScale(bench_scale_opt);
+      std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
+      return 0;
     }
     if (*bench_eval) {
       const BenchEvalResult r = benchEval(bench_opt);

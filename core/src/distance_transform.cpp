@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "vantage/parallel.hpp"
+
 namespace vantage {
 
 namespace {
@@ -28,21 +30,26 @@ void edt1d(const double* f, int n, double* d, int* v, double* z) {
 }
 }  // namespace
 
-void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz) {
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads) {
   const int n[3] = {nx, ny, nz};
   const int nmax = std::max({nx, ny, nz});
-  std::vector<double> f(nmax), d(nmax), z(nmax + 1);
-  std::vector<int> v(nmax);
   const std::size_t stride[3] = {1, std::size_t(nx), std::size_t(nx) * std::size_t(ny)};
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-    for (int j = 0; j < n[w]; ++j)
-      for (int i = 0; i < n[u]; ++i) {
-        const std::size_t base = std::size_t(i) * stride[u] + std::size_t(j) * stride[w];
+    // Every line along `axis` is transformed on its own, so splitting them over threads changes
+    // nothing in the result.
+    parallelFor(std::size_t(n[u]) * std::size_t(n[w]), threads, [&](std::size_t begin, std::size_t end) {
+      const std::size_t m = std::size_t(nmax);
+      std::vector<double> f(m), d(m), z(m + 1);
+      std::vector<int> v(m);
+      for (std::size_t line = begin; line < end; ++line) {
+        const std::size_t i = line % std::size_t(n[u]), j = line / std::size_t(n[u]);
+        const std::size_t base = i * stride[u] + j * stride[w];
         for (int q = 0; q < n[axis]; ++q) f[q] = grid[base + q * stride[axis]];
         edt1d(f.data(), n[axis], d.data(), v.data(), z.data());
         for (int q = 0; q < n[axis]; ++q) grid[base + q * stride[axis]] = float(d[q]);
       }
+    });
   }
 }
 

@@ -1,9 +1,11 @@
 #include "vantage/evaluation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <nanoflann.hpp>
 #include <random>
 
+#include "vantage/parallel.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage {
@@ -22,21 +24,60 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<fl
 
 // Distance from each query to its nearest point of `cloud` (infinity when the cloud is empty).
 std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries,
-                                     const std::vector<Eigen::Vector3f>& cloud) {
+                                     const std::vector<Eigen::Vector3f>& cloud, int threads = 1) {
   std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
   if (cloud.empty()) return out;
   Cloud adaptor{cloud};
   Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    std::size_t idx;
-    float d2;
-    nanoflann::KNNResultSet<float> rs(1);
-    rs.init(&idx, &d2);
-    tree.findNeighbors(rs, queries[i].data(), nanoflann::SearchParams());
-    out[i] = std::sqrt(double(d2));
-  }
+  parallelFor(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      std::size_t idx;
+      float d2;
+      nanoflann::KNNResultSet<float> rs(1);
+      rs.init(&idx, &d2);
+      tree.findNeighbors(rs, queries[i].data(), nanoflann::SearchParams());
+      out[i] = std::sqrt(double(d2));
+    }
+  });
   return out;
+}
+
+// The points of `pts` that can lie within `radius` of a point of `near`: those in a cell (a
+// little over `radius` wide) next to one holding a point of `near`. A sample's nearest point
+// within the radius is always kept, so what is covered does not change, while the k-d tree is
+// built over the few points near the samples not yet covered rather than over every point of
+// every help cloud (most of the evaluation's time before).
+std::vector<Eigen::Vector3f> pointsNear(const std::vector<Eigen::Vector3f>& near,
+                                        const std::vector<Eigen::Vector3f>& pts, double radius) {
+  if (near.empty() || pts.empty() || !(radius > 0)) return near.empty() ? std::vector<Eigen::Vector3f>{} : pts;
+  Eigen::Vector3f lo = near[0], hi = near[0];
+  for (const auto& p : near) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double cell = radius * 1.01;
+  long n[3];
+  for (int a = 0; a < 3; ++a) n[a] = long(std::floor((double(hi[a]) - lo[a]) / cell)) + 3;  // a cell either side
+  if (double(n[0]) * double(n[1]) * double(n[2]) > 64e6) return pts;  // samples too spread for a grid
+  auto index = [&](const Eigen::Vector3f& p, long c[3]) {
+    for (int a = 0; a < 3; ++a) {
+      c[a] = long(std::floor((double(p[a]) - lo[a]) / cell)) + 1;
+      if (c[a] < 0 || c[a] >= n[a]) return false;
+    }
+    return true;
+  };
+  std::vector<char> mark(std::size_t(n[0] * n[1] * n[2]), 0);
+  for (const auto& p : near) {
+    long c[3];
+    index(p, c);
+    for (long z = c[2] - 1; z <= c[2] + 1; ++z)
+      for (long y = c[1] - 1; y <= c[1] + 1; ++y)
+        for (long x = c[0] - 1; x <= c[0] + 1; ++x) mark[std::size_t((z * n[1] + y) * n[0] + x)] = 1;
+  }
+  std::vector<Eigen::Vector3f> kept;
+  for (const auto& p : pts) {
+    long c[3];
+    if (index(p, c) && mark[std::size_t((c[2] * n[1] + c[1]) * n[0] + c[0])]) kept.push_back(p);
+  }
+  return kept;
 }
 }  // namespace
 
@@ -77,27 +118,39 @@ double surfaceCoverage(const std::vector<Eigen::Vector3f>& gt, const std::vector
 }
 
 std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& pts, double radius,
-                        std::vector<char>& covered) {
+                        std::vector<char>& covered, int threads) {
   covered.resize(gt.size(), 0);
   std::vector<Eigen::Vector3f> open;
   std::vector<std::size_t> open_index;
   for (std::size_t i = 0; i < gt.size(); ++i)
     if (!covered[i]) open.push_back(gt[i]), open_index.push_back(i);
-  const auto d = nearestDistances(open, pts);
+  const auto d = nearestDistances(open, pointsNear(open, pts, radius), threads);
   for (std::size_t k = 0; k < d.size(); ++k)
     if (d[k] <= radius) covered[open_index[k]] = 1;
   return std::size_t(std::count(covered.begin(), covered.end(), char(1)));
 }
 
 FScoreAccumulator::FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples,
-                                     double threshold_m)
-    : scene_(&scene), samples_(&surface_samples), threshold_m_(threshold_m) {}
+                                     double threshold_m, int threads)
+    : scene_(&scene), samples_(&surface_samples), threshold_m_(threshold_m), threads_(threads) {}
 
 void FScoreAccumulator::add(const std::vector<Eigen::Vector3f>& points) {
   points_ += points.size();
-  for (const auto& p : points)
-    if (scene_->distanceToSurface(p, threshold_m_) <= threshold_m_) ++precise_;
-  recalled_ = markCovered(*samples_, points, threshold_m_, covered_);
+  std::vector<std::size_t> precise(points.size(), 0);  // per point, so the count is the same at any split
+  parallelFor(points.size(), threads_, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      precise[i] = scene_->distanceToSurface(points[i], threshold_m_) <= threshold_m_;
+  });
+  for (std::size_t p : precise) precise_ += p;
+  recalled_ = markCovered(*samples_, points, threshold_m_, covered_, threads_);
+}
+
+double meanNearestDistance(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,
+                           int threads) {
+  if (from.empty() || to.empty()) return 0.0;
+  double sum = 0;
+  for (double x : nearestDistances(from, to, threads)) sum += x;
+  return sum / double(from.size());
 }
 
 FScore FScoreAccumulator::result() const {

@@ -79,7 +79,7 @@ void ViewRayCaster::checkSnapshotBudget(double res, const Box3d& reach) const {
               "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
 }
 
-const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views) {
+const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views, int threads) {
   snapTarget(map.resolution());
   Box3d need = target_;
   for (const auto& v : views) need.extend(v.position_m);
@@ -91,7 +91,7 @@ const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::v
     region.extend(need.min() - Eigen::Vector3d::Constant(kSnapshotMargin_m));
     region.extend(need.max() + Eigen::Vector3d::Constant(kSnapshotMargin_m));
     grid_ = OccupancyGrid(map, region);
-    grid_.computeClearance(occupied_);  // empty-space skipping before the target (scoreView)
+    grid_.computeClearance(occupied_, threads);  // empty-space skipping before the target (scoreView)
     have_grid_ = true;
     ++generation_;
   }

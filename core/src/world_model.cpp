@@ -36,41 +36,119 @@ WorldModel::~WorldModel() = default;
 WorldModel::WorldModel(WorldModel&&) noexcept = default;
 WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
 
+namespace {
+
+// The cells of a cloud's update as bits over the key box of its rays: every cell a ray visits
+// lies in the key box of its two ends. Marking a bit costs a fraction of a hash-set insert
+// (which was most of an update), and the same set of cells comes out.
+class KeyBitmap {
+ public:
+  static constexpr std::uint64_t kMaxCells = std::uint64_t(1) << 30;  // 128 MiB a bitmap
+
+  KeyBitmap(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) {
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = lo[a];
+      n_[a] = std::uint64_t(hi[a]) - lo[a] + 1;
+    }
+  }
+  std::uint64_t cells() const { return n_[0] * n_[1] * n_[2]; }
+  void allocate() { bits_.assign((cells() + 63) / 64, 0); }
+  void set(const octomap::OcTreeKey& k) {
+    const std::uint64_t i = index(k);
+    bits_[i >> 6] |= std::uint64_t(1) << (i & 63);
+  }
+  void merge(const KeyBitmap& o) {
+    for (std::size_t w = 0; w < bits_.size(); ++w) bits_[w] |= o.bits_[w];
+  }
+  void clear(const KeyBitmap& o) {
+    for (std::size_t w = 0; w < bits_.size(); ++w) bits_[w] &= ~o.bits_[w];
+  }
+  template <class Fn>
+  void forEach(Fn&& fn) const {
+    for (std::size_t w = 0; w < bits_.size(); ++w)
+      for (std::uint64_t b = bits_[w]; b; b &= b - 1) {
+        std::uint64_t i = std::uint64_t(w) * 64 + std::uint64_t(__builtin_ctzll(b));
+        octomap::OcTreeKey k;
+        for (int a = 0; a < 3; ++a) {
+          k[a] = octomap::key_type(lo_[a] + i % n_[a]);
+          i /= n_[a];
+        }
+        fn(k);
+      }
+  }
+
+ private:
+  std::uint64_t index(const octomap::OcTreeKey& k) const {
+    return (std::uint64_t(k[2] - lo_[2]) * n_[1] + std::uint64_t(k[1] - lo_[1])) * n_[0] + std::uint64_t(k[0] - lo_[0]);
+  }
+  std::uint64_t lo_[3], n_[3];
+  std::vector<std::uint64_t> bits_;
+};
+
+}  // namespace
+
 void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin, int threads) {
-  // OctoMap's computeUpdate, with the rays split over threads: each worker collects the keys of
+  // OctoMap's computeUpdate, with the rays split over threads: each worker marks the cells of
   // its rays; the union is the same whatever the split.
   const octomap::point3d o(float(origin.x()), float(origin.y()), float(origin.z()));
   const double maxrange = options_.max_range_m;
+  auto inRange = [&](const octomap::point3d& p) { return maxrange < 0.0 || (p - o).norm() <= maxrange; };
+  auto rayEnd = [&](const octomap::point3d& p) { return inRange(p) ? p : o + (p - o).normalized() * float(maxrange); };
+  // Every key the update can touch: the origin's and the rays' ends (a hit's own cell is its end).
+  octomap::OcTreeKey lo(octomap::key_type(-1), octomap::key_type(-1), octomap::key_type(-1)), hi(0, 0, 0);
+  auto extend = [&](const octomap::point3d& p) {
+    octomap::OcTreeKey k;
+    if (tree_->coordToKeyChecked(p, k))
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], k[a]), hi[a] = std::max(hi[a], k[a]);
+  };
+  extend(o);
+  for (const auto& q : points) extend(rayEnd(octomap::point3d(q.x(), q.y(), q.z())));
+  if (lo[0] > hi[0]) lo = hi;  // nothing inside the map: an empty update
+  KeyBitmap free_cells(lo, hi), occupied_cells(lo, hi);
+  const bool dense = free_cells.cells() <= KeyBitmap::kMaxCells;
   const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(threads, points.size() / 4096 + 1));
-  std::vector<octomap::KeySet> free_sets(workers), occupied_sets(workers);
+  std::vector<KeyBitmap> free_bits(workers, free_cells), occupied_bits(workers, occupied_cells);
+  std::vector<octomap::KeySet> free_sets(workers), occupied_sets(workers);  // when not dense
   const std::size_t chunk = (points.size() + workers - 1) / workers;
   parallelFor(workers, int(workers), [&](std::size_t w0, std::size_t w1) {
     for (std::size_t w = w0; w < w1; ++w) {
-      octomap::KeySet& free_cells = free_sets[w];
-      octomap::KeySet& occupied_cells = occupied_sets[w];
+      if (dense) free_bits[w].allocate(), occupied_bits[w].allocate();
       octomap::KeyRay ray;
       for (std::size_t i = w * chunk; i < std::min(points.size(), (w + 1) * chunk); ++i) {
         const octomap::point3d p(points[i].x(), points[i].y(), points[i].z());
-        if (maxrange < 0.0 || (p - o).norm() <= maxrange) {
-          if (tree_->computeRayKeys(o, p, ray)) free_cells.insert(ray.begin(), ray.end());
-          octomap::OcTreeKey key;
-          if (tree_->coordToKeyChecked(p, key)) occupied_cells.insert(key);
-        } else {
-          const octomap::point3d end = o + (p - o).normalized() * float(maxrange);
-          if (tree_->computeRayKeys(o, end, ray)) free_cells.insert(ray.begin(), ray.end());
+        const bool hit = inRange(p);
+        if (tree_->computeRayKeys(o, hit ? p : rayEnd(p), ray)) {
+          if (dense)
+            for (const auto& k : ray) free_bits[w].set(k);
+          else
+            free_sets[w].insert(ray.begin(), ray.end());
+        }
+        octomap::OcTreeKey key;
+        if (hit && tree_->coordToKeyChecked(p, key)) {
+          if (dense)
+            occupied_bits[w].set(key);
+          else
+            occupied_sets[w].insert(key);
         }
       }
     }
   });
-  octomap::KeySet& free_cells = free_sets[0];
-  octomap::KeySet& occupied_cells = occupied_sets[0];
-  for (std::size_t w = 1; w < workers; ++w) {
-    free_cells.insert(free_sets[w].begin(), free_sets[w].end());
-    occupied_cells.insert(occupied_sets[w].begin(), occupied_sets[w].end());
+  auto update = [&](const octomap::OcTreeKey& k, bool occupied) { tree_->updateNode(k, occupied, /*lazy_eval=*/true); };
+  if (dense) {
+    for (std::size_t w = 1; w < workers; ++w)
+      free_bits[0].merge(free_bits[w]), occupied_bits[0].merge(occupied_bits[w]);
+    free_bits[0].clear(occupied_bits[0]);  // occupied wins, as in OctoMap
+    free_bits[0].forEach([&](const octomap::OcTreeKey& k) { update(k, false); });
+    occupied_bits[0].forEach([&](const octomap::OcTreeKey& k) { update(k, true); });
+  } else {
+    for (std::size_t w = 1; w < workers; ++w) {
+      free_sets[0].insert(free_sets[w].begin(), free_sets[w].end());
+      occupied_sets[0].insert(occupied_sets[w].begin(), occupied_sets[w].end());
+    }
+    for (const auto& k : occupied_sets[0]) free_sets[0].erase(k);
+    for (const auto& k : free_sets[0]) update(k, false);
+    for (const auto& k : occupied_sets[0]) update(k, true);
   }
-  for (const auto& k : occupied_cells) free_cells.erase(k);  // occupied wins, as in OctoMap
-  for (const auto& k : free_cells) tree_->updateNode(k, false, /*lazy_eval=*/true);
-  for (const auto& k : occupied_cells) tree_->updateNode(k, true, /*lazy_eval=*/true);
   tree_->updateInnerOccupancy();
   tree_->prune();
   ++revision_;
@@ -175,10 +253,10 @@ WorldModel WorldModel::loadBinary(const std::string& path, const MapOptions& opt
   return m;
 }
 
-void OccupancyGrid::computeClearance(float occupied) {
+void OccupancyGrid::computeClearance(float occupied, int threads) {
   clearance_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) clearance_[i] = p_[i] > occupied ? 0.0f : kNoObstacle;
-  squaredDistanceTransform(clearance_, nx_, ny_, nz_);
+  squaredDistanceTransform(clearance_, nx_, ny_, nz_, threads);
   for (auto& c : clearance_) c = std::sqrt(c);
 }
 

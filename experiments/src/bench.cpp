@@ -2,6 +2,7 @@
 
 #include <octomap/OcTree.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -147,6 +148,164 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
     if (m > 0) r.max_rel_diff = std::max(r.max_rel_diff, std::abs(subset_fast[i] - subset_ref[i]) / m);
   }
   return r;
+}
+
+namespace {
+// The scale benchmark's scene: a w x w/2 x w box on a floor, and 24 views around it.
+struct ScaleScene {
+  sim::Scene scene;
+  std::vector<View> views;
+  CameraModel camera;
+};
+
+ScaleScene scaleScene(double w) {
+  ScaleScene s;
+  const double floor = std::max(4.0, 4 * w);
+  Pose at = Pose::Identity();
+  at.translation() = Eigen::Vector3d(0, 0, -0.01);
+  s.scene.add({"floor", sim::transformed(sim::makeBox({floor, floor, 0.02}), at), false});
+  at.translation() = Eigen::Vector3d(0, 0, w / 2);
+  s.scene.add({"target", sim::transformed(sim::makeBox({w, w / 2, w}), at), true});
+  s.scene.target.center_m = at.translation();
+  s.scene.target.radius_m = std::hypot(w / 2, w / 4);
+  s.scene.target.height_m = w;
+  s.scene.name = "scale_box";
+  const double R = w + 1.0, z = w / 2 + 0.3;
+  for (int i = 0; i < 24; ++i) {
+    const double a = 2 * kPi * i / 24;
+    s.views.emplace_back(Eigen::Vector3d(R * std::cos(a), R * std::sin(a), z), wrapAngle(a + kPi), std::atan2(0.3, R));
+  }
+  s.camera = CameraModel::primesense();
+  s.camera.far_m = std::max(s.camera.far_m, R + w);
+  return s;
+}
+
+ScalePoint scalePoint(const std::string& varies, double res, double w, int step, const BenchScaleOptions& opt,
+                      int threads) {
+  ScalePoint p;
+  p.varies = varies;
+  p.resolution_m = res;
+  p.target_m = w;
+  const ScaleScene s = scaleScene(w);
+  p.rays_w = s.camera.width / step;
+  p.rays_h = s.camera.height / step;
+  const TargetVolume target(s.scene.target, 1.5, TargetVolume::Shape::Cube);
+  MapOptions mo;
+  mo.resolution_m = res;
+  mo.max_range_m = s.camera.far_m;
+  WorldModel map(mo), reference_map(mo);
+  std::mt19937_64 rng(opt.seed);
+  const View& first = s.views[0];
+  const auto cloud = toWorld(sim::DepthCamera(s.scene, s.camera, {}, 1, threads).capture(first.T_world_camera(), rng),
+                             first.T_world_camera());
+  p.cloud_points = cloud.size();
+  auto t = Clock::now();
+  reference_map.insertCloudReference(cloud, first.position_m);
+  p.map_update_octomap_s = since(t);
+  t = Clock::now();
+  map.insertCloud(cloud, first.position_m, threads);
+  p.map_update_s = since(t);
+  p.same_map = sameMap(map, reference_map) && sameMap(reference_map, map);
+  p.octree_mib = double(map.octree().memoryUsage()) / (1 << 20);
+
+  ViewRayCaster fast, reference;
+  fast.configure(s.camera, step, 0.8, target.box());
+  reference.configure(s.camera, step, 0.8, target.box(), ViewRayCaster::Engine::Reference);
+  std::vector<double> scores(s.views.size());
+  fast.scoreBatch(map, s.views, scores, threads, gaussian());  // builds the snapshot, not timed
+  const OccupancyGrid& grid = fast.snapshot(map, s.views, threads);
+  p.snapshot_cells = std::size_t(grid.nx()) * grid.ny() * grid.nz();
+  p.snapshot_mib = double(p.snapshot_cells) * 2 * sizeof(float) / (1 << 20);
+  fast.resetStats();
+  t = Clock::now();
+  fast.scoreBatch(map, s.views, scores, threads, gaussian());
+  p.views = s.views.size();
+  p.s_per_view = since(t) / double(p.views);
+  const RayCastStats st = fast.stats();
+  p.rays_per_view = double(st.rays_cast) / double(p.views);
+  p.voxel_steps_per_view = double(st.voxel_steps) / double(p.views);
+  // OctoMap's way on every (24 / reference_views)-th view, single batch on the same threads.
+  std::vector<View> some;
+  std::vector<double> fast_some;
+  const std::size_t every = std::max<std::size_t>(1, s.views.size() / std::size_t(std::max(1, opt.reference_views)));
+  for (std::size_t i = 0; i < s.views.size() && int(some.size()) < opt.reference_views; i += every)
+    some.push_back(s.views[i]), fast_some.push_back(scores[i]);
+  std::vector<double> ref(some.size());
+  t = Clock::now();
+  reference.scoreBatch(map, some, ref, threads, gaussian());
+  p.reference_views = some.size();
+  p.octomap_s_per_view = some.empty() ? 0 : since(t) / double(some.size());
+  for (std::size_t i = 0; i < some.size(); ++i) {
+    const double m = std::max(std::abs(fast_some[i]), std::abs(ref[i]));
+    if (m > 0) p.max_rel_diff = std::max(p.max_rel_diff, std::abs(fast_some[i] - ref[i]) / m);
+  }
+  return p;
+}
+}  // namespace
+
+BenchScaleResult benchScale(const BenchScaleOptions& opt) {
+  BenchScaleResult r;
+  r.threads = opt.threads > 0 ? opt.threads : hardwareThreads();
+  const double w0 = opt.targets_m.empty() ? 0.3 : opt.targets_m[0];
+  const int step0 = opt.ray_steps.empty() ? 10 : opt.ray_steps[0];
+  for (double res : opt.resolutions_m) r.points.push_back(scalePoint("resolution", res, w0, step0, opt, r.threads));
+  for (double w : opt.targets_m) r.points.push_back(scalePoint("target", 0.05, w, step0, opt, r.threads));
+  for (int step : opt.ray_steps) r.points.push_back(scalePoint("rays", 0.025, w0, step, opt, r.threads));
+  struct rusage u {};
+  ::getrusage(RUSAGE_SELF, &u);
+  r.peak_rss_mib = double(u.ru_maxrss) / 1024.0;
+  return r;
+}
+
+std::string toJson(const BenchScaleResult& r) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const ScalePoint& p : r.points)
+    points.push_back({{"varies", p.varies},
+                      {"resolution_m", p.resolution_m},
+                      {"target_m", p.target_m},
+                      {"rays", {p.rays_w, p.rays_h}},
+                      {"map_update",
+                       {{"points", p.cloud_points},
+                        {"vantage_s", p.map_update_s},
+                        {"octomap_s", p.map_update_octomap_s},
+                        {"ratio", p.map_update_octomap_s / p.map_update_s},
+                        {"same_map", p.same_map}}},
+                      {"view",
+                       {{"views", p.views},
+                        {"vantage_s", p.s_per_view},
+                        {"octomap_views", p.reference_views},
+                        {"octomap_s", p.octomap_s_per_view},
+                        {"ratio", p.octomap_s_per_view / p.s_per_view},
+                        {"rays", p.rays_per_view},
+                        {"voxel_steps", p.voxel_steps_per_view},
+                        {"ns_per_voxel_step", 1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view)},
+                        {"max_rel_diff", p.max_rel_diff}}},
+                      {"memory_mib", {{"snapshot", p.snapshot_mib}, {"octree", p.octree_mib}}},
+                      {"snapshot_cells", p.snapshot_cells}});
+  return nlohmann::json{{"threads", r.threads}, {"points", points}, {"peak_rss_mib", r.peak_rss_mib}}.dump(2);
+}
+
+std::string toText(const BenchScaleResult& r) {
+  std::string out = "scale: a box target (w x w/2 x w) on a floor, 24 views on a circle of radius w + 1 m, " +
+                    std::to_string(r.threads) + " thread(s); OctoMap's way beside each point\n";
+  out +=
+      "  varies      res     target  rays       | map update: Vantage  OctoMap  ratio same | per view: Vantage   "
+      "OctoMap   ratio  voxel steps  ns/step | snapshot MiB  octree MiB\n";
+  char buf[512];
+  for (const ScalePoint& p : r.points) {
+    std::snprintf(buf, sizeof buf,
+                  "  %-10s  %5.3f m %5.1f m  %3d x %-3d  | %9.3f s %7.3f s %5.1fx  %-4s | %9.3f ms %8.2f ms %6.0fx "
+                  "%11.0f %8.1f | "
+                  "%12.1f %11.1f\n",
+                  p.varies.c_str(), p.resolution_m, p.target_m, p.rays_w, p.rays_h, p.map_update_s,
+                  p.map_update_octomap_s, p.map_update_octomap_s / p.map_update_s, p.same_map ? "yes" : "NO",
+                  1e3 * p.s_per_view, 1e3 * p.octomap_s_per_view, p.octomap_s_per_view / p.s_per_view,
+                  p.voxel_steps_per_view, 1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view), p.snapshot_mib,
+                  p.octree_mib);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "  process peak resident memory: %.0f MiB\n", r.peak_rss_mib);
+  return out + buf;
 }
 
 std::string toJson(const BenchEvalResult& r) {

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 #include <set>
 
+#include "vantage/distance_transform.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/world_model.hpp"
 
@@ -94,4 +96,31 @@ TEST(OccupancyGrid, ClipRayToBox) {
   EXPECT_FALSE(clipRayToBox(box, {0, 0, 0}, {-1, 0, 0}, 0, 10, t0, t1));
   EXPECT_FALSE(clipRayToBox(box, {0, 0, 0}, {1, 0, 0}, 0, 0.5, t0, t1));  // too short
   EXPECT_FALSE(clipRayToBox(box, {0, 2, 0}, {1, 0, 0}, 0, 10, t0, t1));   // parallel, outside
+}
+
+// Every cell's squared distance to the nearest obstacle against a brute-force search, and the
+// same floats whether the lines are split over one thread or several.
+TEST(DistanceTransform, IsTheBruteForceSquaredDistanceAtAnyThreadCount) {
+  const int nx = 23, ny = 17, nz = 11;
+  std::vector<float> grid(std::size_t(nx) * ny * nz, kNoObstacle);
+  std::mt19937 rng(5);
+  std::vector<std::array<int, 3>> obstacles;
+  for (int i = 0; i < 9; ++i) {
+    const std::array<int, 3> c{int(rng() % nx), int(rng() % ny), int(rng() % nz)};
+    obstacles.push_back(c);
+    grid[(std::size_t(c[2]) * ny + c[1]) * nx + c[0]] = 0.f;
+  }
+  std::vector<float> serial = grid, threaded = grid;
+  squaredDistanceTransform(serial, nx, ny, nz, 1);
+  squaredDistanceTransform(threaded, nx, ny, nz, 3);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        int best = 1 << 30;
+        for (const auto& o : obstacles)
+          best = std::min(best, (x - o[0]) * (x - o[0]) + (y - o[1]) * (y - o[1]) + (z - o[2]) * (z - o[2]));
+        const std::size_t i = (std::size_t(z) * ny + y) * nx + x;
+        ASSERT_EQ(serial[i], float(best)) << x << " " << y << " " << z;
+        ASSERT_EQ(threaded[i], serial[i]);
+      }
 }

@@ -131,6 +131,20 @@ TEST(DepthCamera, PlaneAtKnownDistance) {
   EXPECT_TRUE(DepthCamera(far, cam, none, 8).capture(view.T_world_camera(), rng).empty());
 }
 
+// The rays are cast on threads and the noise drawn after them in pixel order: a noisy capture
+// from the same generator state is the same cloud on one thread or several.
+TEST(DepthCamera, SameNoisyCloudAtAnyThreadCount) {
+  const Scene s = makeBuiltinScene("thesis_validation");
+  const View view({0.6, 0.0, 1.2}, M_PI, 0.5);
+  std::mt19937_64 a(11), b(11);
+  const auto one = DepthCamera(s, CameraModel::primesense(), DepthNoise{}, 4, 1).capture(view.T_world_camera(), a);
+  const auto three = DepthCamera(s, CameraModel::primesense(), DepthNoise{}, 4, 3).capture(view.T_world_camera(), b);
+  ASSERT_GT(one.size(), 1000u);
+  ASSERT_EQ(one.size(), three.size());
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], three[i]) << i;
+  EXPECT_EQ(a(), b());  // as many draws
+}
+
 TEST(Evaluation, CoverageAndChamferOfKnownSets) {
   const Mesh plane = makeBox({1, 1, 0.001});
   const auto gt = sampleSurface(plane, 5000, 1);

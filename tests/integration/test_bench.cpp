@@ -65,3 +65,36 @@ TEST(Bench, MissionReportsEveryStageAndTheSameNumbersEachRun) {
   EXPECT_GT(j["model_chamfer_m"].get<double>(), 0.0);
   EXPECT_LT(j["model_chamfer_m"].get<double>(), 0.1);
 }
+
+// Five scale points, each beside OctoMap's way: the same map, the same scores, four times the
+// rays at half the pixel step, a snapshot that holds the views, and the memory the report gives
+// is the snapshot's cells at two floats each.
+TEST(Bench, ScaleReportsEveryPointBesideOctoMap) {
+  const auto [out, status] =
+      runCli("bench scale --json --resolutions 0.05 --targets 0.3 2 --ray-steps 10 5 --reference-views 2");
+  ASSERT_EQ(status, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  const auto& p = j["points"];
+  ASSERT_EQ(p.size(), 5u);
+  const char* varies[] = {"resolution", "target", "target", "rays", "rays"};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p[i]["varies"], varies[i]);
+    EXPECT_TRUE(p[i]["map_update"]["same_map"].get<bool>()) << i;
+    EXPECT_GT(p[i]["map_update"]["points"].get<int>(), 100000) << i;
+    EXPECT_LT(p[i]["view"]["max_rel_diff"].get<double>(), 1e-3) << i;
+    EXPECT_EQ(p[i]["view"]["octomap_views"], 2);
+    EXPECT_GT(p[i]["view"]["ratio"].get<double>(), 0) << i;
+    const double cells = p[i]["snapshot_cells"].get<double>();
+    EXPECT_DOUBLE_EQ(p[i]["memory_mib"]["snapshot"].get<double>(), cells * 8 / (1 << 20)) << i;
+  }
+  EXPECT_EQ(p[3]["rays"], nlohmann::json::array({64, 48}));
+  EXPECT_EQ(p[4]["rays"], nlohmann::json::array({128, 96}));
+  const double more_rays = p[4]["view"]["rays"].get<double>() / p[3]["view"]["rays"].get<double>();
+  EXPECT_GT(more_rays, 3.5);
+  EXPECT_LT(more_rays, 4.5);
+  // The snapshot holds the ring of views (radius w + 1 m) and the target's height, each with the
+  // 0.5 m margin either side: at least (2 (w + 1) + 1) / 0.05 cells across, (w + 1) / 0.05 high.
+  EXPECT_GE(p[1]["snapshot_cells"].get<double>(), 72.0 * 72.0 * 26.0);    // w = 0.3 m
+  EXPECT_GE(p[2]["snapshot_cells"].get<double>(), 140.0 * 140.0 * 60.0);  // w = 2 m
+  EXPECT_GT(j["peak_rss_mib"].get<double>(), 0);
+}

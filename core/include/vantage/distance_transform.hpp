@@ -10,7 +10,8 @@ constexpr float kNoObstacle = 1e12f;
 
 /// In place: `grid` (x fastest, then y, then z; nx * ny * nz cells) holds 0 at obstacle cells
 /// and kNoObstacle elsewhere; afterwards each cell holds its squared distance, in cells, to the
-/// nearest obstacle cell (centre to centre), or about kNoObstacle when there is none.
-void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz);
+/// nearest obstacle cell (centre to centre), or about kNoObstacle when there is none. The same
+/// result at any thread count.
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads = 1);
 
 }  // namespace vantage

@@ -28,7 +28,7 @@ double surfaceCoverage(const std::vector<Eigen::Vector3f>& ground_truth, const s
 /// `covered` (one flag per sample, sized on first use); returns how many are marked in all.
 /// Coverage of clouds that come in batches, without keeping the earlier batches.
 std::size_t markCovered(const std::vector<Eigen::Vector3f>& ground_truth, const std::vector<Eigen::Vector3f>& points,
-                        double radius_m, std::vector<char>& covered);
+                        double radius_m, std::vector<char>& covered, int threads = 1);
 /// Precision, recall and F-score of points against a true surface at one distance threshold, as
 /// reconstruction benchmarks report them (Knapitsch et al. 2017, "Tanks and Temples"): precision is
 /// the share of points within the threshold of the surface, recall the share of the surface
@@ -44,7 +44,9 @@ struct FScore {
 /// top is true surface too); recall counts the `surface_samples` (the target's) a point came near.
 class FScoreAccumulator {
  public:
-  FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples, double threshold_m);
+  /// `threads` workers measure a batch; the figures are the same at any count.
+  FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples, double threshold_m,
+                    int threads = 1);
   void add(const std::vector<Eigen::Vector3f>& points);
   FScore result() const;
   double thresholdM() const { return threshold_m_; }
@@ -53,9 +55,15 @@ class FScoreAccumulator {
   const sim::Scene* scene_;
   const std::vector<Eigen::Vector3f>* samples_;
   double threshold_m_;
+  int threads_;
   std::size_t points_ = 0, precise_ = 0, recalled_ = 0;
   std::vector<char> covered_;
 };
+
+/// Mean distance from each point of `from` to its nearest point of `to` (0 if either is empty);
+/// the same at any thread count.
+double meanNearestDistance(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,
+                           int threads = 1);
 
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& ground_truth,
                                     const std::vector<Eigen::Vector3f>& model, double radius_m);

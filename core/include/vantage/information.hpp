@@ -113,7 +113,7 @@ class RayCastingScorer : public Scorer {
   }
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
-    const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views);
+    const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views, ctx_->threads());
     if (caster_.generation() != prepared_) {
       self().prepare(grid);
       prepared_ = caster_.generation();

@@ -34,7 +34,7 @@ class OccupancyGrid {
   /// Per cell, the distance in cells (centre to centre) to the nearest cell with P > `occupied`,
   /// for empty-space skipping; computed by computeClearance(), empty before.
   const std::vector<float>& clearance() const { return clearance_; }
-  void computeClearance(float occupied);
+  void computeClearance(float occupied, int threads = 1);
   /// Index of the cell containing `p`, clamped into the grid.
   std::size_t cellIndexAt(const Eigen::Vector3d& p) const {
     int c[3];

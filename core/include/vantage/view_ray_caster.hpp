@@ -89,7 +89,7 @@ class ViewRayCaster {
   void checkSnapshotBudget(double resolution_m, const Box3d& reach) const;
 
   /// The snapshot for `views` on `map`: rebuilt when the map changed or the views reach outside it.
-  const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views);
+  const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views, int threads = 1);
 
   Engine engine() const { return engine_; }
   /// Incremented whenever snapshot() rebuilds its grid: side data derived from it (a distance
@@ -127,7 +127,7 @@ template <class Kernel>
 void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores,
                                int threads, const Kernel& kernel) {
   if (engine_ == Engine::Reference) {
-    snapshot(map, views);  // the reference reads OctoMap; the grid only names cells for kernels
+    snapshot(map, views, threads);  // the reference reads OctoMap; the grid only names cells for kernels
     parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
       RayCastStats st;
       for (std::size_t i = b; i < e; ++i) scores[i] = scoreViewReference(map, views[i], kernel, &st);
@@ -135,7 +135,7 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
     });
     return;
   }
-  const OccupancyGrid& grid = snapshot(map, views);
+  const OccupancyGrid& grid = snapshot(map, views, threads);
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
     RayCastStats st;
     for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(grid, views[i], kernel, &st);

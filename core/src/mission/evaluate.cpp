@@ -9,13 +9,15 @@ double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.
 }  // namespace
 
 // The strict thresholds (5 and 10 mm) are those of reconstruction benchmarks at this object size.
-GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m)
+GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m,
+                                             int threads)
     : scene_(scene),
       near_target_(target.box()),
       resolution_m_(resolution_m),
+      threads_(threads),
       samples_(sampleSurface(scene.targetMesh(), 20000, 12345)),
-      views_5mm_(scene, samples_, 0.005),
-      views_10mm_(scene, samples_, 0.010) {
+      views_5mm_(scene, samples_, 0.005, threads),
+      views_10mm_(scene, samples_, 0.010, threads) {
   near_target_.extend(near_target_.min() - Eigen::Vector3d::Constant(2 * resolution_m));
   near_target_.extend(near_target_.max() + Eigen::Vector3d::Constant(2 * resolution_m));
 }
@@ -38,7 +40,7 @@ void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, co
     all.insert(all.end(), near.begin(), near.end());
     if (captures[k].kind == CaptureKind::Main) main.insert(main.end(), near.begin(), near.end());
   }
-  row.lenient_coverage = shareOfSamples(markCovered(samples_, all, resolution_m_, covered_));
+  row.lenient_coverage = shareOfSamples(markCovered(samples_, all, resolution_m_, covered_, threads_));
   views_5mm_.add(main);
   views_10mm_.add(main);
   row.views_5mm = views_5mm_.result();
@@ -51,7 +53,7 @@ void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* mod
   s.views_10mm = views_10mm_.result();
   if (!model || model->empty()) return;
   const std::vector<Eigen::Vector3f> near = nearTarget(*model);
-  FScoreAccumulator m5(scene_, samples_, 0.005), m10(scene_, samples_, 0.010);
+  FScoreAccumulator m5(scene_, samples_, 0.005, threads_), m10(scene_, samples_, 0.010, threads_);
   m5.add(near);
   m10.add(near);
   s.model_5mm = m5.result();
@@ -62,10 +64,8 @@ void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* mod
   std::vector<Eigen::Vector3f> surface;
   for (const auto& p : sampleSurface(all, 400000, 54321))
     if (near_target_.contains(p.cast<double>())) surface.push_back(p);
-  const SurfaceMetrics completeness = compareToGroundTruth(samples_, *model, resolution_m_);
-  const SurfaceMetrics accuracy = compareToGroundTruth(surface, *model, resolution_m_);
-  s.model_accuracy_m = accuracy.accuracy_m;
-  s.model_completeness_m = completeness.completeness_m;
+  s.model_accuracy_m = meanNearestDistance(*model, surface, threads_);
+  s.model_completeness_m = meanNearestDistance(samples_, *model, threads_);
   s.model_chamfer_m = 0.5 * (*s.model_accuracy_m + *s.model_completeness_m);
 }
 

@@ -133,7 +133,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     else if (world.scene->targetMesh().triangles.empty())
       sum.no_ground_truth = "the scene has no target object";
     else
-      gt.emplace(*world.scene, world.target, map.resolution());
+      gt.emplace(*world.scene, world.target, map.resolution(), ctx.threads());
     IterationRecord metrics;  // the ground-truth figures after the last flown step
     if (gt) metrics.lenient_coverage = 0.0, metrics.views_5mm = metrics.views_10mm = FScore{};
 

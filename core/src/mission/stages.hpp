@@ -67,7 +67,7 @@ PlanResult planWithFallback(Roles& roles, const PlanningContext& context, const 
 /// Stage 4 (evaluate.cpp): metrics against the ground truth. Coverage accumulates as clouds come.
 class GroundTruthEvaluation {
  public:
-  GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m);
+  GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m, int threads);
   // The accumulators point at samples_: a copy would point at the original's.
   GroundTruthEvaluation(const GroundTruthEvaluation&) = delete;
   GroundTruthEvaluation& operator=(const GroundTruthEvaluation&) = delete;
@@ -86,6 +86,7 @@ class GroundTruthEvaluation {
   const sim::Scene& scene_;
   Box3d near_target_;
   double resolution_m_;
+  int threads_;
   std::vector<Eigen::Vector3f> samples_;
   std::vector<char> covered_;  // per sample: a point of any cloud came within one voxel
   FScoreAccumulator views_5mm_, views_10mm_;

@@ -1,11 +1,13 @@
 #include "vantage/sim/depth_camera.hpp"
 
+#include "vantage/parallel.hpp"
 #include "vantage/sim/scene.hpp"
 
 namespace vantage::sim {
 
-DepthCamera::DepthCamera(const Scene& scene, const CameraModel& camera, const DepthNoise& noise, int pixel_step)
-    : scene_(scene), camera_(camera), noise_(noise), step_(std::max(1, pixel_step)) {
+DepthCamera::DepthCamera(const Scene& scene, const CameraModel& camera, const DepthNoise& noise, int pixel_step,
+                         int threads)
+    : scene_(scene), camera_(camera), noise_(noise), step_(std::max(1, pixel_step)), threads_(std::max(1, threads)) {
   scene_.build();
 }
 
@@ -14,17 +16,24 @@ std::vector<float> DepthCamera::depthImage(const Pose& T, std::mt19937_64* rng) 
   std::vector<float> depth(static_cast<std::size_t>(w) * h, 0.f);
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d o = T.translation();
+  // The rays on the threads, the noise after them in pixel order: the same draws at any count.
+  std::vector<double> hit(depth.size());
+  parallelFor(std::size_t(h), threads_, [&](std::size_t r0, std::size_t r1) {
+    for (int r = int(r0); r < int(r1); ++r)
+      for (int c = 0; c < w; ++c) {
+        // A camera-frame ray with z = 1: the hit distance along it is the depth.
+        const Eigen::Vector3d ray = camera_.pixelRay((c + 0.5) * step_, (r + 0.5) * step_);
+        hit[static_cast<std::size_t>(r) * w + c] = scene_.intersect(o, R * ray, camera_.far_m);
+      }
+  });
   std::normal_distribution<double> gauss(0.0, 1.0);
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) {
-      // A camera-frame ray with z = 1: the hit distance along it is the depth.
-      const Eigen::Vector3d ray = camera_.pixelRay((c + 0.5) * step_, (r + 0.5) * step_);
-      const double z = scene_.intersect(o, R * ray, camera_.far_m);
-      if (z < camera_.near_m || z > camera_.far_m) continue;
-      double zn = z;
-      if (rng && noise_.enabled) zn += noise_.sigma(z) * gauss(*rng);
-      depth[static_cast<std::size_t>(r) * w + c] = static_cast<float>(zn);
-    }
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const double z = hit[i];
+    if (z < camera_.near_m || z > camera_.far_m) continue;
+    double zn = z;
+    if (rng && noise_.enabled) zn += noise_.sigma(z) * gauss(*rng);
+    depth[i] = static_cast<float>(zn);
+  }
   return depth;
 }
 

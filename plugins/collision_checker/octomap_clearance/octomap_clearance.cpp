@@ -112,7 +112,7 @@ class OctomapClearance : public CollisionChecker {
             for (long x = c0[0]; x < c1[0]; ++x) dist2_[(std::size_t(z) * n_[1] + y) * n_[0] + x] = value;
       }
     }
-    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2]);
+    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2], ctx_->threads());
   }
 
   const PlanningContext* ctx_ = nullptr;

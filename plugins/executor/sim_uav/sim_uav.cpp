@@ -46,7 +46,7 @@ class SimUav : public Executor {
     noise.a_m = noise_a_m_;
     noise.b_per_m = noise_b_per_m_;
     noise.c_m = noise_c_m_;
-    camera_ = std::make_unique<sim::DepthCamera>(*scene, ctx.camera(), noise, pixel_step_);
+    camera_ = std::make_unique<sim::DepthCamera>(*scene, ctx.camera(), noise, pixel_step_, ctx.threads());
     rng_ = ctx.rng(*this);
     estimated_ = truth_ = ctx.uav().start;
   }

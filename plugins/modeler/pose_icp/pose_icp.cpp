@@ -15,6 +15,7 @@
 
 #include "vantage/context.hpp"
 #include "vantage/io.hpp"
+#include "vantage/parallel.hpp"
 #include "vantage/progress.hpp"
 #include "vantage/roles/modeler.hpp"
 #include "vantage/version.hpp"
@@ -92,6 +93,49 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
   Adaptor adaptor_;
   std::unique_ptr<Index> index_;
 };
+
+using Gicp = pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
+constexpr double kGicpEpsilon = 0.001;  // PCL's default, which Gicp is left at
+
+// GICP's per-point covariance (PCL's computeCovariances, gicp.hpp, with the same arithmetic:
+// float products summed in double, the two largest singular values set to 1 and the smallest to
+// epsilon). Each point's is independent of the others', so they are computed on the mission's
+// threads and come out the same at any thread count.
+Gicp::MatricesVectorPtr gicpCovariances(const Cloud& cloud, const NanoflannSearch& tree, int k, double epsilon,
+                                        int threads) {
+  auto out = std::make_shared<Gicp::MatricesVector>(cloud.size());
+  parallelFor(cloud.size(), threads, [&](std::size_t begin, std::size_t end) {
+    pcl::Indices nn;
+    std::vector<float> d2;
+    for (std::size_t i = begin; i < end; ++i) {
+      tree.nearestKSearch(cloud[i], k, nn, d2);
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (int j = 0; j < k; ++j) {
+        const pcl::PointXYZ& q = cloud[std::size_t(nn[std::size_t(j)])];
+        for (int a = 0; a < 3; ++a) {
+          mean[a] += q.data[a];
+          for (int b = 0; b <= a; ++b) cov(a, b) += q.data[a] * q.data[b];
+        }
+      }
+      mean /= double(k);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b <= a; ++b) {
+          cov(a, b) = cov(a, b) / double(k) - mean[a] * mean[b];
+          cov(b, a) = cov(a, b);
+        }
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU);
+      const Eigen::Matrix3d& U = svd.matrixU();
+      Eigen::Matrix3d& c = (*out)[i];
+      c.setZero();
+      for (int a = 0; a < 3; ++a) {
+        const Eigen::Vector3d col = U.col(a);
+        c += (a == 2 ? epsilon : 1.0) * col * col.transpose();
+      }
+    }
+  });
+  return out;
+}
 
 double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 
@@ -227,8 +271,17 @@ class PoseIcp : public Modeler {
       if (anchored && method_ != "none" && ds->size() >= 30 && model_ds->size() >= 30) {
         Cloud aligned;
         if (method_ == "gicp") {
-          pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+          Gicp icp;
           setup(icp, ds, model_ds);
+          // Both trees and covariances built here (on the threads); PCL would build them again.
+          auto source_tree = std::make_shared<NanoflannSearch>(), target_tree = std::make_shared<NanoflannSearch>();
+          source_tree->setInputCloud(ds);
+          target_tree->setInputCloud(model_ds);
+          icp.setSearchMethodSource(source_tree, true);
+          icp.setSearchMethodTarget(target_tree, true);
+          const int k = icp.getCorrespondenceRandomness();
+          icp.setSourceCovariances(gicpCovariances(*ds, *source_tree, k, kGicpEpsilon, ctx_->threads()));
+          icp.setTargetCovariances(gicpCovariances(*model_ds, *target_tree, k, kGicpEpsilon, ctx_->threads()));
           icp.align(aligned);
           converged = icp.hasConverged();
           if (converged) correction = icp.getFinalTransformation();

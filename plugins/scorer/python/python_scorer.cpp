@@ -70,7 +70,7 @@ class PythonScorer : public RayCastingScorer<PythonScorer> {
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
     // The reference engine reads OctoMap; the snapshot then only names the cells.
-    const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views);
+    const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views, ctx_->threads());
     const std::size_t n = views.size();
     std::vector<std::vector<float>> p(n);
     std::vector<std::vector<std::int32_t>> ray(n);

@@ -22,7 +22,9 @@ struct DepthNoise {
 
 class DepthCamera {
  public:
-  DepthCamera(const Scene& scene, const CameraModel& camera, const DepthNoise& noise, int pixel_step = 1);
+  /// Rays are cast on `threads` workers; the images are the same at any count.
+  DepthCamera(const Scene& scene, const CameraModel& camera, const DepthNoise& noise, int pixel_step = 1,
+              int threads = 1);
   /// Points in the camera optical frame seen from the true pose; pixels whose true depth is
   /// outside [near, far] return nothing.
   std::vector<Eigen::Vector3f> capture(const Pose& T_world_camera_true, std::mt19937_64& rng) const;
@@ -34,6 +36,7 @@ class DepthCamera {
   CameraModel camera_;
   DepthNoise noise_;
   int step_;
+  int threads_;
 };
 
 }  // namespace vantage::sim

@@ -57,6 +57,44 @@ struct BenchMissionResult {
 };
 
 BenchMissionResult benchMission(const BenchMissionOptions& options, const vantage::PluginRegistry& registry);
+
+/// `vantage bench scale`: how view scoring and map updates grow with the map resolution, the
+/// target's size and the rays per view, each against OctoMap's way at the same point. The scene
+/// is a box target (w x w/2 x w) on a floor four times as wide (at least 4 m): w = 0.3 m a
+/// statue, 10 m a house facade in a 40 x 40 m scene; 24 views on a circle of radius w + 1 m.
+struct BenchScaleOptions {
+  std::vector<double> resolutions_m = {0.05, 0.025, 0.01};  ///< at target_m[0], ray_steps[0]
+  std::vector<double> targets_m = {0.3, 2.0, 10.0};         ///< at resolution 0.05 m, ray_steps[0]
+  std::vector<int> ray_steps = {10, 5, 2, 1};               ///< 640 x 480 / step rays; at 0.3 m, 0.025 m
+  int reference_views = 4;                                  ///< views OctoMap's way scores per point (it is slow)
+  int threads = 0;                                          ///< 0: all cores
+  std::uint64_t seed = 1;
+};
+
+struct ScalePoint {
+  std::string varies;  ///< "resolution", "target" or "rays"
+  double resolution_m = 0, target_m = 0;
+  int rays_w = 0, rays_h = 0;
+  std::size_t cloud_points = 0;
+  double map_update_s = 0, map_update_octomap_s = 0;
+  bool same_map = false;
+  std::size_t views = 0, reference_views = 0;
+  double s_per_view = 0, octomap_s_per_view = 0;
+  double rays_per_view = 0, voxel_steps_per_view = 0;  ///< fast engine
+  std::size_t snapshot_cells = 0;
+  double snapshot_mib = 0, octree_mib = 0;
+  double max_rel_diff = 0;  ///< fast vs reference scores
+};
+
+struct BenchScaleResult {
+  int threads = 0;
+  std::vector<ScalePoint> points;
+  double peak_rss_mib = 0;  ///< the process's, at the end
+};
+
+BenchScaleResult benchScale(const BenchScaleOptions& options);
+std::string toJson(const BenchScaleResult& r);
+std::string toText(const BenchScaleResult& r);
 std::string toJson(const BenchMissionResult& r);
 std::string toText(const BenchMissionResult& r);
 std::string toJson(const BenchEvalResult& r);
