@@ -2,7 +2,6 @@
 // refine with ICP (or GICP) against the model built so far, fuse, voxel-filter, remove outliers.
 #include <pcl/common/centroid.h>
 #include <pcl/filters/crop_box.h>
-#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -93,6 +92,39 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
   Adaptor adaptor_;
   std::unique_ptr<Index> index_;
 };
+
+// PCL's statistical outlier removal (statistical_outlier_removal.hpp, the same arithmetic: a
+// point's mean distance to its k nearest neighbours, dropped above the mean of those plus
+// `std_mul` standard deviations) on the nanoflann search and the threads. PCL's own builds a
+// FLANN tree, which opens an OpenMP region for each of the fused model's 125,000 queries (0.64 s
+// of the demo's model stage), and its filter does not let the search be replaced.
+Cloud::Ptr removeOutliers(const Cloud::Ptr& in, int k, double std_mul, int threads) {
+  NanoflannSearch tree;
+  tree.setInputCloud(in);
+  std::vector<float> mean_distance(in->size(), 0.f);
+  std::vector<char> valid(in->size(), 0);
+  parallelFor(in->size(), threads, [&](std::size_t begin, std::size_t end) {
+    pcl::Indices idx;
+    std::vector<float> d2;
+    for (std::size_t i = begin; i < end; ++i) {
+      const pcl::PointXYZ& p = (*in)[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      if (tree.nearestKSearch(p, k + 1, idx, d2) == 0) continue;
+      double sum = 0.0;
+      for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(double(d2[j]));  // [0]: the point itself
+      mean_distance[i] = float(sum / k);
+      valid[i] = 1;
+    }
+  });
+  double sum = 0, sq_sum = 0;
+  for (float d : mean_distance) sum += d, sq_sum += d * d;
+  const double n = double(std::count(valid.begin(), valid.end(), char(1)));
+  const double threshold = sum / n + std_mul * std::sqrt((sq_sum - sum * sum / n) / (n - 1));
+  Cloud::Ptr out(new Cloud);
+  for (std::size_t i = 0; i < in->size(); ++i)
+    if (mean_distance[i] <= threshold) out->push_back((*in)[i]);
+  return out;
+}
 
 using Gicp = pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
 constexpr double kGicpEpsilon = 0.001;  // PCL's default, which Gicp is left at
@@ -335,13 +367,7 @@ class PoseIcp : public Modeler {
     pcl::transformPointCloud(*model, *aligned_model, Eigen::Matrix4f(align.cast<float>()));
     Cloud::Ptr fused = crop(voxel(aligned_model, model_voxel_), ctx_->target().box());
     if (outlier_k_ > 0 && int(fused->size()) > outlier_k_) {
-      Cloud::Ptr clean(new Cloud);
-      pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-      sor.setInputCloud(fused);
-      sor.setMeanK(outlier_k_);
-      sor.setStddevMulThresh(outlier_std_);
-      sor.filter(*clean);
-      fused = clean;
+      fused = removeOutliers(fused, outlier_k_, outlier_std_, ctx_->threads());
     }
     res.points_world.reserve(fused->size());
     for (const auto& p : *fused) res.points_world.emplace_back(p.x, p.y, p.z);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numeric>
+#include <random>
 
 #include "test_support.hpp"
 #include "vantage/roles/executor.hpp"
@@ -104,4 +105,45 @@ TEST(PoseIcp, DoesNotWorsenMotionCapturePosesWhenToldTheirErrorModel) {
   EXPECT_LE(mean(m, c, true, true), 1.05 * mean(m, c, false, true));
   EXPECT_GT(mean(blind, c, true, true), mean(m, c, true, true))
       << "the error model is what keeps ICP from spinning the cylinder";
+}
+
+// 200 stray points inside the target volume, each at least 4 cm off every surface and far from
+// the others, added to a clean cloud: without the statistical outlier filter the model keeps all
+// 200 (one per 3 mm voxel), with it none, and the surface points stay.
+TEST(PoseIcp, TheOutlierFilterRemovesStrayPointsAndKeepsTheSurface) {
+  CylinderWorld s;
+  auto ex = test::makeExecutor(s.ctx, "sim_uav", &s.scene,
+                               "{positioning: custom, position_sigma_m: 0.0, yaw_sigma_deg: 0.0, "
+                               "help_clouds: false, depth_noise: false, pixel_step: 2}");
+  Circle c = captureCircle(*ex, 1);
+  Capture& cap = c.captures[0];
+  const Box3d box = s.ctx.target().box();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3f> strays;
+  while (strays.size() < 200) {
+    const Eigen::Vector3d w = box.min() + (box.max() - box.min()).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    const Eigen::Vector3f p = w.cast<float>();
+    if (s.scene.distanceToSurface(p, 0.1) < 0.04) continue;
+    if (std::any_of(strays.begin(), strays.end(), [&](const Eigen::Vector3f& q) { return (q - p).norm() < 0.03f; }))
+      continue;
+    strays.push_back(p);
+    cap.points_camera.push_back((cap.T_world_camera_estimated.inverse() * w).cast<float>());
+  }
+  auto offSurface = [&](const ModelResult& m) {
+    std::size_t off = 0, on = 0;
+    for (const auto& p : m.points_world) (s.scene.distanceToSurface(p, 0.1) > 0.01 ? off : on) += 1;
+    return std::pair<std::size_t, std::size_t>{off, on};
+  };
+  const ModelResult raw =
+      test::makeModeler(s.ctx, "pose_icp", "{method: none, outlier_neighbours: 0}")->build(c.captures, "");
+  const ModelResult clean = test::makeModeler(s.ctx, "pose_icp", "{method: none}")->build(c.captures, "");
+  ASSERT_EQ(raw.status, ModelStatus::Success) << raw.message;
+  ASSERT_EQ(clean.status, ModelStatus::Success) << clean.message;
+  const auto [raw_off, raw_on] = offSurface(raw);
+  const auto [clean_off, clean_on] = offSurface(clean);
+  EXPECT_EQ(raw_off, 200u);
+  EXPECT_EQ(clean_off, 0u);
+  EXPECT_GT(raw_on, 1000u);
+  EXPECT_GE(double(clean_on), 0.97 * double(raw_on));
 }
