@@ -66,15 +66,15 @@ std::vector<Eigen::Vector3f> pointsNear(const std::vector<Eigen::Vector3f>& near
   };
   std::vector<char> mark(std::size_t(n[0] * n[1] * n[2]), 0);
   for (const auto& p : near) {
-    long c[3];
-    index(p, c);
+    long c[3] = {0, 0, 0};
+    if (!index(p, c)) continue;  // cannot happen: the grid spans `near` with a cell to spare
     for (long z = c[2] - 1; z <= c[2] + 1; ++z)
       for (long y = c[1] - 1; y <= c[1] + 1; ++y)
         for (long x = c[0] - 1; x <= c[0] + 1; ++x) mark[std::size_t((z * n[1] + y) * n[0] + x)] = 1;
   }
   std::vector<Eigen::Vector3f> kept;
   for (const auto& p : pts) {
-    long c[3];
+    long c[3] = {0, 0, 0};
     if (index(p, c) && mark[std::size_t((c[2] * n[1] + c[1]) * n[0] + c[0])]) kept.push_back(p);
   }
   return kept;

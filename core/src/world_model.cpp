@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "vantage/distance_transform.hpp"
 #include "vantage/errors.hpp"
@@ -39,11 +40,12 @@ WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
 namespace {
 
 // The cells of a cloud's update as bits over the key box of its rays: every cell a ray visits
-// lies in the key box of its two ends. Marking a bit costs a fraction of a hash-set insert
+// lies in the key box of its two ends (grown by a cell for the DDA's rounding; a key outside it
+// is refused and kept apart by the caller). Marking a bit costs a fraction of a hash-set insert
 // (which was most of an update), and the same set of cells comes out.
 class KeyBitmap {
  public:
-  static constexpr std::uint64_t kMaxCells = std::uint64_t(1) << 30;  // 128 MiB a bitmap
+  static constexpr std::uint64_t kMaxCells = std::uint64_t(1) << 28;  // 32 MiB a bitmap
 
   KeyBitmap(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) {
     for (int a = 0; a < 3; ++a) {
@@ -53,9 +55,12 @@ class KeyBitmap {
   }
   std::uint64_t cells() const { return n_[0] * n_[1] * n_[2]; }
   void allocate() { bits_.assign((cells() + 63) / 64, 0); }
-  void set(const octomap::OcTreeKey& k) {
+  bool set(const octomap::OcTreeKey& k) {
+    for (int a = 0; a < 3; ++a)
+      if (k[a] < lo_[a] || k[a] - lo_[a] >= n_[a]) return false;
     const std::uint64_t i = index(k);
     bits_[i >> 6] |= std::uint64_t(1) << (i & 63);
+    return true;
   }
   void merge(const KeyBitmap& o) {
     for (std::size_t w = 0; w < bits_.size(); ++w) bits_[w] |= o.bits_[w];
@@ -104,11 +109,16 @@ void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const E
   extend(o);
   for (const auto& q : points) extend(rayEnd(octomap::point3d(q.x(), q.y(), q.z())));
   if (lo[0] > hi[0]) lo = hi;  // nothing inside the map: an empty update
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > 0) --lo[a];
+    if (hi[a] < std::numeric_limits<octomap::key_type>::max()) ++hi[a];
+  }
   KeyBitmap free_cells(lo, hi), occupied_cells(lo, hi);
   const bool dense = free_cells.cells() <= KeyBitmap::kMaxCells;
   const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(threads, points.size() / 4096 + 1));
   std::vector<KeyBitmap> free_bits(workers, free_cells), occupied_bits(workers, occupied_cells);
-  std::vector<octomap::KeySet> free_sets(workers), occupied_sets(workers);  // when not dense
+  // Hash sets when not dense; with a bitmap, free keys a ray's rounding put outside its box.
+  std::vector<octomap::KeySet> free_sets(workers), occupied_sets(workers);
   const std::size_t chunk = (points.size() + workers - 1) / workers;
   parallelFor(workers, int(workers), [&](std::size_t w0, std::size_t w1) {
     for (std::size_t w = w0; w < w1; ++w) {
@@ -118,37 +128,36 @@ void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const E
         const octomap::point3d p(points[i].x(), points[i].y(), points[i].z());
         const bool hit = inRange(p);
         if (tree_->computeRayKeys(o, hit ? p : rayEnd(p), ray)) {
-          if (dense)
-            for (const auto& k : ray) free_bits[w].set(k);
-          else
+          if (dense) {
+            for (const auto& k : ray)
+              if (!free_bits[w].set(k)) free_sets[w].insert(k);
+          } else {
             free_sets[w].insert(ray.begin(), ray.end());
+          }
         }
         octomap::OcTreeKey key;
         if (hit && tree_->coordToKeyChecked(p, key)) {
-          if (dense)
-            occupied_bits[w].set(key);
-          else
-            occupied_sets[w].insert(key);
+          if (!dense || !occupied_bits[w].set(key)) occupied_sets[w].insert(key);
         }
       }
     }
   });
   auto update = [&](const octomap::OcTreeKey& k, bool occupied) { tree_->updateNode(k, occupied, /*lazy_eval=*/true); };
+  // Occupied wins, as in OctoMap. A key is in the bitmaps or in the sets, never both.
+  for (std::size_t w = 1; w < workers; ++w) {
+    free_sets[0].insert(free_sets[w].begin(), free_sets[w].end());
+    occupied_sets[0].insert(occupied_sets[w].begin(), occupied_sets[w].end());
+  }
+  for (const auto& k : occupied_sets[0]) free_sets[0].erase(k);
   if (dense) {
     for (std::size_t w = 1; w < workers; ++w)
       free_bits[0].merge(free_bits[w]), occupied_bits[0].merge(occupied_bits[w]);
-    free_bits[0].clear(occupied_bits[0]);  // occupied wins, as in OctoMap
+    free_bits[0].clear(occupied_bits[0]);
     free_bits[0].forEach([&](const octomap::OcTreeKey& k) { update(k, false); });
-    occupied_bits[0].forEach([&](const octomap::OcTreeKey& k) { update(k, true); });
-  } else {
-    for (std::size_t w = 1; w < workers; ++w) {
-      free_sets[0].insert(free_sets[w].begin(), free_sets[w].end());
-      occupied_sets[0].insert(occupied_sets[w].begin(), occupied_sets[w].end());
-    }
-    for (const auto& k : occupied_sets[0]) free_sets[0].erase(k);
-    for (const auto& k : free_sets[0]) update(k, false);
-    for (const auto& k : occupied_sets[0]) update(k, true);
   }
+  for (const auto& k : free_sets[0]) update(k, false);
+  if (dense) occupied_bits[0].forEach([&](const octomap::OcTreeKey& k) { update(k, true); });
+  for (const auto& k : occupied_sets[0]) update(k, true);
   tree_->updateInnerOccupancy();
   tree_->prune();
   ++revision_;

@@ -151,4 +151,18 @@ TEST(WorldModel, ParallelInsertionEqualsOctoMap) {
   compare(fast, reference);
   compare(reference, fast);
   EXPECT_GT(compared, 10000u);
+  // At 2 mm a cloud's rays span more cells than the update's bitmaps take (2^28): the hash-set
+  // path, on every 400th point, must build OctoMap's map too.
+  std::vector<Eigen::Vector3f> sparse;
+  for (std::size_t i = 0; i < cloud.size(); i += 400) sparse.push_back(cloud[i]);
+  o.resolution_m = 0.002;
+  WorldModel fine(o), fine_reference(o);
+  fine.insertCloud(sparse, view.position_m, 2);
+  fine_reference.insertCloudReference(sparse, view.position_m);
+  const Box3d span = fine.observedBounds();
+  EXPECT_GT(span.sizes().prod() / std::pow(0.002, 3), double(1 << 28));
+  compared = 0;
+  compare(fine, fine_reference);
+  compare(fine_reference, fine);
+  EXPECT_GT(compared, 500000u);  // 1,302,160 leaves each way when written
 }

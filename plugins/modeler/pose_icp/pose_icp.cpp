@@ -122,7 +122,7 @@ Cloud::Ptr removeOutliers(const Cloud::Ptr& in, int k, double std_mul, int threa
   const double threshold = sum / n + std_mul * std::sqrt((sq_sum - sum * sum / n) / (n - 1));
   Cloud::Ptr out(new Cloud);
   for (std::size_t i = 0; i < in->size(); ++i)
-    if (mean_distance[i] <= threshold) out->push_back((*in)[i]);
+    if (!(mean_distance[i] > threshold)) out->push_back((*in)[i]);  // as PCL: a NaN threshold keeps all
   return out;
 }
 
