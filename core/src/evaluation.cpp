@@ -50,7 +50,8 @@ std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries
 // every help cloud (most of the evaluation's time before).
 std::vector<Eigen::Vector3f> pointsNear(const std::vector<Eigen::Vector3f>& near,
                                         const std::vector<Eigen::Vector3f>& pts, double radius) {
-  if (near.empty() || pts.empty() || !(radius > 0)) return near.empty() ? std::vector<Eigen::Vector3f>{} : pts;
+  if (near.empty()) return {};
+  if (pts.empty() || !(radius > 0)) return pts;
   Eigen::Vector3f lo = near[0], hi = near[0];
   for (const auto& p : near) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double cell = radius * 1.01;

@@ -55,6 +55,28 @@ bool sameMap(const WorldModel& a, const WorldModel& b) {
   }
   return true;
 }
+
+// A cloud from `view` inserted into `map` (empty) and, OctoMap's way, into an empty map of the
+// same options: both times, and whether the two maps are the same leaf for leaf.
+struct MapUpdateTiming {
+  std::size_t points = 0;
+  double octomap_s = 0, vantage_s = 0;
+  bool same = false;
+};
+MapUpdateTiming timeMapUpdate(WorldModel& map, const std::vector<Eigen::Vector3f>& cloud, const View& view,
+                              int threads) {
+  MapUpdateTiming m;
+  m.points = cloud.size();
+  WorldModel reference(map.options());
+  auto t = Clock::now();
+  reference.insertCloudReference(cloud, view.position_m);
+  m.octomap_s = since(t);
+  t = Clock::now();
+  map.insertCloud(cloud, view.position_m, threads);
+  m.vantage_s = since(t);
+  m.same = sameMap(map, reference) && sameMap(reference, map);
+  return m;
+}
 }  // namespace
 
 BenchEvalResult benchEval(const BenchEvalOptions& opt) {
@@ -68,18 +90,15 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
   // The map after the first main cloud (640 x 480, from the first initial view), inserted both ways.
   MapOptions mo;
   mo.max_range_m = camera.far_m;
-  WorldModel map(mo), reference_map(mo);
+  WorldModel map(mo);
   std::mt19937_64 rng(opt.seed);
   const auto cloud = toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(initial[0].T_world_camera(), rng),
                              initial[0].T_world_camera());
-  r.cloud_points = cloud.size();
-  auto t = Clock::now();
-  reference_map.insertCloudReference(cloud, initial[0].position_m);
-  r.map_update_octomap_s = since(t);
-  t = Clock::now();
-  map.insertCloud(cloud, initial[0].position_m, r.threads);
-  r.map_update_s = since(t);
-  r.map_update_same = sameMap(map, reference_map) && sameMap(reference_map, map);
+  const MapUpdateTiming mu = timeMapUpdate(map, cloud, initial[0], r.threads);
+  r.cloud_points = mu.points;
+  r.map_update_octomap_s = mu.octomap_s;
+  r.map_update_s = mu.vantage_s;
+  r.map_update_same = mu.same;
 
   ViewRayCaster fast, reference;
   fast.configure(camera, 10, 0.8, target.box());
@@ -89,7 +108,7 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
   std::vector<double> s_fast(initial.size()), s_ref(initial.size());
   std::vector<View> one(1);
   std::vector<double> out(1);
-  t = Clock::now();
+  auto t = Clock::now();
   for (int k = 0; k < opt.single_view_repeats; ++k)
     for (const View& v : initial) {
       one[0] = v;
@@ -193,19 +212,16 @@ ScalePoint scalePoint(const std::string& varies, double res, double w, int step,
   MapOptions mo;
   mo.resolution_m = res;
   mo.max_range_m = s.camera.far_m;
-  WorldModel map(mo), reference_map(mo);
+  WorldModel map(mo);
   std::mt19937_64 rng(opt.seed);
   const View& first = s.views[0];
   const auto cloud = toWorld(sim::DepthCamera(s.scene, s.camera, {}, 1, threads).capture(first.T_world_camera(), rng),
                              first.T_world_camera());
-  p.cloud_points = cloud.size();
-  auto t = Clock::now();
-  reference_map.insertCloudReference(cloud, first.position_m);
-  p.map_update_octomap_s = since(t);
-  t = Clock::now();
-  map.insertCloud(cloud, first.position_m, threads);
-  p.map_update_s = since(t);
-  p.same_map = sameMap(map, reference_map) && sameMap(reference_map, map);
+  const MapUpdateTiming mu = timeMapUpdate(map, cloud, first, threads);
+  p.cloud_points = mu.points;
+  p.map_update_octomap_s = mu.octomap_s;
+  p.map_update_s = mu.vantage_s;
+  p.same_map = mu.same;
   p.octree_mib = double(map.octree().memoryUsage()) / (1 << 20);
 
   ViewRayCaster fast, reference;
@@ -217,7 +233,7 @@ ScalePoint scalePoint(const std::string& varies, double res, double w, int step,
   p.snapshot_cells = std::size_t(grid.nx()) * grid.ny() * grid.nz();
   p.snapshot_mib = double(p.snapshot_cells) * 2 * sizeof(float) / (1 << 20);
   fast.resetStats();
-  t = Clock::now();
+  auto t = Clock::now();
   fast.scoreBatch(map, s.views, scores, threads, gaussian());
   p.views = s.views.size();
   p.s_per_view = since(t) / double(p.views);
