@@ -51,7 +51,16 @@ struct TreeWalk {
     if (n.IsMap()) {
       std::map<std::string, YAML::Mark> seen;
       for (const auto& kv : n) {
-        const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+        // Every reader looks keys up by name; a key that is a collection or empty ('{a: 1}: 2',
+        // '? : 3') would reach them as a yaml-cpp conversion error (found by fuzz_sweep).
+        if (!kv.first.IsScalar())
+          throw ConfigError(at(source, kv.first.Mark()) + ": a key in '" + (path.empty() ? "(document)" : path) +
+                            "' is " +
+                            (kv.first.IsMap()        ? "a mapping"
+                             : kv.first.IsSequence() ? "a list"
+                                                     : "empty") +
+                            "; keys are plain names (quote it if it holds '{', '[' or ':')");
+        const std::string k = kv.first.Scalar();
         const std::string dotted = path.empty() ? k : path + "." + k;
         auto [it, fresh] = seen.emplace(k, kv.first.Mark());
         if (!fresh)

@@ -85,6 +85,20 @@ cases:
   expect: ["c.yaml:4:3: duplicate key 'scorer.sigma' (first given at line 2)"]
   means: a key appears twice inside a block
   fix: delete one of the two lines
+- name: config_key_is_a_mapping
+  files: {c.yaml: "seed: 1\n{a: 1}: 2\n"}
+  args: validate {dir}/c.yaml
+  exit: 2
+  expect: ["c.yaml:2:1: a key in '(document)' is a mapping; keys are plain names"]
+  means: a mapping or list written where a key belongs (YAML allows it; no Vantage file has such keys)
+  fix: write the key as a plain name, quoted if it holds '{', '[' or ':'
+- name: sweep_variant_key_is_a_mapping
+  files: {s.yaml: "base: c.yaml\nvariants:\n  - {!name:: {camera.far_m: 3.0}}\n"}
+  args: sweep {dir}/s.yaml --out {dir}/o
+  exit: 2
+  expect: ["s.yaml:3:6: a key in 'variants[0]' is a mapping; keys are plain names"]
+  means: a tag and a stray ':' turn a variant's key into a mapping (found by fuzz_sweep)
+  fix: "write the variant as {name: ..., set: {...}}"
 - name: config_alias_cycle
   files: {c.yaml: "seed: 1\nextra: &x [1, *x]\n"}
   args: validate {dir}/c.yaml
