@@ -82,6 +82,23 @@ std::vector<Eigen::Vector3f> pointsNear(const std::vector<Eigen::Vector3f>& near
 }
 }  // namespace
 
+bool isClosedSurface(const sim::Mesh& mesh) {
+  if (mesh.triangles.empty()) return false;
+  // Directed edges (a, b) as one 64-bit key each; closed means each appears once and so does (b, a).
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  const auto key = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return false;
+    for (int k = 0; k < 3; ++k) edges.push_back(key(t[k], t[(k + 1) % 3]));
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  for (const std::uint64_t e : edges)
+    if (!std::binary_search(edges.begin(), edges.end(), key(int(e & 0xffffffffu), int(e >> 32)))) return false;
+  return true;
+}
+
 std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t count, std::uint64_t seed) {
   std::vector<double> cum;
   std::vector<int> tri;

@@ -131,4 +131,19 @@ void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& pts) 
     for (const auto& p : pts) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
   });
 }
+
+void writeMeshPly(const std::string& path, const std::vector<Eigen::Vector3f>& vertices,
+                  const std::vector<Eigen::Vector3i>& triangles) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << "ply\nformat binary_little_endian 1.0\ncomment written by vantage\nelement vertex " << vertices.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << triangles.size()
+        << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const auto& p : vertices) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
+    const char three = 3;
+    for (const auto& t : triangles) {
+      out.write(&three, 1);
+      out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(int));
+    }
+  });
+}
 }  // namespace vantage

@@ -11,6 +11,19 @@
 using namespace vantage;
 namespace fs = std::filesystem;
 
+namespace {
+// A PLY file's header, through "end_header\n".
+std::string readHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string header, line;
+  while (std::getline(in, line)) {
+    header += line + "\n";
+    if (line == "end_header") break;
+  }
+  return header;
+}
+}  // namespace
+
 TEST(Io, AtomicWriteLeavesNothingHalfWritten) {
   const std::string dir = test::tempDir("io");
   const std::string path = dir + "/out.txt";
@@ -46,9 +59,36 @@ TEST(Io, PcdRoundTripKeepsPointsAndViewpoint) {
   ss << in.rdbuf();
   EXPECT_NE(ss.str().find("VIEWPOINT 0.5 0 1 1 0 0 0"), std::string::npos);
   writePly(dir + "/m.ply", pts);
-  std::ifstream ply(dir + "/m.ply", std::ios::binary);
-  std::string first;
-  std::getline(ply, first);
-  EXPECT_EQ(first, "ply");
-  EXPECT_EQ(fs::file_size(dir + "/m.ply"), fs::file_size(dir + "/m.ply"));
+  const std::string header = readHeader(dir + "/m.ply");
+  EXPECT_EQ(header.rfind("ply\n", 0), 0u);
+  EXPECT_NE(header.find("element vertex 2\n"), std::string::npos);
+  EXPECT_EQ(fs::file_size(dir + "/m.ply"), header.size() + 2 * 12);  // three floats a vertex
+}
+
+// A box's 8 vertices and 12 triangles: the header counts them, each triangle is a count byte
+// and three ints, and the bytes after the header read back as the vertices and indices.
+TEST(Io, MeshPlyHoldsVerticesAndTriangles) {
+  const std::string dir = test::tempDir("mesh_ply");
+  const std::vector<Eigen::Vector3f> v = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const std::vector<Eigen::Vector3i> t = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  writeMeshPly(dir + "/t.ply", v, t);
+  const std::string header = readHeader(dir + "/t.ply");
+  EXPECT_NE(header.find("element vertex 4\n"), std::string::npos);
+  EXPECT_NE(header.find("element face 4\nproperty list uchar int vertex_indices\n"), std::string::npos);
+  ASSERT_EQ(fs::file_size(dir + "/t.ply"), header.size() + 4 * 12 + 4 * 13);
+  std::ifstream in(dir + "/t.ply", std::ios::binary);
+  in.seekg(std::streamoff(header.size()));
+  Eigen::Vector3f p;
+  for (int i = 0; i < 4; ++i) {
+    in.read(reinterpret_cast<char*>(p.data()), 12);
+    EXPECT_EQ(p, v[std::size_t(i)]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    char n = 0;
+    Eigen::Vector3i f;
+    in.read(&n, 1);
+    in.read(reinterpret_cast<char*>(f.data()), 12);
+    EXPECT_EQ(n, 3);
+    EXPECT_EQ(f, t[std::size_t(i)]);
+  }
 }

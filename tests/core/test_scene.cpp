@@ -255,3 +255,24 @@ TEST(Scene, SceneFilesPlaceMeshesWithPoseAndScale) {
     EXPECT_NE(std::string(e.what()).find("exactly one object needs 'target: true' (found 2)"), std::string::npos);
   }
 }
+
+// A box is closed; without one triangle it has a border, with one flipped two edges run the same
+// way twice, and a triangle that repeats a vertex is degenerate.
+TEST(Mesh, ClosedSurfaceNeedsEveryEdgeOnceEachWay) {
+  const Mesh box = makeBox({1, 2, 3});
+  EXPECT_TRUE(isClosedSurface(box));
+  Mesh open = box;
+  open.triangles.pop_back();
+  EXPECT_FALSE(isClosedSurface(open));
+  Mesh flipped = box;
+  std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
+  EXPECT_FALSE(isClosedSurface(flipped));
+  Mesh degenerate = box;
+  degenerate.triangles.emplace_back(0, 0, 1);
+  EXPECT_FALSE(isClosedSurface(degenerate));
+  Mesh two = box;  // a second box sharing no vertex: still closed
+  Mesh other = transformed(box, Pose(Eigen::Translation3d(5, 0, 0)));
+  two.append(other);
+  EXPECT_TRUE(isClosedSurface(two));
+  EXPECT_FALSE(isClosedSurface(Mesh{}));
+}

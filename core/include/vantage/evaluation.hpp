@@ -14,6 +14,11 @@ class Scene;
 /// -0.99: the face an object rests on) are left out: no camera above the floor can see them.
 std::vector<Eigen::Vector3f> sampleSurface(const sim::Mesh& mesh, std::size_t count, std::uint64_t seed);
 
+/// Watertight and consistently oriented: every edge is traversed once in each direction, by two
+/// triangles (no border, no edge shared by three or more, no flipped neighbour), and no triangle
+/// repeats a vertex. An empty mesh is not closed.
+bool isClosedSurface(const sim::Mesh& mesh);
+
 struct SurfaceMetrics {
   double coverage = 0;        ///< share of ground-truth samples with a point within `radius`
   double accuracy_m = 0;      ///< mean distance model -> ground truth

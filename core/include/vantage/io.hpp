@@ -39,4 +39,7 @@ std::vector<Eigen::Vector3f> readPcd(const std::string& path);
 namespace vantage {
 /// Binary little-endian PLY with float x y z vertices (MeshLab, CloudCompare, PCL read it), atomically.
 void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points);
+/// The same with triangles (a "face" element of int vertex indices), atomically.
+void writeMeshPly(const std::string& path, const std::vector<Eigen::Vector3f>& vertices,
+                  const std::vector<Eigen::Vector3i>& triangles);
 }  // namespace vantage

@@ -88,6 +88,12 @@ struct MissionSummary {
   /// Means over the clouds whose true pose is known: the executor's estimate, and the modeller's.
   std::optional<double> prior_error_m, refined_error_m, prior_error_deg, refined_error_deg;
   std::optional<double> model_accuracy_m, model_completeness_m, model_chamfer_m;
+  /// The modeller's surface mesh, where it built one: F-scores, accuracy and completeness of its
+  /// area-uniform samples, whether it is closed (isClosedSurface), its triangles.
+  std::optional<FScore> mesh_5mm, mesh_10mm;
+  std::optional<double> mesh_accuracy_m, mesh_completeness_m;
+  std::optional<bool> mesh_closed;
+  std::optional<std::size_t> mesh_triangles;
   std::vector<std::pair<std::string, std::string>> plugins;  ///< role -> type
   std::vector<RegistrationRecord> registrations;
   std::vector<IterationRecord> iterations;

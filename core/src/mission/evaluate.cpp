@@ -47,7 +47,8 @@ void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, co
   row.views_10mm = views_10mm_.result();
 }
 
-void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* model, MissionSummary& s) const {
+void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* model, const sim::Mesh* mesh,
+                                         MissionSummary& s) const {
   s.lenient_coverage = shareOfSamples(std::size_t(std::count(covered_.begin(), covered_.end(), char(1))));
   s.views_5mm = views_5mm_.result();
   s.views_10mm = views_10mm_.result();
@@ -67,6 +68,18 @@ void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* mod
   s.model_accuracy_m = meanNearestDistance(*model, surface, threads_);
   s.model_completeness_m = meanNearestDistance(samples_, *model, threads_);
   s.model_chamfer_m = 0.5 * (*s.model_accuracy_m + *s.model_completeness_m);
+  if (!mesh) return;
+  // As many samples as the ground truth's per square metre would be more on a large mesh; 100,000
+  // put one every ~2 mm on a 0.3 m object, below the 5 mm threshold.
+  const std::vector<Eigen::Vector3f> on_mesh = sampleSurface(*mesh, 100000, 6789);
+  if (on_mesh.empty()) return;
+  FScoreAccumulator f5(scene_, samples_, 0.005, threads_), f10(scene_, samples_, 0.010, threads_);
+  f5.add(on_mesh);
+  f10.add(on_mesh);
+  s.mesh_5mm = f5.result();
+  s.mesh_10mm = f10.result();
+  s.mesh_accuracy_m = meanNearestDistance(on_mesh, surface, threads_);
+  s.mesh_completeness_m = meanNearestDistance(samples_, on_mesh, threads_);
 }
 
 std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, const std::vector<Capture>& captures,

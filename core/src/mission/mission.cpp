@@ -6,6 +6,7 @@
 
 #include "stages.hpp"
 #include "vantage/errors.hpp"
+#include "vantage/evaluation.hpp"
 #include "vantage/io.hpp"
 #include "vantage/parallel.hpp"
 
@@ -204,6 +205,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       t = Clock::now();
       model = roles.modeler->build(captures, dir);
       stage.add("model", seconds(t));
+      if (!model.mesh.triangles.empty()) {
+        sum.mesh_closed = isClosedSurface(model.mesh);
+        sum.mesh_triangles = model.mesh.triangles.size();
+      }
       sum.registrations = registrationRecords(model, captures, truth);
       meanPoseErrors(sum);
     } else {
@@ -212,7 +217,11 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     }
 
     t = Clock::now();
-    if (gt) gt->finalMetrics(model.status == ModelStatus::Success ? &model.points_world : nullptr, sum);
+    if (gt) {
+      const bool built = model.status == ModelStatus::Success;
+      gt->finalMetrics(built ? &model.points_world : nullptr,
+                       built && !model.mesh.triangles.empty() ? &model.mesh : nullptr, sum);
+    }
     stage.add("evaluate", seconds(t));
     sum.status = interrupted ? MissionStatus::Interrupted : MissionStatus::Success;
     if (sum.reason.empty()) sum.reason = "completed";

@@ -77,7 +77,8 @@ class GroundTruthEvaluation {
   void addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses, IterationRecord& row);
   /// The metrics after the last view, and the model's: accuracy, completeness, Chamfer distance
   /// and F-scores, into `summary`.
-  void finalMetrics(const std::vector<Eigen::Vector3f>* model, MissionSummary& summary) const;
+  /// `mesh`: the modeller's surface, measured the same way from area-uniform samples of it.
+  void finalMetrics(const std::vector<Eigen::Vector3f>* model, const sim::Mesh* mesh, MissionSummary& summary) const;
 
  private:
   std::vector<Eigen::Vector3f> nearTarget(const std::vector<Eigen::Vector3f>& points) const;

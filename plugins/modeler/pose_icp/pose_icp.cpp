@@ -7,10 +7,13 @@
 #include <pcl/point_types.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
+#include <pcl/surface/marching_cubes.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
+#include <unordered_map>
 
 #include "vantage/context.hpp"
 #include "vantage/io.hpp"
@@ -169,6 +172,173 @@ Gicp::MatricesVectorPtr gicpCovariances(const Cloud& cloud, const NanoflannSearc
   return out;
 }
 
+// A truncated signed distance field over the target box (Curless & Levoy's weighted average,
+// as KinectFusion fuses depth images). Away from every point a voxel is free where a ray crossed
+// it before its point, hidden where it lay only behind points (inside the object, or in its
+// shadow), and outside where no ray came (above the object, where only rays without a return
+// pass). Marching cubes of it, with hidden voxels inside and everything beyond the box outside,
+// is a closed surface: what no camera saw (the face the object stands on) is closed by the
+// boundary of the space they saw empty, as a visual hull would.
+class TsdfVolume {
+ public:
+  TsdfVolume(const Box3d& box, double voxel_m, double truncation_m)
+      : origin_(box.min().cast<float>()), voxel_(float(voxel_m)), trunc_(float(truncation_m)) {
+    for (int a = 0; a < 3; ++a) n_[a] = std::max(2, int(std::ceil(box.sizes()[a] / voxel_m)) + 1);
+    const std::size_t cells = std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]);
+    sum_um_.assign(cells, 0);
+    count_.assign(cells, 0);
+    free_.assign(cells, 0);
+  }
+
+  // Integer sums add up the same in any order: volumes filled on separate threads and merged
+  // give the field of one filled in sequence.
+  void merge(const TsdfVolume& other) {
+    for (std::size_t c = 0; c < sum_um_.size(); ++c) {
+      sum_um_[c] += other.sum_um_[c];
+      count_[c] += other.count_[c];
+      free_[c] |= other.free_[c];
+    }
+  }
+
+  // Samples each ray through the box, every voxel away from its point and every half voxel near
+  // it (a voxel met twice in a row counts once).
+  void integrate(const Cloud& points, const Eigen::Vector3f& eye) {
+    const float step = 0.5f * voxel_;
+    for (const auto& q : points) {
+      const Eigen::Vector3f p = q.getVector3fMap();
+      const Eigen::Vector3f d = p - eye;
+      const float length = d.norm();
+      if (!(length > 0)) continue;
+      const Eigen::Vector3f dir = d / length;
+      float t0 = 0, t1 = std::numeric_limits<float>::max();
+      if (!clip(eye, dir, t0, t1)) continue;
+      std::size_t last = std::size_t(-1);
+      for (float t = t0; t <= t1; t += (std::abs(length - t) > 2 * trunc_ ? voxel_ : step)) {
+        const Eigen::Vector3f x = eye + t * dir;
+        const std::size_t c = cellAt(x);
+        if (c == std::size_t(-1) || c == last) continue;
+        last = c;
+        const float sdf = length - t;
+        if (sdf > trunc_) {
+          free_[c] |= kFree;
+        } else if (sdf < -trunc_) {
+          free_[c] |= kHidden;
+        } else {
+          sum_um_[c] += std::int32_t(std::lround(std::max(sdf, -trunc_) * 1e6f));
+          ++count_[c];
+        }
+      }
+    }
+  }
+
+  // The field at grid point (i, j, k): positive outside the object.
+  float value(int i, int j, int k) const {
+    if (i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]) return trunc_;
+    const std::size_t c = index(i, j, k);
+    if (count_[c] > 0) return float(double(sum_um_[c]) * 1e-6 / double(count_[c]));
+    return free_[c] == kHidden ? -trunc_ : trunc_;
+  }
+
+  sim::Mesh extract() const;
+
+ private:
+  std::size_t index(int i, int j, int k) const {
+    return (std::size_t(k) * std::size_t(n_[1]) + std::size_t(j)) * std::size_t(n_[0]) + std::size_t(i);
+  }
+  std::size_t cellAt(const Eigen::Vector3f& x) const {
+    int ijk[3];
+    for (int a = 0; a < 3; ++a) {
+      ijk[a] = int(std::lround((x[a] - origin_[a]) / voxel_));
+      if (ijk[a] < 0 || ijk[a] >= n_[a]) return std::size_t(-1);
+    }
+    return index(ijk[0], ijk[1], ijk[2]);
+  }
+  // Clips [t0, t1] of the ray to the grid's box (slab test); false when it misses.
+  bool clip(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float& t0, float& t1) const {
+    for (int a = 0; a < 3; ++a) {
+      const float lo = origin_[a] - 0.5f * voxel_, hi = origin_[a] + (float(n_[a]) - 0.5f) * voxel_;
+      if (std::abs(dir[a]) < 1e-12f) {
+        if (o[a] < lo || o[a] > hi) return false;
+        continue;
+      }
+      float a0 = (lo - o[a]) / dir[a], a1 = (hi - o[a]) / dir[a];
+      if (a0 > a1) std::swap(a0, a1);
+      t0 = std::max(t0, a0);
+      t1 = std::min(t1, a1);
+    }
+    return t0 <= t1;
+  }
+
+  Eigen::Vector3f origin_;
+  float voxel_, trunc_;
+  int n_[3] = {0, 0, 0};
+  std::vector<std::int32_t> sum_um_;  // signed distances in micrometres, summed
+  std::vector<std::uint32_t> count_;
+  static constexpr char kFree = 1, kHidden = 2;
+  std::vector<char> free_;  // kFree: a ray crossed it before its point; kHidden: behind a point
+};
+
+// Marching cubes (PCL's tables and corner order) over the grid grown by one point each side, so
+// the field's outside border closes the surface. A vertex on a grid edge is shared by the cubes
+// around that edge, which makes the mesh watertight.
+sim::Mesh TsdfVolume::extract() const {
+  // PCL's corner order (marching_cubes.hpp): x, z, y offsets of corners 0-7, and the edges' corners.
+  static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1},
+                                        {0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}};
+  static constexpr int kEdge[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                       {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  sim::Mesh mesh;
+  std::unordered_map<std::uint64_t, int> vertex_of_edge;
+  const auto gridKey = [&](int i, int j, int k) {
+    return (std::uint64_t(k + 1) * std::uint64_t(n_[1] + 2) + std::uint64_t(j + 1)) * std::uint64_t(n_[0] + 2) +
+           std::uint64_t(i + 1);
+  };
+  for (int k = -1; k < n_[2]; ++k)
+    for (int j = -1; j < n_[1]; ++j)
+      for (int i = -1; i < n_[0]; ++i) {
+        float f[8];
+        int cube = 0;
+        for (int c = 0; c < 8; ++c) {
+          f[c] = value(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2]);
+          if (f[c] < 0) cube |= 1 << c;
+        }
+        if (pcl::edgeTable[cube] == 0) continue;
+        int vertex[12];
+        for (int e = 0; e < 12; ++e) {
+          if (!(pcl::edgeTable[cube] & (1u << e))) continue;
+          const int* a = kCorner[kEdge[e][0]];
+          const int* b = kCorner[kEdge[e][1]];
+          const std::uint64_t ka = gridKey(i + a[0], j + a[1], k + a[2]), kb = gridKey(i + b[0], j + b[1], k + b[2]);
+          const int axis = a[0] != b[0] ? 0 : a[1] != b[1] ? 1 : 2;
+          const std::uint64_t key = 3 * std::min(ka, kb) + std::uint64_t(axis);
+          auto [it, fresh] = vertex_of_edge.emplace(key, int(mesh.vertices.size()));
+          if (fresh) {
+            const float fa = f[kEdge[e][0]], fb = f[kEdge[e][1]];
+            const float s = fa == fb ? 0.5f : fa / (fa - fb);
+            Eigen::Vector3f pa, pb;
+            for (int x = 0; x < 3; ++x) {
+              const int ga = (x == 0 ? i : x == 1 ? j : k) + a[x], gb = (x == 0 ? i : x == 1 ? j : k) + b[x];
+              pa[x] = origin_[x] + float(ga) * voxel_;
+              pb[x] = origin_[x] + float(gb) * voxel_;
+            }
+            mesh.vertices.push_back(pa + s * (pb - pa));
+          }
+          vertex[e] = it->second;
+        }
+        for (int t = 0; pcl::triTable[cube][t] != -1; t += 3)
+          mesh.triangles.emplace_back(vertex[pcl::triTable[cube][t]], vertex[pcl::triTable[cube][t + 1]],
+                                      vertex[pcl::triTable[cube][t + 2]]);
+      }
+  // The tables' winding is one way for every cube: face the normals outward (positive volume).
+  double volume = 0;
+  for (const auto& t : mesh.triangles)
+    volume += double(
+        mesh.vertices[std::size_t(t[0])].dot(mesh.vertices[std::size_t(t[1])].cross(mesh.vertices[std::size_t(t[2])])));
+  if (volume < 0)
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+  return mesh;
+}
+
 double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 
 // The rigid transform that puts the registered model (rigid in the first cloud's frame) back
@@ -235,6 +405,16 @@ class PoseIcp : public Modeler {
     p.add("outlier_neighbours", &PoseIcp::outlier_k_, "statistical outlier removal: neighbours (0 disables)")
         .range(0, 1000);
     p.add("outlier_stddev", &PoseIcp::outlier_std_, "statistical outlier removal: std-dev multiplier").range(0.1, 100);
+    p.add("mesh", &PoseIcp::mesh_,
+          "surface model written beside the cloud as model_mesh.ply: tsdf (a signed distance field fused from the "
+          "registered clouds and their cameras, marching cubes; closed), none")
+        .oneOf({"tsdf", "none"});
+    p.add("mesh_voxel_m", &PoseIcp::mesh_voxel_, "voxel size of the signed distance field")
+        .range(5e-4, 0.1)
+        .withUnit("m");
+    p.add("mesh_truncation_voxels", &PoseIcp::mesh_trunc_,
+          "the field is truncated this many voxels in front of and behind a point")
+        .range(1, 20);
   }
 
   void configure(const PlanningContext& ctx) override {
@@ -371,9 +551,39 @@ class PoseIcp : public Modeler {
     }
     res.points_world.reserve(fused->size());
     for (const auto& p : *fused) res.points_world.emplace_back(p.x, p.y, p.z);
+    if (mesh_ != "none") {
+      // Whole clouds, not cropped: a ray to the floor beyond the box carves the free space it
+      // crosses inside it. Every second point: a millimetre or two apart at these ranges, below
+      // the field's voxel (every fourth lowered the cage cereal box's mesh F-score at 5 mm under
+      // motion capture from 0.978 to 0.955, every eighth to 0.53: too few rays carve its shadow).
+      // The clouds are split over the threads, each into its own volume, merged exactly.
+      const TsdfVolume empty(ctx_->target().box(), mesh_voxel_, mesh_trunc_ * mesh_voxel_);
+      std::vector<TsdfVolume> parts(std::size_t(std::clamp(ctx_->threads(), 1, int(used.size()))), empty);
+      parallelFor(parts.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t part = begin; part < end; ++part)
+          for (std::size_t k = part; k < used.size(); k += parts.size()) {
+            const Pose& T = res.registrations[k].T_world_camera_refined;
+            const Eigen::Matrix3f R = T.linear().cast<float>();
+            const Eigen::Vector3f t = T.translation().cast<float>();
+            Cloud rays;
+            const auto& pts = used[k]->points_camera;
+            for (std::size_t i = 0; i < pts.size(); i += 2) {
+              const Eigen::Vector3f w = R * pts[i] + t;
+              rays.push_back(pcl::PointXYZ(w.x(), w.y(), w.z()));
+            }
+            parts[part].integrate(rays, t);
+          }
+      });
+      for (std::size_t part = 1; part < parts.size(); ++part) parts[0].merge(parts[part]);
+      res.mesh = parts[0].extract();
+    }
     if (!out_dir.empty()) {
       writePly(out_dir + "/model.ply", res.points_world);
       res.model_file = "model.ply";
+      if (!res.mesh.triangles.empty()) {
+        writeMeshPly(out_dir + "/model_mesh.ply", res.mesh.vertices, res.mesh.triangles);
+        res.mesh_file = "model_mesh.ply";
+      }
     }
     return res;
   }
@@ -400,9 +610,14 @@ class PoseIcp : public Modeler {
   int max_iter_ = 60, outlier_k_ = 16;
   double max_corr_m_ = 0.15, max_corr_rad_ = 0.17;
   double gate_sigmas_ = 3.0, icp_sigma_deg_ = 0.2;
+  std::string mesh_ = "tsdf";
+  double mesh_voxel_ = 0.003;
+  int mesh_trunc_ = 3;
 };
 
 }  // namespace vantage::modeler
 
-VANTAGE_EXPORT_MODELER(pose_icp, vantage::modeler::PoseIcp,
-                       "register clouds from the UAV's pose, refine with ICP/GICP, fuse and filter; writes model.ply")
+VANTAGE_EXPORT_MODELER(
+    pose_icp, vantage::modeler::PoseIcp,
+    "register clouds from the UAV's pose, refine with ICP/GICP, fuse and filter; writes model.ply and "
+    "model_mesh.ply")

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "test_support.hpp"
+#include "vantage/evaluation.hpp"
 #include "vantage/roles/executor.hpp"
 #include "vantage/roles/modeler.hpp"
 #include "vantage/sim/scene.hpp"
@@ -105,6 +106,44 @@ TEST(PoseIcp, DoesNotWorsenMotionCapturePosesWhenToldTheirErrorModel) {
   EXPECT_LE(mean(m, c, true, true), 1.05 * mean(m, c, false, true));
   EXPECT_GT(mean(blind, c, true, true), mean(m, c, true, true))
       << "the error model is what keeps ICP from spinning the cylinder";
+}
+
+// The validation cylinder (radius 0.1 m, z from 0.9 to 1.1 m) from 12 views at exact poses: the
+// surface mesh is closed, its side lies on the cylinder and its top on the top cap within a
+// millimetre or two, model_mesh.ply holds it, and mesh: none builds none.
+TEST(PoseIcp, TheSurfaceMeshIsClosedAndLiesOnTheCylinder) {
+  CylinderWorld s;
+  auto ex = test::makeExecutor(s.ctx, "sim_uav", &s.scene, "{positioning: none, help_clouds: false, pixel_step: 2}");
+  const Circle c = captureCircle(*ex, 12);
+  const std::string dir = test::tempDir("mesh");
+  const ModelResult m = test::makeModeler(s.ctx, "pose_icp")->build(c.captures, dir);
+  ASSERT_EQ(m.status, ModelStatus::Success) << m.message;
+  ASSERT_GT(m.mesh.triangles.size(), 1000u);
+  EXPECT_TRUE(isClosedSurface(m.mesh));
+  EXPECT_EQ(m.mesh_file, "model_mesh.ply");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/model_mesh.ply"));
+  std::vector<double> side, top;
+  for (const Eigen::Vector3f& v : m.mesh.vertices) {
+    const double r = std::hypot(double(v.x()), double(v.y()));
+    if (v.z() > 0.93f && v.z() < 1.07f) side.push_back(std::abs(r - 0.1));  // 3 cm or more from a cap
+    if (v.z() > 1.0f && r < 0.08) top.push_back(std::abs(double(v.z()) - 1.1));
+  }
+  ASSERT_GT(side.size(), 1000u);
+  ASSERT_GT(top.size(), 200u);
+  const auto quantile = [](std::vector<double> e, double q) {
+    std::sort(e.begin(), e.end());
+    return e[std::size_t(q * double(e.size() - 1))];
+  };
+  EXPECT_LT(quantile(side, 0.5), 0.001);
+  EXPECT_LT(quantile(side, 0.95), 0.003);
+  EXPECT_LT(quantile(top, 0.5), 0.001);
+  EXPECT_LT(quantile(top, 0.95), 0.003);
+
+  const std::string none_dir = test::tempDir("mesh_none");
+  const ModelResult none = test::makeModeler(s.ctx, "pose_icp", "{mesh: none}")->build(c.captures, none_dir);
+  EXPECT_TRUE(none.mesh.triangles.empty());
+  EXPECT_FALSE(std::filesystem::exists(none_dir + "/model_mesh.ply"));
+  EXPECT_EQ(none.points_world.size(), m.points_world.size()) << "the mesh leaves the cloud as it was";
 }
 
 // 200 stray points inside the target volume, each at least 4 cm off every surface and far from

@@ -6,6 +6,7 @@
 #include "vantage/capture.hpp"
 #include "vantage/context.hpp"
 #include "vantage/plugin.hpp"
+#include "vantage/sim/scene.hpp"
 #include "vantage/status.hpp"
 
 namespace vantage {
@@ -24,6 +25,8 @@ struct ModelResult {
   std::vector<Eigen::Vector3f> points_world;  ///< the fused model
   std::vector<CloudRegistration> registrations;
   std::string model_file;  ///< written file, relative to the run directory
+  sim::Mesh mesh;          ///< a surface over the model, world frame (empty: the modeller built none)
+  std::string mesh_file;   ///< its file, relative to the run directory ("" when none was written)
 };
 
 /// Builds a model of the object from the captured clouds (thesis §3.5, §7.1).
