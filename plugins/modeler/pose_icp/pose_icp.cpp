@@ -8,6 +8,7 @@
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
 #include <pcl/surface/marching_cubes.h>
+#include <spdlog/spdlog.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -240,6 +241,7 @@ class TsdfVolume {
   }
 
   sim::Mesh extract() const;
+  std::size_t cells() const { return count_.size(); }
 
  private:
   std::size_t index(int i, int j, int k) const {
@@ -557,8 +559,19 @@ class PoseIcp : public Modeler {
       // the field's voxel (every fourth lowered the cage cereal box's mesh F-score at 5 mm under
       // motion capture from 0.978 to 0.955, every eighth to 0.53: too few rays carve its shadow).
       // The clouds are split over the threads, each into its own volume, merged exactly.
-      const TsdfVolume empty(ctx_->target().box(), mesh_voxel_, mesh_trunc_ * mesh_voxel_);
-      std::vector<TsdfVolume> parts(std::size_t(std::clamp(ctx_->threads(), 1, int(used.size()))), empty);
+      // A large target volume (a facade) at 3 mm would be billions of cells: the voxel grows
+      // until one volume fits kMaxMeshCells, and fewer threads fuse when their copies would not.
+      const Box3d box = ctx_->target().box();
+      double voxel_m = mesh_voxel_;
+      if (const double cells = box.volume() / std::pow(mesh_voxel_, 3); cells > kMaxMeshCells) {
+        voxel_m = mesh_voxel_ * std::cbrt(cells / kMaxMeshCells);
+        spdlog::warn("pose_icp: the target volume at mesh_voxel_m = {} m would be {:.3g} cells; the mesh uses {:.4f} m",
+                     mesh_voxel_, cells, voxel_m);
+      }
+      const TsdfVolume empty(box, voxel_m, mesh_trunc_ * voxel_m);
+      const int copies = std::max(1, int(2 * kMaxMeshCells / std::max(1.0, double(empty.cells()))));
+      std::vector<TsdfVolume> parts(std::size_t(std::clamp(std::min(ctx_->threads(), copies), 1, int(used.size()))),
+                                    empty);
       parallelFor(parts.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t part = begin; part < end; ++part)
           for (std::size_t k = part; k < used.size(); k += parts.size()) {
@@ -610,6 +623,7 @@ class PoseIcp : public Modeler {
   int max_iter_ = 60, outlier_k_ = 16;
   double max_corr_m_ = 0.15, max_corr_rad_ = 0.17;
   double gate_sigmas_ = 3.0, icp_sigma_deg_ = 0.2;
+  static constexpr double kMaxMeshCells = 1 << 25;  // 300 MiB a volume
   std::string mesh_ = "tsdf";
   double mesh_voxel_ = 0.003;
   int mesh_trunc_ = 3;
