@@ -225,7 +225,7 @@ class TsdfVolume {
         } else if (sdf < -trunc_) {
           free_[c] |= kHidden;
         } else {
-          sum_um_[c] += std::int32_t(std::lround(std::max(sdf, -trunc_) * 1e6f));
+          sum_um_[c] += std::lround(std::max(sdf, -trunc_) * 1e6f);
           ++count_[c];
         }
       }
@@ -274,7 +274,7 @@ class TsdfVolume {
   Eigen::Vector3f origin_;
   float voxel_, trunc_;
   int n_[3] = {0, 0, 0};
-  std::vector<std::int32_t> sum_um_;  // signed distances in micrometres, summed
+  std::vector<std::int64_t> sum_um_;  // signed distances in micrometres, summed (64 bits: no count overflows)
   std::vector<std::uint32_t> count_;
   static constexpr char kFree = 1, kHidden = 2;
   std::vector<char> free_;  // kFree: a ray crossed it before its point; kHidden: behind a point
@@ -623,7 +623,7 @@ class PoseIcp : public Modeler {
   int max_iter_ = 60, outlier_k_ = 16;
   double max_corr_m_ = 0.15, max_corr_rad_ = 0.17;
   double gate_sigmas_ = 3.0, icp_sigma_deg_ = 0.2;
-  static constexpr double kMaxMeshCells = 1 << 25;  // 300 MiB a volume
+  static constexpr double kMaxMeshCells = 1 << 25;  // 13 bytes a cell: 416 MiB a volume
   std::string mesh_ = "tsdf";
   double mesh_voxel_ = 0.003;
   int mesh_trunc_ = 3;
