@@ -1,5 +1,7 @@
 // The thesis' future work (§7.1): register every cloud starting from the UAV's recorded pose,
-// refine with ICP (or GICP) against the model built so far, fuse, voxel-filter, remove outliers.
+// refine all of them at once against each other and the pose priors (or one by one with ICP or
+// GICP against the model built so far), fuse, voxel-filter, remove outliers, mesh.
+#include <ceres/ceres.h>
 #include <pcl/common/centroid.h>
 #include <pcl/filters/crop_box.h>
 #include <pcl/filters/voxel_grid.h>
@@ -343,6 +345,62 @@ sim::Mesh TsdfVolume::extract() const {
 
 double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)); }
 
+// The joint registration's unknowns: per cloud a correction of its prior by the error the
+// executor's model draws, a position offset t and a yaw about the prior camera position e:
+// C(p) = Rz(yaw) (p - e) + e + t. Roll and pitch are not estimated: the UAV's attitude sensors
+// observe them and the positioning error model draws none.
+template <class T>
+Eigen::Matrix<T, 3, 1> corrected(const T* x, const Eigen::Vector3d& eye, const Eigen::Vector3d& p) {
+  using std::cos, std::sin;
+  const T c = cos(x[3]), s = sin(x[3]);
+  const T dx = T(p.x() - eye.x()), dy = T(p.y() - eye.y());
+  return {c * dx - s * dy + eye.x() + x[0], s * dx + c * dy + eye.y() + x[1], p.z() + x[2]};
+}
+
+Eigen::Matrix4d correctionMatrix(const double* x, const Eigen::Vector3d& eye) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<3, 3>(0, 0) = Eigen::AngleAxisd(x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  m.block<3, 1>(0, 3) = eye + Eigen::Vector3d(x[0], x[1], x[2]) - m.block<3, 3>(0, 0) * eye;
+  return m;
+}
+
+// A correction is linear in u = (t, cos yaw, sin yaw): C(p) = J(p) u + k(p).
+Eigen::Matrix<double, 3, 5> correctionJacobian(const Eigen::Vector3d& p, const Eigen::Vector3d& eye) {
+  const double dx = p.x() - eye.x(), dy = p.y() - eye.y();
+  Eigen::Matrix<double, 3, 5> J;
+  J << 1, 0, 0, dx, -dy, 0, 1, 0, dy, dx, 0, 0, 1, 0, 0;
+  return J;
+}
+
+// All matches of a pair of clouds: the sum over them of |W (C_a(p) - C_b(q))|^2 (W^T W the
+// inverse of the two surface patches' covariances: GICP's distance) is, for fixed matches, a
+// quadratic form z^T H z in z = (u_a, u_b, 1). The pair is one residual block, R z with
+// R^T R = H, however many points it matched.
+struct PairCost {
+  Eigen::Matrix<double, 11, 11> R;
+  template <class T>
+  bool operator()(const T* xa, const T* xb, T* r) const {
+    using std::cos, std::sin;
+    const T z[11] = {xa[0], xa[1], xa[2], cos(xa[3]), sin(xa[3]), xb[0], xb[1], xb[2], cos(xb[3]), sin(xb[3]), T(1)};
+    for (int i = 0; i < 11; ++i) {
+      r[i] = T(0);
+      for (int j = 0; j < 11; ++j) r[i] += R(i, j) * z[j];
+    }
+    return true;
+  }
+};
+
+// The pose prior: the correction is drawn from the executor's error model.
+struct PriorCost {
+  double inv_sigma_m, inv_sigma_rad;
+  template <class T>
+  bool operator()(const T* x, T* r) const {
+    for (int k = 0; k < 3; ++k) r[k] = x[k] * inv_sigma_m;
+    r[3] = x[3] * inv_sigma_rad;
+    return true;
+  }
+};
+
 // The rigid transform that puts the registered model (rigid in the first cloud's frame) back
 // into the world: its rotation is the chordal mean of the priors' orientations against the
 // refined ones, its translation the mean offset of the positions after that rotation. Rotating
@@ -375,8 +433,23 @@ Eigen::Matrix4d alignToPriors(const std::vector<Pose>& refined, const std::vecto
 class PoseIcp : public Modeler {
  public:
   static void declareParameters(ParamBinder<PoseIcp>& p) {
-    p.add("method", &PoseIcp::method_, "refinement: icp (point-to-point), gicp (generalized), none (pose prior only)")
+    p.add("method", &PoseIcp::method_,
+          "refinement: icp (point-to-point), gicp (generalized), none (pose prior only); icp and gicp differ only "
+          "under registration: sequential")
         .oneOf({"icp", "gicp", "none"});
+    p.add("registration", &PoseIcp::registration_,
+          "sequential: each cloud refined against the model so far (method), gated by the priors; joint: all "
+          "clouds' positions and yaws at once from every overlapping pair's GICP matches and the pose priors")
+        .oneOf({"sequential", "joint"});
+    p.add("point_sigma_m", &PoseIcp::point_sigma_,
+          "joint: a matched point's spread across its surface (depth noise and voxels)")
+        .range(1e-5, 1)
+        .withUnit("m");
+    p.add("pair_points", &PoseIcp::pair_points_,
+          "joint: about this many matches a pair of clouds contributes (neighbouring points' errors are correlated: "
+          "more would overstate the evidence)")
+        .range(10, 100000);
+    p.add("joint_rounds", &PoseIcp::joint_rounds_, "joint: rounds of matching and solving").range(1, 1000);
     p.add("use_help_clouds", &PoseIcp::use_help_, "register and fuse the help clouds too (more overlap between views)");
     p.add("crop_margin_m", &PoseIcp::margin_, "clouds are cropped to the target volume grown by this")
         .range(0, 10)
@@ -463,88 +536,39 @@ class PoseIcp : public Modeler {
     Box3d region = ctx_->target().box();
     region.extend(region.min() - Eigen::Vector3d::Constant(margin_));
     region.extend(region.max() + Eigen::Vector3d::Constant(margin_));
-    Cloud::Ptr model(new Cloud), model_ds(new Cloud);
-    // The first cloud starts the model; every later one is registered to the model so far. The
-    // model is then rigidly consistent, in the frame of the first cloud's pose; a final
-    // least-squares alignment of all refined poses to all pose priors puts it back into the
-    // world frame, with the priors' errors averaged out instead of the first one inherited.
-    bool anchored = false;
-    std::vector<Pose> refined_poses;
+    // Each cloud placed by its prior and cropped; the registration finds a correction of each
+    // (applied to these points) and one transform of the whole model into the world.
     std::vector<const Capture*> used;
-    double gate_m = 0, gate_rad = 0;
-    correctionLimits(gate_m, gate_rad);
-    Progress progress("pose_icp: registering clouds", captures.size());
+    std::vector<Cloud::Ptr> clouds;
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
       if (c.kind == CaptureKind::Help && !use_help_) continue;
-      const Eigen::Matrix4f prior = c.T_world_camera_estimated.matrix().cast<float>();
-      Cloud::Ptr cloud = crop(toPcl(c.points_camera, prior), region);
-      Cloud::Ptr ds = voxel(cloud, reg_voxel_);
-      Eigen::Matrix4f correction = Eigen::Matrix4f::Identity();
-      bool converged = !anchored;
-      if (anchored && method_ != "none" && ds->size() >= 30 && model_ds->size() >= 30) {
-        Cloud aligned;
-        if (method_ == "gicp") {
-          Gicp icp;
-          setup(icp, ds, model_ds);
-          // Both trees and covariances built here (on the threads); PCL would build them again.
-          auto source_tree = std::make_shared<NanoflannSearch>(), target_tree = std::make_shared<NanoflannSearch>();
-          source_tree->setInputCloud(ds);
-          target_tree->setInputCloud(model_ds);
-          icp.setSearchMethodSource(source_tree, true);
-          icp.setSearchMethodTarget(target_tree, true);
-          const int k = icp.getCorrespondenceRandomness();
-          icp.setSourceCovariances(gicpCovariances(*ds, *source_tree, k, kGicpEpsilon, ctx_->threads()));
-          icp.setTargetCovariances(gicpCovariances(*model_ds, *target_tree, k, kGicpEpsilon, ctx_->threads()));
-          icp.align(aligned);
-          converged = icp.hasConverged();
-          if (converged) correction = icp.getFinalTransformation();
-        } else {
-          pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-          setup(icp, ds, model_ds);
-          icp.align(aligned);
-          converged = icp.hasConverged();
-          if (converged) correction = icp.getFinalTransformation();
-        }
-      }
-      // ICP on near-symmetric objects can slide or spin into a wrong minimum: a correction larger
-      // than the pose priors can be wrong by is rejected and the prior kept.
-      if (converged && anchored) {
-        const Eigen::Matrix4d d = correction.cast<double>();
-        if (d.block<3, 1>(0, 3).norm() > gate_m || rotationAngle(d.block<3, 3>(0, 0)) > gate_rad) {
-          correction.setIdentity();
-          converged = false;
-        } else {
-          Eigen::Vector4f centroid;
-          pcl::compute3DCentroid(*ds, centroid);
-          correction = blended(d, centroid.head<3>().cast<double>()).cast<float>();
-        }
-      }
-      anchored = true;
-      refined_poses.emplace_back(Eigen::Matrix4d(correction.cast<double>() * c.T_world_camera_estimated.matrix()));
       used.push_back(&c);
+      clouds.push_back(crop(toPcl(c.points_camera, c.T_world_camera_estimated.matrix().cast<float>()), region));
       CloudRegistration reg;
       reg.index = int(i);
       reg.kind = c.kind;
-      reg.converged = converged;
       res.registrations.push_back(reg);
+    }
+    std::vector<Eigen::Matrix4f> corrections(used.size(), Eigen::Matrix4f::Identity());
+    Eigen::Matrix4d align = Eigen::Matrix4d::Identity();
+    if (registration_ == "joint" && method_ != "none")
+      registerJointly(clouds, used, corrections, res.registrations);
+    else
+      align = registerSequentially(clouds, used, corrections, res.registrations);
+    Cloud::Ptr model(new Cloud);
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      res.registrations[k].T_world_camera_refined =
+          Pose(Eigen::Matrix4d(align * refinedPose(corrections[k], *used[k]).matrix()));
       Cloud moved;
-      pcl::transformPointCloud(*cloud, moved, correction);
+      pcl::transformPointCloud(*clouds[k], moved, corrections[k]);
       *model += moved;
-      Cloud::Ptr moved_ds(new Cloud);
-      pcl::transformPointCloud(*ds, *moved_ds, correction);
-      *model_ds += *moved_ds;
-      model_ds = voxel(model_ds, reg_voxel_);
-      progress.advance();
     }
     if (model->empty()) {
       res.status = ModelStatus::Failed;
       res.message = "no captured point lies near the target";
       return res;
     }
-    const Eigen::Matrix4d align = alignToPriors(refined_poses, used);
-    for (std::size_t k = 0; k < used.size(); ++k)
-      res.registrations[k].T_world_camera_refined = Pose(Eigen::Matrix4d(align * refined_poses[k].matrix()));
     Cloud::Ptr aligned_model(new Cloud);
     pcl::transformPointCloud(*model, *aligned_model, Eigen::Matrix4f(align.cast<float>()));
     Cloud::Ptr fused = crop(voxel(aligned_model, model_voxel_), ctx_->target().box());
@@ -601,6 +625,288 @@ class PoseIcp : public Modeler {
     return res;
   }
 
+  // All clouds registered at once: every pair that overlaps contributes point-to-point matches
+  // with GICP's covariances, every cloud its pose prior, and Ceres finds the position-and-yaw
+  // corrections that explain both (a pose graph whose edges are the matched points themselves,
+  // so a pair constrains only what its surfaces can observe: a plane does not pin the slide
+  // along it). The matches are found again from the corrected clouds each round, as ICP does.
+  // The priors fix where the model lies in the world, averaged over every cloud.
+  void registerJointly(const std::vector<Cloud::Ptr>& clouds, const std::vector<const Capture*>& used,
+                       std::vector<Eigen::Matrix4f>& corrections, std::vector<CloudRegistration>& regs) const {
+    struct Node {
+      Cloud::Ptr points;  // on registration voxels, placed by the prior; the tree is never rebuilt
+      std::shared_ptr<NanoflannSearch> tree;
+      Gicp::MatricesVectorPtr cov;
+      std::vector<Eigen::Vector3f> normals;  // the covariances' flat direction, facing the camera
+      Eigen::Vector3d eye;
+      Eigen::Vector3f lo, hi;  // the points' bounds
+      double x[4] = {0, 0, 0, 0};
+      bool linked = false;  // matched to another cloud in the last round
+    };
+    const std::size_t n = clouds.size();
+    std::vector<Node> nodes(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Node& c = nodes[i];
+      c.points = voxel(clouds[i], reg_voxel_);
+      c.eye = used[i]->T_world_camera_estimated.translation();
+      if (c.points->size() < 30) continue;  // too few to match: the prior stands
+      c.tree = std::make_shared<NanoflannSearch>();
+      c.tree->setInputCloud(c.points);
+      c.cov = gicpCovariances(*c.points, *c.tree, kGicpNeighbours, kGicpEpsilon, ctx_->threads());
+      c.normals.resize(c.points->size());
+      for (std::size_t k = 0; k < c.points->size(); ++k) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es((*c.cov)[k]);
+        Eigen::Vector3f nk = es.eigenvectors().col(0).cast<float>();
+        if (nk.dot(c.eye.cast<float>() - (*c.points)[k].getVector3fMap()) < 0) nk = -nk;
+        c.normals[k] = nk;
+      }
+      c.lo = c.hi = (*c.points)[0].getVector3fMap();
+      for (const auto& p : *c.points) {
+        c.lo = c.lo.cwiseMin(p.getVector3fMap());
+        c.hi = c.hi.cwiseMax(p.getVector3fMap());
+      }
+    }
+    // The error model's spreads (a part it calls exact held nearly fixed). Where the executor
+    // reports none, GPS-like spreads: without priors a symmetric object's free motions (a
+    // cylinder's turn about its axis) would drift unchecked.
+    const PoseErrorModel& e = ctx_->poseErrorModel();
+    const bool known = e.position_sigma_m > 0 || e.yaw_sigma_rad > 0;
+    const PoseErrorModel assumed = known ? e : positioningPreset("gps");
+    const double sigma_m = std::max(assumed.position_sigma_m, 1e-6);
+    const double sigma_rad = std::max(assumed.yaw_sigma_rad, 1e-6);
+    // GICP's covariances are unit-scaled with epsilon across the surface: scaled so that the
+    // spread across the surface is the points' own (point_sigma_m), along it sqrt(1/epsilon) times.
+    const double cov_scale = point_sigma_ * point_sigma_ / kGicpEpsilon;
+    const double reach = max_corr_ + 6 * sigma_m;  // bounds grown by what two priors can be off
+    // The largest correction of one prior the error model allows (gate_sigmas; over three axes
+    // sqrt(3) sigma), within max_correction_m / _deg.
+    double gate_m = max_corr_m_, gate_rad = max_corr_rad_;
+    if (gate_sigmas_ > 0 && assumed.position_sigma_m > 0)
+      gate_m = std::min(gate_m, gate_sigmas_ * std::sqrt(3.0) * sigma_m);
+    if (gate_sigmas_ > 0 && assumed.yaw_sigma_rad > 0) gate_rad = std::min(gate_rad, gate_sigmas_ * sigma_rad);
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (nodes[i].tree && nodes[j].tree && ((nodes[i].lo.array() - float(reach)) <= nodes[j].hi.array()).all() &&
+            ((nodes[j].lo.array() - float(reach)) <= nodes[i].hi.array()).all())
+          pairs.emplace_back(i, j);
+    struct Match {
+      int a, b;
+    };
+    Progress progress("pose_icp: registering clouds jointly", std::size_t(joint_rounds_));
+    const double first_reach = std::max(max_corr_, 2 * std::sqrt(6.0) * assumed.position_sigma_m);
+    int last = joint_rounds_;
+    for (int round = 0; round < last; ++round) {
+      // Coarse to fine: at first matches as far apart as two priors' errors can put them (twice
+      // their difference's spread on each axis), or max_correspondence_m; two voxels at the end.
+      const double reach_m = std::max(first_reach * std::pow(0.8, round), 2.0 * reg_voxel_);
+      // Matches of every pair at the current corrections (on the threads, each pair its own list).
+      std::vector<std::vector<Match>> matches(pairs.size());
+      parallelFor(pairs.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
+        pcl::Indices nn;
+        std::vector<float> d2;
+        for (std::size_t k = begin; k < end; ++k) {
+          const Node& a = nodes[pairs[k].first];
+          const Node& b = nodes[pairs[k].second];
+          if (!a.tree || !b.tree) continue;
+          const std::size_t stride = std::max<std::size_t>(1, a.points->size() / std::size_t(2 * pair_points_));
+          const Eigen::Matrix3d Rb_inv = Eigen::AngleAxisd(-b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          const Eigen::Vector3d tb(b.x[0], b.x[1], b.x[2]);
+          const Eigen::Matrix3f Rab =
+              Eigen::AngleAxisf(float(a.x[3] - b.x[3]), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+          for (std::size_t ia = 0; ia < a.points->size(); ia += stride) {
+            const Eigen::Vector3d w = corrected(a.x, a.eye, (*a.points)[ia].getVector3fMap().cast<double>());
+            const Eigen::Vector3f in_b = (Rb_inv * (w - b.eye - tb) + b.eye).cast<float>();
+            b.tree->nearestKSearch(pcl::PointXYZ(in_b.x(), in_b.y(), in_b.z()), 1, nn, d2);
+            // The same surface seen from both: near, and facing the same way (a thin object's
+            // far face lies within reach of its near one, facing away).
+            if (!nn.empty() && d2[0] <= reach_m * reach_m &&
+                (Rab * a.normals[ia]).dot(b.normals[std::size_t(nn[0])]) >= kMinNormalCos)
+              matches[k].push_back({int(ia), nn[0]});
+          }
+          if (matches[k].size() < std::size_t(kMinPairMatches)) matches[k].clear();  // too little overlap
+        }
+      });
+      if (round == 0) {
+        // Measured overlap picks the pairs: each cloud keeps its kPartners best-matched others
+        // (views far apart add little that their neighbours do not, and cost as much).
+        std::vector<std::vector<std::pair<std::size_t, std::size_t>>> partners(n);  // (matches, pair)
+        for (std::size_t k = 0; k < pairs.size(); ++k)
+          if (!matches[k].empty()) {
+            partners[pairs[k].first].emplace_back(matches[k].size(), k);
+            partners[pairs[k].second].emplace_back(matches[k].size(), k);
+          }
+        std::vector<char> keep(pairs.size(), 0);
+        for (auto& list : partners) {
+          std::sort(list.begin(), list.end(), [](const auto& x, const auto& y) {
+            return x.first != y.first ? x.first > y.first : x.second < y.second;
+          });
+          for (std::size_t r = 0; r < std::min<std::size_t>(list.size(), kPartners); ++r) keep[list[r].second] = 1;
+        }
+        std::vector<std::pair<std::size_t, std::size_t>> kept_pairs;
+        std::vector<std::vector<Match>> kept_matches;
+        for (std::size_t k = 0; k < pairs.size(); ++k)
+          if (keep[k]) {
+            kept_pairs.push_back(pairs[k]);
+            kept_matches.push_back(std::move(matches[k]));
+          }
+        pairs.swap(kept_pairs);
+        matches.swap(kept_matches);
+      }
+      ceres::Problem problem;
+      for (Node& c : nodes) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<PriorCost, 4, 4>(new PriorCost{1.0 / sigma_m, 1.0 / sigma_rad}), nullptr,
+            c.x);
+        c.linked = false;
+      }
+      std::vector<PairCost*> costs(pairs.size(), nullptr);
+      parallelFor(pairs.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+          if (matches[k].empty()) continue;
+          const Node& a = nodes[pairs[k].first];
+          const Node& b = nodes[pairs[k].second];
+          const Eigen::Matrix3d Ra = Eigen::AngleAxisd(a.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          const Eigen::Matrix3d Rb = Eigen::AngleAxisd(b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          Eigen::Matrix<double, 11, 11> H = Eigen::Matrix<double, 11, 11>::Zero();
+          for (const Match& m : matches[k]) {
+            const Eigen::Vector3d p = (*a.points)[std::size_t(m.a)].getVector3fMap().cast<double>();
+            const Eigen::Vector3d q = (*b.points)[std::size_t(m.b)].getVector3fMap().cast<double>();
+            const Eigen::Matrix3d M = cov_scale * (Ra * (*a.cov)[std::size_t(m.a)] * Ra.transpose() +
+                                                   Rb * (*b.cov)[std::size_t(m.b)] * Rb.transpose());
+            const Eigen::Matrix3d info = M.inverse();
+            Eigen::Matrix<double, 3, 11> G;
+            G << correctionJacobian(p, a.eye), -correctionJacobian(q, b.eye),
+                Eigen::Vector3d(a.eye.x() - b.eye.x(), a.eye.y() - b.eye.y(), p.z() - q.z());
+            // Huber's weight at the current corrections (iteratively reweighted least squares).
+            const Eigen::Vector3d d = corrected(a.x, a.eye, p) - corrected(b.x, b.eye, q);
+            const double r = std::sqrt(d.dot(info * d));
+            const double w = r <= kHuberSigmas ? 1.0 : kHuberSigmas / r;
+            H.noalias() += w * G.transpose() * info * G;
+          }
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 11, 11>> es(H);
+          auto* cost = new PairCost;
+          cost->R = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+          costs[k] = cost;
+        }
+      });
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        if (!costs[k]) continue;
+        Node& a = nodes[pairs[k].first];
+        Node& b = nodes[pairs[k].second];
+        a.linked = b.linked = true;
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PairCost, 11, 4, 4>(costs[k]), nullptr, a.x, b.x);
+      }
+      std::vector<double> before;
+      for (const Node& c : nodes) before.insert(before.end(), c.x, c.x + 4);
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;  // a pair touches 8 of the 4n unknowns
+      so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      so.max_num_iterations = 20;
+      so.num_threads = 1;  // Ceres' threads sum the cost in any order: the same numbers need one
+      so.logging_type = ceres::SILENT;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      double change = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 4; ++k) change = std::max(change, std::abs(nodes[i].x[k] - before[4 * i + std::size_t(k)]));
+      // Once settled, a correction the prior cannot have been wrong by comes from matches on the
+      // wrong surface: that cloud keeps its prior and loses its pairs, and the others settle again
+      // without it (a few more rounds, once). Early rounds' coarse matches pass through such
+      // corrections on their way, so only the settled ones are judged.
+      const bool settled = change < kSettled || round + 1 == last;
+      bool rejected = false;
+      for (Node& c : nodes)
+        if (settled && c.tree && (std::hypot(c.x[0], c.x[1], c.x[2]) > gate_m || std::abs(c.x[3]) > gate_rad)) {
+          spdlog::debug("pose_icp: a joint correction beyond the gate ({:.1f} mm, {:.2f} deg): the prior kept",
+                        1e3 * std::hypot(c.x[0], c.x[1], c.x[2]), c.x[3] * 180 / M_PI);
+          c.tree.reset();
+          std::fill(c.x, c.x + 4, 0.0);
+          rejected = true;
+        }
+      if (round < joint_rounds_) progress.advance();
+      if (rejected && last == joint_rounds_) last = round + 1 + std::max(3, joint_rounds_ / 2);
+      if (settled && !rejected) break;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!nodes[i].tree) nodes[i].linked = false;
+      corrections[i] = correctionMatrix(nodes[i].x, nodes[i].eye).cast<float>();
+      regs[i].converged = nodes[i].linked;
+    }
+  }
+
+  // The correction of a cloud's points applied to its camera.
+  static Pose refinedPose(const Eigen::Matrix4f& correction, const Capture& c) {
+    return Pose(Eigen::Matrix4d(correction.cast<double>() * c.T_world_camera_estimated.matrix()));
+  }
+
+  // The first cloud starts the model; every later one is registered to the model so far. The
+  // model is then rigidly consistent, in the frame of the first cloud's pose; a final
+  // least-squares alignment of all refined poses to all pose priors (returned) puts it back into
+  // the world frame, with the priors' errors averaged out instead of the first one inherited.
+  Eigen::Matrix4d registerSequentially(const std::vector<Cloud::Ptr>& clouds, const std::vector<const Capture*>& used,
+                                       std::vector<Eigen::Matrix4f>& corrections,
+                                       std::vector<CloudRegistration>& regs) const {
+    Cloud::Ptr model_ds(new Cloud);
+    std::vector<Pose> refined_poses;
+    double gate_m = 0, gate_rad = 0;
+    correctionLimits(gate_m, gate_rad);
+    Progress progress("pose_icp: registering clouds", clouds.size());
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+      const bool anchored = i > 0;
+      Cloud::Ptr ds = voxel(clouds[i], reg_voxel_);
+      Eigen::Matrix4f correction = Eigen::Matrix4f::Identity();
+      bool converged = !anchored;
+      if (anchored && method_ != "none" && ds->size() >= 30 && model_ds->size() >= 30) {
+        Cloud aligned;
+        if (method_ == "gicp") {
+          Gicp icp;
+          setup(icp, ds, model_ds);
+          // Both trees and covariances built here (on the threads); PCL would build them again.
+          auto source_tree = std::make_shared<NanoflannSearch>(), target_tree = std::make_shared<NanoflannSearch>();
+          source_tree->setInputCloud(ds);
+          target_tree->setInputCloud(model_ds);
+          icp.setSearchMethodSource(source_tree, true);
+          icp.setSearchMethodTarget(target_tree, true);
+          const int k = icp.getCorrespondenceRandomness();
+          icp.setSourceCovariances(gicpCovariances(*ds, *source_tree, k, kGicpEpsilon, ctx_->threads()));
+          icp.setTargetCovariances(gicpCovariances(*model_ds, *target_tree, k, kGicpEpsilon, ctx_->threads()));
+          icp.align(aligned);
+          converged = icp.hasConverged();
+          if (converged) correction = icp.getFinalTransformation();
+        } else {
+          pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+          setup(icp, ds, model_ds);
+          icp.align(aligned);
+          converged = icp.hasConverged();
+          if (converged) correction = icp.getFinalTransformation();
+        }
+      }
+      // ICP on near-symmetric objects can slide or spin into a wrong minimum: a correction larger
+      // than the pose priors can be wrong by is rejected and the prior kept.
+      if (converged && anchored) {
+        const Eigen::Matrix4d d = correction.cast<double>();
+        if (d.block<3, 1>(0, 3).norm() > gate_m || rotationAngle(d.block<3, 3>(0, 0)) > gate_rad) {
+          correction.setIdentity();
+          converged = false;
+        } else {
+          Eigen::Vector4f centroid;
+          pcl::compute3DCentroid(*ds, centroid);
+          correction = blended(d, centroid.head<3>().cast<double>()).cast<float>();
+        }
+      }
+      corrections[i] = correction;
+      regs[i].converged = converged;
+      refined_poses.push_back(refinedPose(correction, *used[i]));
+      Cloud::Ptr moved_ds(new Cloud);
+      pcl::transformPointCloud(*ds, *moved_ds, correction);
+      *model_ds += *moved_ds;
+      model_ds = voxel(model_ds, reg_voxel_);
+      progress.advance();
+    }
+    return used.empty() ? Eigen::Matrix4d::Identity() : alignToPriors(refined_poses, used);
+  }
+
  private:
   template <class Icp>
   void setup(Icp& icp, const Cloud::Ptr& source, const Cloud::Ptr& target) const {
@@ -625,6 +931,15 @@ class PoseIcp : public Modeler {
   double gate_sigmas_ = 3.0, icp_sigma_deg_ = 0.2;
   static constexpr double kMaxMeshCells = 1 << 25;  // 13 bytes a cell: 416 MiB a volume
   std::string mesh_ = "tsdf";
+  std::string registration_ = "joint";
+  double point_sigma_ = 0.002;
+  int pair_points_ = 200, joint_rounds_ = 20;
+  static constexpr int kGicpNeighbours = 20;  // PCL's GICP default (k_correspondences_)
+  static constexpr int kMinPairMatches = 30;
+  static constexpr std::size_t kPartners = 8;
+  static constexpr double kSettled = 1e-5;  // largest change of a correction (m, rad) in a settled round
+  static constexpr double kHuberSigmas = 3.0;
+  static constexpr float kMinNormalCos = 0.7071f;  // 45 degrees
   double mesh_voxel_ = 0.003;
   int mesh_trunc_ = 3;
 };

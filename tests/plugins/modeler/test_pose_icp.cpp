@@ -87,11 +87,11 @@ TEST(PoseIcp, LowersTheRegistrationErrorBelowThePosePrior) {
   EXPECT_NEAR(mean(n, c, true), mean(n, c, false), 1e-3);
 }
 
-// Under motion-capture-like priors (1 mm, 0.1 deg) the priors are about as good as ICP can be on
-// 5 mm voxels. Told the error model, the modeller gates and weights its corrections by it and
-// must not make the poses worse; blind to it (the executor's model unknown), ICP's corrections
-// are applied in full. On the symmetric cylinder ICP can spin it freely about its axis.
-// Measured: prior 1.44 mm / 0.049 deg; told 0.60 mm / 0.050 deg; blind 0.67 mm / 0.060 deg.
+// Under motion-capture-like priors (1 mm, 0.1 deg) the priors are about as good as registration
+// can be on 5 mm voxels. Told the error model, the modeller weighs its matches against it and
+// must not make the poses worse; blind to it (the executor's model unknown), it assumes GPS-like
+// priors, and on the symmetric cylinder the clouds turn about its axis as far as those allow.
+// Measured: prior 1.44 mm / 0.049 deg; told 0.48 mm / 0.040 deg; blind 0.95 mm / 0.097 deg.
 TEST(PoseIcp, DoesNotWorsenMotionCapturePosesWhenToldTheirErrorModel) {
   CylinderWorld s;
   auto ex = test::makeExecutor(s.ctx, "sim_uav", &s.scene, "{positioning: mocap, help_clouds: false, pixel_step: 2}");
@@ -185,4 +185,45 @@ TEST(PoseIcp, TheOutlierFilterRemovesStrayPointsAndKeepsTheSurface) {
   EXPECT_EQ(clean_off, 0u);
   EXPECT_GT(raw_on, 1000u);
   EXPECT_GE(double(clean_on), 0.97 * double(raw_on));
+}
+
+namespace {
+// Mean error of the relative pose between consecutive clouds (their translation, in metres):
+// what registration can correct, whatever error the whole model shares.
+double relativeError(const ModelResult& m, const Circle& c, bool refined) {
+  double s = 0;
+  const std::size_t n = m.registrations.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& a = m.registrations[k];
+    const auto& b = m.registrations[(k + 1) % n];
+    const Pose& Ta = refined ? a.T_world_camera_refined : c.captures[std::size_t(a.index)].T_world_camera_estimated;
+    const Pose& Tb = refined ? b.T_world_camera_refined : c.captures[std::size_t(b.index)].T_world_camera_estimated;
+    const Pose est = Ta.inverse() * Tb;
+    const Pose truth = c.truth[std::size_t(a.index)].inverse() * c.truth[std::size_t(b.index)];
+    s += (est.translation() - truth.translation()).norm();
+  }
+  return s / double(n);
+}
+}  // namespace
+
+// GPS-like priors (3 cm, 1 deg) on 12 views around the cylinder, the error model known: the joint
+// registration makes the clouds consistent with each other (the relative poses of neighbours
+// several times closer to the truth than the priors') and puts the model where the priors put it
+// on average, not where one of them does. What it cannot observe, each cloud's turn about the
+// cylinder's axis, stays at the priors' word. Measured: relative error prior 65.5 mm, joint
+// 8.4 mm (sequential 7.0 mm); absolute prior 49.4 mm, joint 9.1 mm.
+TEST(PoseIcp, JointRegistrationMakesGpsLikeCloudsConsistent) {
+  CylinderWorld s;
+  auto ex = test::makeExecutor(s.ctx, "sim_uav", &s.scene, "{positioning: gps, help_clouds: false, pixel_step: 2}");
+  const Circle c = captureCircle(*ex, 12);
+  s.ctx.setPoseErrorModel(ex->poseErrorModel());
+  const ModelResult joint = test::makeModeler(s.ctx, "pose_icp")->build(c.captures, "");
+  ASSERT_EQ(joint.status, ModelStatus::Success) << joint.message;
+  ASSERT_EQ(joint.registrations.size(), 12u);
+  for (const auto& r : joint.registrations) EXPECT_TRUE(r.converged) << "cloud " << r.index << " matched no other";
+  const double prior_rel = relativeError(joint, c, false), joint_rel = relativeError(joint, c, true);
+  EXPECT_GT(prior_rel, 0.03);
+  EXPECT_LT(joint_rel, 0.2 * prior_rel) << "prior " << prior_rel << " joint " << joint_rel;
+  EXPECT_LT(mean(joint, c, true), 0.3 * mean(joint, c, false))
+      << "prior " << mean(joint, c, false) << " joint " << mean(joint, c, true);
 }
