@@ -149,7 +149,7 @@ for positioning, title in (("mocap", "motion-capture positioning (1 mm, 0.1°), 
                            ("gps", "GPS-like positioning (3 cm, 1°), beyond the thesis")):
     md.append(f"\n## Tables 5.4–5.5 — the cage (n = 12, 3 main clouds, {title})\n\n"
               "| object | seeds | help clouds | main clouds | flight time (s) | F-score 5 mm (main clouds) | "
-              "lenient coverage | Chamfer (mm) | model F-score 5 mm | pose error prior → GICP (mm) | "
+              "lenient coverage | Chamfer (mm) | model F-score 5 mm | pose error prior → registered (mm) | "
               "(deg) | Chamfer ≤ 15 mm | thesis: help clouds, flight time |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     goal_objects = 0

@@ -457,8 +457,11 @@ class PoseIcp : public Modeler {
     p.add("registration_voxel_m", &PoseIcp::reg_voxel_, "voxel size of the clouds ICP aligns")
         .range(1e-4, 1)
         .withUnit("m");
-    p.add("max_correspondence_m", &PoseIcp::max_corr_, "ICP correspondence distance").range(1e-4, 10).withUnit("m");
-    p.add("max_iterations", &PoseIcp::max_iter_, "ICP iterations per cloud").range(1, 10000);
+    p.add("max_correspondence_m", &PoseIcp::max_corr_,
+          "sequential: ICP's correspondence distance; joint: the first round's match distance at least")
+        .range(1e-4, 10)
+        .withUnit("m");
+    p.add("max_iterations", &PoseIcp::max_iter_, "sequential: ICP iterations per cloud").range(1, 10000);
     p.add("max_correction_m", &PoseIcp::max_corr_m_,
           "a correction moving the cloud further than this is rejected (prior kept)")
         .range(0, 10)
@@ -468,11 +471,12 @@ class PoseIcp : public Modeler {
         .range(0, 180)
         .withUnit("deg");
     p.add("gate_sigmas", &PoseIcp::gate_sigmas_,
-          "a correction larger than this many standard deviations of two priors' difference (the "
-          "executor's pose error model) is rejected; 0: only the max_correction limits")
+          "a correction larger than this many standard deviations of the executor's pose error model (sequential: "
+          "of two priors' difference; joint: of one prior, once settled) is rejected; 0: only the max_correction "
+          "limits")
         .range(0, 100);
     p.add("icp_sigma_deg", &PoseIcp::icp_sigma_deg_,
-          "standard deviation of a correction's own rotation error: its angle is weighted against "
+          "sequential: standard deviation of a correction's own rotation error: its angle is weighted against "
           "the priors' yaw spread (0: applied in full)")
         .range(0, 90)
         .withUnit("deg");
