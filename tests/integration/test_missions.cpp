@@ -58,12 +58,15 @@ TEST(Missions, ThesisConfigModelsTheObject) {
   ASSERT_EQ(s.iterations.back().views_5mm->fscore, s.views_5mm->fscore);
   for (std::size_t i = 1; i < s.iterations.size(); ++i)
     EXPECT_GE(s.iterations[i].views_5mm->recall, s.iterations[i - 1].views_5mm->recall) << "recall never falls";
-  ASSERT_TRUE(s.prior_error_m && s.refined_error_deg && s.model_5mm);
+  ASSERT_TRUE(s.prior_error_m && s.refined_error_m && s.refined_error_deg && s.model_5mm);
   EXPECT_EQ(s.main_clouds, 5u);
   EXPECT_GT(s.help_clouds, 0u);
   ASSERT_TRUE(s.model_chamfer_m);
   EXPECT_GT(*s.model_chamfer_m, 0.0);
-  EXPECT_LT(*s.model_chamfer_m, 0.022);
+  // The joint registration under the config's GPS-like positioning, measured at seed 1: Chamfer
+  // 4.3 mm (the sequential one: 17.5 mm), camera errors 50.1 -> 8.3 mm.
+  EXPECT_LT(*s.model_chamfer_m, 0.008);
+  EXPECT_LT(*s.refined_error_m, 0.3 * *s.prior_error_m);
   for (const char* f : {"config.resolved.yaml", "summary.json", "iterations.csv", "views.csv", "log.txt",
                         "map_final.bt", "model.ply", "clouds/000_help.pcd", "clouds/poses.csv"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
