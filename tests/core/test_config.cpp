@@ -152,3 +152,13 @@ TEST(Config, ASecondDocumentIsNamedWithBothLines) {
     EXPECT_STREQ(e.what(), "t.yaml:2:1: a second YAML document ('---'); a file holds one (the first starts at line 1)");
   }
 }
+
+// The facade mission (experiments/facade, issue 13) is not in configs/, so the test that runs
+// every shipped config does not load it: it must stay valid on its own.
+TEST(Config, TheFacadeExperimentIsValid) {
+  const MissionConfig c = loadConfig(test::sourcePath("experiments/facade/facade.yaml"), test::registry());
+  EXPECT_EQ(c.name, "facade");
+  EXPECT_DOUBLE_EQ(c.section("map").getDouble("resolution_m"), 0.05);
+  EXPECT_EQ(c.role(Role::Modeler).params.getString("mesh"), "none");
+  EXPECT_DOUBLE_EQ(c.role(Role::Modeler).params.getDouble("registration_voxel_m"), 0.05);
+}
