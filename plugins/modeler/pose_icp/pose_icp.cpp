@@ -648,6 +648,7 @@ class PoseIcp : public Modeler {
       bool linked = false;  // matched to another cloud in the last round
     };
     const std::size_t n = clouds.size();
+    if (n == 0) return;
     std::vector<Node> nodes(n);
     for (std::size_t i = 0; i < n; ++i) {
       Node& c = nodes[i];
