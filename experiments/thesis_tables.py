@@ -141,12 +141,20 @@ fig.savefig(out / "fig6_2_n_views.png", dpi=110)
 plt.close(fig)
 
 # Tables 5.4-5.5: the cage, under motion capture as the thesis flew it (appendix B), and under the
-# GPS-like model as an extra condition.
+# GPS-like model as an extra condition; each with the clouds registered to the known cage (the
+# modeller's default, environment_anchor) and to each other only.
 cage = defaultdict(list)
 for run_id, params, _ in runs("cage"):
-    cage[(params.get("variant", "?"), params.get("executor.positioning", "gps"))].append(summary("cage", run_id))
-for positioning, title in (("mocap", "motion-capture positioning (1 mm, 0.1°), as the thesis flew"),
-                           ("gps", "GPS-like positioning (3 cm, 1°), beyond the thesis")):
+    anchored = str(params.get("modeler.environment_anchor", True)).lower() != "false"
+    key = (params.get("variant", "?"), params.get("executor.positioning", "gps"), anchored)
+    cage[key].append(summary("cage", run_id))
+for positioning, anchored, title in (
+        ("mocap", True, "motion-capture positioning (1 mm, 0.1°), as the thesis flew; registered to the known cage"),
+        ("gps", True, "GPS-like positioning (3 cm, 1°), beyond the thesis; registered to the known cage"),
+        ("mocap", False, "motion-capture positioning; clouds registered to each other only"),
+        ("gps", False, "GPS-like positioning; clouds registered to each other only")):
+    if not any(k[1:] == (positioning, anchored) for k in cage):
+        continue
     md.append(f"\n## Tables 5.4–5.5 — the cage (n = 12, 3 main clouds, {title})\n\n"
               "| object | seeds | help clouds | main clouds | flight time (s) | F-score 5 mm (main clouds) | "
               "lenient coverage | Chamfer (mm) | model F-score 5 mm | pose error prior → registered (mm) | "
@@ -154,7 +162,7 @@ for positioning, title in (("mocap", "motion-capture positioning (1 mm, 0.1°), 
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     goal_objects = 0
     for obj in ("cereal", "extinguisher", "head", "dinos", "router"):
-        ss = cage.get((obj, positioning), [])
+        ss = cage.get((obj, positioning, anchored), [])
         if not ss:
             continue
         prior = [1000 * s["pose_error"]["prior_m"] for s in ss]

@@ -18,6 +18,9 @@ namespace vantage {
 
 class WorldModel;
 class Plugin;
+namespace sim {
+struct Mesh;
+}
 
 /// Physical limits of the UAV (config section `uav`).
 struct UavModel {
@@ -90,6 +93,10 @@ class PlanningContext {
   /// The arrival error the executor expects (zero when it does not know); set before scorers
   /// are configured, so a scorer may read it in configure().
   const PoseErrorModel& poseErrorModel() const { return pose_error_; }
+  /// The known environment (config `map.prior: environment`): every surface of the scene but the
+  /// target's, world frame, triangles wound outward — the "pre-existing map of the environment"
+  /// the thesis assumes (§1), the surfaces the map's prior cells come from. nullptr without it.
+  const sim::Mesh* environment() const { return environment_; }
   /// True once the user asked the mission to stop (SIGINT/SIGTERM). Long calls poll it (an
   /// executor flying a path holds the UAV and returns `interrupted`).
   bool stopRequested() const { return stop_ && stop_->load(); }
@@ -109,6 +116,8 @@ class PlanningContext {
   void setPoseErrorModel(const PoseErrorModel& m) { pose_error_ = m; }
   void setThreads(int threads) { threads_ = threads < 1 ? 1 : threads; }
   void setStopFlag(const std::atomic<bool>* stop) { stop_ = stop; }
+  /// `mesh` must outlive the context.
+  void setEnvironment(const sim::Mesh* mesh) { environment_ = mesh; }
 
  private:
   const WorldModel* map_;
@@ -123,6 +132,7 @@ class PlanningContext {
   View uav_view_;
   PoseErrorModel pose_error_;
   const std::atomic<bool>* stop_ = nullptr;
+  const sim::Mesh* environment_ = nullptr;
 };
 
 }  // namespace vantage

@@ -85,6 +85,7 @@ void MissionCheck::check(const MissionConfig& cfg, const PluginRegistry& registr
   World world = buildWorld(cfg, it->second, /*with_prior=*/false);
   PlanningContext ctx(*world.map, world.camera, world.target, world.workspace, world.uav, cfg.seed,
                       cfg.threads > 0 ? cfg.threads : hardwareThreads(), cfg.budget);
+  if (!world.environment.triangles.empty()) ctx.setEnvironment(&world.environment);
   createRoles(cfg, registry, ctx, world.scene.get());
 }
 
@@ -122,6 +123,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     PlanningContext ctx(map, world.camera, world.target, world.workspace, world.uav, cfg.seed,
                         cfg.threads > 0 ? cfg.threads : hardwareThreads(), cfg.budget);
     ctx.setStopFlag(opt.stop);
+    if (!world.environment.triangles.empty()) ctx.setEnvironment(&world.environment);
     Roles roles = createRoles(cfg, registry, ctx, world.scene.get());
     sum.target_cells = map.countCells(world.target.box());
     stage.add("initialize", seconds(t));

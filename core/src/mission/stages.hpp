@@ -24,6 +24,7 @@ struct World {
   Box3d workspace;
   UavModel uav;
   std::unique_ptr<WorldModel> map;  ///< with its prior (the environment) inserted
+  sim::Mesh environment;            ///< the known surfaces (map.prior: environment), else empty
 };
 /// The scene of the config (nullptr for scene.name: none): loads scene files and meshes.
 std::shared_ptr<const sim::Scene> buildScene(const MissionConfig& config);

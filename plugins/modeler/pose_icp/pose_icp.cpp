@@ -138,15 +138,17 @@ constexpr double kGicpEpsilon = 0.001;  // PCL's default, which Gicp is left at
 // GICP's per-point covariance (PCL's computeCovariances, gicp.hpp, with the same arithmetic:
 // float products summed in double, the two largest singular values set to 1 and the smallest to
 // epsilon). Each point's is independent of the others', so they are computed on the mission's
-// threads and come out the same at any thread count.
-Gicp::MatricesVectorPtr gicpCovariances(const Cloud& cloud, const NanoflannSearch& tree, int k, double epsilon,
+// threads and come out the same at any thread count. `at` are the points whose covariances are
+// wanted, the tree's points their neighbours.
+Gicp::MatricesVectorPtr gicpCovariances(const Cloud& at, const NanoflannSearch& tree, int k, double epsilon,
                                         int threads) {
-  auto out = std::make_shared<Gicp::MatricesVector>(cloud.size());
-  parallelFor(cloud.size(), threads, [&](std::size_t begin, std::size_t end) {
+  const Cloud& cloud = *tree.getInputCloud();
+  auto out = std::make_shared<Gicp::MatricesVector>(at.size());
+  parallelFor(at.size(), threads, [&](std::size_t begin, std::size_t end) {
     pcl::Indices nn;
     std::vector<float> d2;
     for (std::size_t i = begin; i < end; ++i) {
-      tree.nearestKSearch(cloud[i], k, nn, d2);
+      tree.nearestKSearch(at[i], k, nn, d2);
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
       for (int j = 0; j < k; ++j) {
@@ -450,6 +452,14 @@ class PoseIcp : public Modeler {
           "more would overstate the evidence)")
         .range(10, 100000);
     p.add("joint_rounds", &PoseIcp::joint_rounds_, "joint: rounds of matching and solving").range(1, 1000);
+    p.add("environment_anchor", &PoseIcp::anchor_,
+          "joint: where the mission knows its environment (map.prior: environment), match each cloud's points "
+          "beyond the object to those surfaces too: they put the model where the environment is, not where the "
+          "priors average");
+    p.add("environment_margin_m", &PoseIcp::env_margin_,
+          "joint: the cloud points and known surfaces an anchor matches lie within the target volume grown by this")
+        .range(0, 10)
+        .withUnit("m");
     p.add("use_help_clouds", &PoseIcp::use_help_, "register and fuse the help clouds too (more overlap between views)");
     p.add("crop_margin_m", &PoseIcp::margin_, "clouds are cropped to the target volume grown by this")
         .range(0, 10)
@@ -543,12 +553,16 @@ class PoseIcp : public Modeler {
     // Each cloud placed by its prior and cropped; the registration finds a correction of each
     // (applied to these points) and one transform of the whole model into the world.
     std::vector<const Capture*> used;
-    std::vector<Cloud::Ptr> clouds;
+    std::vector<Cloud::Ptr> clouds, anchors;
+    const bool joint = registration_ == "joint" && method_ != "none";
+    const bool anchored = joint && anchor_ && ctx_->environment();
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
       if (c.kind == CaptureKind::Help && !use_help_) continue;
       used.push_back(&c);
-      clouds.push_back(crop(toPcl(c.points_camera, c.T_world_camera_estimated.matrix().cast<float>()), region));
+      const Cloud::Ptr placed = toPcl(c.points_camera, c.T_world_camera_estimated.matrix().cast<float>());
+      clouds.push_back(crop(placed, region));
+      if (anchored) anchors.push_back(beyondObject(crop(placed, anchorRegion())));
       CloudRegistration reg;
       reg.index = int(i);
       reg.kind = c.kind;
@@ -556,8 +570,8 @@ class PoseIcp : public Modeler {
     }
     std::vector<Eigen::Matrix4f> corrections(used.size(), Eigen::Matrix4f::Identity());
     Eigen::Matrix4d align = Eigen::Matrix4d::Identity();
-    if (registration_ == "joint" && method_ != "none")
-      registerJointly(clouds, used, corrections, res.registrations);
+    if (joint)
+      registerJointly(clouds, anchors, used, corrections, res.registrations);
     else
       align = registerSequentially(clouds, used, corrections, res.registrations);
     Cloud::Ptr model(new Cloud);
@@ -629,48 +643,102 @@ class PoseIcp : public Modeler {
     return res;
   }
 
+  // A cloud's points as the joint registration matches them: a tree, GICP's covariances and
+  // normals (the covariances' flat direction, facing `eye`, unless given), and their bounds.
+  struct Surface {
+    Cloud::Ptr points;                      // placed by the prior; the tree is never rebuilt
+    std::shared_ptr<NanoflannSearch> tree;  // over the points (only_matched: those they were kept from)
+    Gicp::MatricesVectorPtr cov;
+    std::vector<Eigen::Vector3f> normals;
+    Eigen::Vector3f lo = Eigen::Vector3f::Zero(), hi = Eigen::Vector3f::Zero();
+  };
+  // `only_matched`: the points are only ever matched from, never to: only those the matching
+  // visits (about 2 pair_points, evenly spread) are kept, their covariances from all.
+  Surface surfaceOf(Cloud::Ptr points, const Eigen::Vector3d& eye, std::vector<Eigen::Vector3f> normals = {},
+                    bool only_matched = false) const {
+    Surface s;
+    s.points = std::move(points);
+    if (s.points->size() < std::size_t(kMinPairMatches)) return s;  // too few to match
+    s.tree = std::make_shared<NanoflannSearch>();
+    s.tree->setInputCloud(s.points);
+    if (only_matched) {
+      const std::size_t stride = std::max<std::size_t>(1, s.points->size() / std::size_t(2 * pair_points_));
+      Cloud::Ptr kept(new Cloud);
+      for (std::size_t k = 0; k < s.points->size(); k += stride) kept->push_back((*s.points)[k]);
+      s.points = kept;
+    }
+    s.cov = gicpCovariances(*s.points, *s.tree, kGicpNeighbours, kGicpEpsilon, ctx_->threads());
+    s.normals = std::move(normals);
+    if (s.normals.empty()) {
+      s.normals.resize(s.points->size());
+      for (std::size_t k = 0; k < s.points->size(); ++k) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es((*s.cov)[k]);
+        Eigen::Vector3f nk = es.eigenvectors().col(0).cast<float>();
+        if (nk.dot(eye.cast<float>() - (*s.points)[k].getVector3fMap()) < 0) nk = -nk;
+        s.normals[k] = nk;
+      }
+    }
+    s.lo = s.hi = (*s.points)[0].getVector3fMap();
+    for (const auto& p : *s.points) {
+      s.lo = s.lo.cwiseMin(p.getVector3fMap());
+      s.hi = s.hi.cwiseMax(p.getVector3fMap());
+    }
+    return s;
+  }
+
+  // The known environment's surfaces inside `region`, sampled on a grid of `spacing` over each
+  // triangle, with the triangles' outward normals (a wall's far face then faces away from every
+  // camera inside, and no cloud point matches it).
+  static Cloud::Ptr sampleKnown(const sim::Mesh& mesh, const Box3d& region, double spacing,
+                                std::vector<Eigen::Vector3f>& normals) {
+    Cloud::Ptr out(new Cloud);
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3d a = mesh.vertices[std::size_t(t[0])].cast<double>();
+      const Eigen::Vector3d ab = mesh.vertices[std::size_t(t[1])].cast<double>() - a;
+      const Eigen::Vector3d ac = mesh.vertices[std::size_t(t[2])].cast<double>() - a;
+      const Eigen::Vector3d n = ab.cross(ac);
+      if (n.norm() <= 0) continue;
+      Box3d bounds(a, a);
+      bounds.extend(a + ab);
+      bounds.extend(a + ac);
+      if (!bounds.intersects(region)) continue;
+      const int nu = int(std::ceil(ab.norm() / spacing)), nv = int(std::ceil(ac.norm() / spacing));
+      for (int i = 0; i <= nu; ++i)
+        for (int j = 0; j * nu <= (nu - i) * nv; ++j) {
+          const Eigen::Vector3d p = a + (double(i) / nu) * ab + (double(j) / nv) * ac;
+          if (!region.contains(p)) continue;
+          out->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+          normals.push_back(n.normalized().cast<float>());
+        }
+    }
+    return out;
+  }
+
   // All clouds registered at once: every pair that overlaps contributes point-to-point matches
   // with GICP's covariances, every cloud its pose prior, and Ceres finds the position-and-yaw
   // corrections that explain both (a pose graph whose edges are the matched points themselves,
   // so a pair constrains only what its surfaces can observe: a plane does not pin the slide
   // along it). The matches are found again from the corrected clouds each round, as ICP does.
-  // The priors fix where the model lies in the world, averaged over every cloud.
-  void registerJointly(const std::vector<Cloud::Ptr>& clouds, const std::vector<const Capture*>& used,
-                       std::vector<Eigen::Matrix4f>& corrections, std::vector<CloudRegistration>& regs) const {
+  // Where the mission knows its environment, each cloud's points beyond the object (`anchors`)
+  // are also matched to those surfaces, which do not move: they put the model where the
+  // environment is. Without them the priors fix where it lies, averaged over every cloud.
+  void registerJointly(const std::vector<Cloud::Ptr>& clouds, const std::vector<Cloud::Ptr>& anchors,
+                       const std::vector<const Capture*>& used, std::vector<Eigen::Matrix4f>& corrections,
+                       std::vector<CloudRegistration>& regs) const {
     struct Node {
-      Cloud::Ptr points;  // on registration voxels, placed by the prior; the tree is never rebuilt
-      std::shared_ptr<NanoflannSearch> tree;
-      Gicp::MatricesVectorPtr cov;
-      std::vector<Eigen::Vector3f> normals;  // the covariances' flat direction, facing the camera
-      Eigen::Vector3d eye;
-      Eigen::Vector3f lo, hi;  // the points' bounds
+      Surface own;     // on registration voxels, cropped to the target
+      Surface anchor;  // beyond the object, matched to the known environment
+      Eigen::Vector3d eye = Eigen::Vector3d::Zero();
       double x[4] = {0, 0, 0, 0};
-      bool linked = false;  // matched to another cloud in the last round
+      bool linked = false;    // matched to another cloud or the environment in the last round
+      bool rejected = false;  // its correction failed the gate: the prior stands
+    };
+    struct Pair {
+      std::size_t a, b;
+      bool anchor;  // a's anchor points against the environment (b), else a's against b's
     };
     const std::size_t n = clouds.size();
     if (n == 0) return;
-    std::vector<Node> nodes(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      Node& c = nodes[i];
-      c.points = voxel(clouds[i], reg_voxel_);
-      c.eye = used[i]->T_world_camera_estimated.translation();
-      if (c.points->size() < 30) continue;  // too few to match: the prior stands
-      c.tree = std::make_shared<NanoflannSearch>();
-      c.tree->setInputCloud(c.points);
-      c.cov = gicpCovariances(*c.points, *c.tree, kGicpNeighbours, kGicpEpsilon, ctx_->threads());
-      c.normals.resize(c.points->size());
-      for (std::size_t k = 0; k < c.points->size(); ++k) {
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es((*c.cov)[k]);
-        Eigen::Vector3f nk = es.eigenvectors().col(0).cast<float>();
-        if (nk.dot(c.eye.cast<float>() - (*c.points)[k].getVector3fMap()) < 0) nk = -nk;
-        c.normals[k] = nk;
-      }
-      c.lo = c.hi = (*c.points)[0].getVector3fMap();
-      for (const auto& p : *c.points) {
-        c.lo = c.lo.cwiseMin(p.getVector3fMap());
-        c.hi = c.hi.cwiseMax(p.getVector3fMap());
-      }
-    }
     // The error model's spreads (a part it calls exact held nearly fixed). Where the executor
     // reports none, GPS-like spreads: without priors a symmetric object's free motions (a
     // cylinder's turn about its axis) would drift unchecked.
@@ -679,27 +747,52 @@ class PoseIcp : public Modeler {
     const PoseErrorModel assumed = known ? e : positioningPreset("gps");
     const double sigma_m = std::max(assumed.position_sigma_m, 1e-6);
     const double sigma_rad = std::max(assumed.yaw_sigma_rad, 1e-6);
+    const double first_reach = std::max(max_corr_, 2 * std::sqrt(6.0) * assumed.position_sigma_m);
+    // Node n, when present, is the environment: fixed, its points in the world frame.
+    std::vector<Node> nodes(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Node& c = nodes[i];
+      c.eye = used[i]->T_world_camera_estimated.translation();
+      c.own = surfaceOf(voxel(clouds[i], reg_voxel_), c.eye);
+      if (!anchors.empty()) c.anchor = surfaceOf(voxel(anchors[i], reg_voxel_), c.eye, {}, true);
+    }
+    if (!anchors.empty()) {
+      Box3d region = anchorRegion();
+      region.extend(region.min() - Eigen::Vector3d::Constant(first_reach));
+      region.extend(region.max() + Eigen::Vector3d::Constant(first_reach));
+      std::vector<Eigen::Vector3f> normals;
+      Cloud::Ptr known_points = sampleKnown(*ctx_->environment(), region, reg_voxel_, normals);
+      Node env;
+      env.own = surfaceOf(known_points, env.eye, std::move(normals));
+      if (env.own.tree) nodes.push_back(std::move(env));
+    }
     // GICP's covariances are unit-scaled with epsilon across the surface: scaled so that the
     // spread across the surface is the points' own (point_sigma_m), along it sqrt(1/epsilon) times.
     const double cov_scale = point_sigma_ * point_sigma_ / kGicpEpsilon;
-    const double reach = max_corr_ + 6 * sigma_m;  // bounds grown by what two priors can be off
+    const float reach = float(max_corr_ + 6 * sigma_m);  // bounds grown by what two priors can be off
+    const auto overlaps = [reach](const Surface& s, const Surface& t) {
+      return s.tree && t.tree && ((s.lo.array() - reach) <= t.hi.array()).all() &&
+             ((t.lo.array() - reach) <= s.hi.array()).all();
+    };
     // The largest correction of one prior the error model allows (gate_sigmas; over three axes
     // sqrt(3) sigma), within max_correction_m / _deg.
     double gate_m = max_corr_m_, gate_rad = max_corr_rad_;
     if (gate_sigmas_ > 0 && assumed.position_sigma_m > 0)
       gate_m = std::min(gate_m, gate_sigmas_ * std::sqrt(3.0) * sigma_m);
     if (gate_sigmas_ > 0 && assumed.yaw_sigma_rad > 0) gate_rad = std::min(gate_rad, gate_sigmas_ * sigma_rad);
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    std::vector<Pair> pairs;
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j)
-        if (nodes[i].tree && nodes[j].tree && ((nodes[i].lo.array() - float(reach)) <= nodes[j].hi.array()).all() &&
-            ((nodes[j].lo.array() - float(reach)) <= nodes[i].hi.array()).all())
-          pairs.emplace_back(i, j);
+        if (overlaps(nodes[i].own, nodes[j].own)) pairs.push_back({i, j, false});
+    const std::size_t env_pairs_from = pairs.size();
+    if (nodes.size() > n)
+      for (std::size_t i = 0; i < n; ++i)
+        if (overlaps(nodes[i].anchor, nodes[n].own)) pairs.push_back({i, n, true});
+    const auto source = [&](const Pair& p) -> const Surface& { return p.anchor ? nodes[p.a].anchor : nodes[p.a].own; };
     struct Match {
       int a, b;
     };
     Progress progress("pose_icp: registering clouds jointly", std::size_t(joint_rounds_));
-    const double first_reach = std::max(max_corr_, 2 * std::sqrt(6.0) * assumed.position_sigma_m);
     int last = joint_rounds_;
     for (int round = 0; round < last; ++round) {
       // Coarse to fine: at first matches as far apart as two priors' errors can put them (twice
@@ -711,35 +804,38 @@ class PoseIcp : public Modeler {
         pcl::Indices nn;
         std::vector<float> d2;
         for (std::size_t k = begin; k < end; ++k) {
-          const Node& a = nodes[pairs[k].first];
-          const Node& b = nodes[pairs[k].second];
-          if (!a.tree || !b.tree) continue;
-          const std::size_t stride = std::max<std::size_t>(1, a.points->size() / std::size_t(2 * pair_points_));
+          const Node& a = nodes[pairs[k].a];
+          const Node& b = nodes[pairs[k].b];
+          const Surface& sa = source(pairs[k]);
+          const Surface& sb = b.own;
+          if (a.rejected || b.rejected) continue;
+          const std::size_t stride = std::max<std::size_t>(1, sa.points->size() / std::size_t(2 * pair_points_));
           const Eigen::Matrix3d Rb_inv = Eigen::AngleAxisd(-b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           const Eigen::Vector3d tb(b.x[0], b.x[1], b.x[2]);
           const Eigen::Matrix3f Rab =
               Eigen::AngleAxisf(float(a.x[3] - b.x[3]), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-          for (std::size_t ia = 0; ia < a.points->size(); ia += stride) {
-            const Eigen::Vector3d w = corrected(a.x, a.eye, (*a.points)[ia].getVector3fMap().cast<double>());
+          for (std::size_t ia = 0; ia < sa.points->size(); ia += stride) {
+            const Eigen::Vector3d w = corrected(a.x, a.eye, (*sa.points)[ia].getVector3fMap().cast<double>());
             const Eigen::Vector3f in_b = (Rb_inv * (w - b.eye - tb) + b.eye).cast<float>();
-            b.tree->nearestKSearch(pcl::PointXYZ(in_b.x(), in_b.y(), in_b.z()), 1, nn, d2);
+            sb.tree->nearestKSearch(pcl::PointXYZ(in_b.x(), in_b.y(), in_b.z()), 1, nn, d2);
             // The same surface seen from both: near, and facing the same way (a thin object's
             // far face lies within reach of its near one, facing away).
             if (!nn.empty() && d2[0] <= reach_m * reach_m &&
-                (Rab * a.normals[ia]).dot(b.normals[std::size_t(nn[0])]) >= kMinNormalCos)
+                (Rab * sa.normals[ia]).dot(sb.normals[std::size_t(nn[0])]) >= kMinNormalCos)
               matches[k].push_back({int(ia), nn[0]});
           }
           if (matches[k].size() < std::size_t(kMinPairMatches)) matches[k].clear();  // too little overlap
         }
       });
       if (round == 0) {
-        // Measured overlap picks the pairs: each cloud keeps its kPartners best-matched others
-        // (views far apart add little that their neighbours do not, and cost as much).
+        // Measured overlap picks the pairs of clouds: each cloud keeps its kPartners best-matched
+        // others (views far apart add little that their neighbours do not, and cost as much).
+        // Every cloud keeps its match to the environment.
         std::vector<std::vector<std::pair<std::size_t, std::size_t>>> partners(n);  // (matches, pair)
-        for (std::size_t k = 0; k < pairs.size(); ++k)
+        for (std::size_t k = 0; k < env_pairs_from; ++k)
           if (!matches[k].empty()) {
-            partners[pairs[k].first].emplace_back(matches[k].size(), k);
-            partners[pairs[k].second].emplace_back(matches[k].size(), k);
+            partners[pairs[k].a].emplace_back(matches[k].size(), k);
+            partners[pairs[k].b].emplace_back(matches[k].size(), k);
           }
         std::vector<char> keep(pairs.size(), 0);
         for (auto& list : partners) {
@@ -748,10 +844,10 @@ class PoseIcp : public Modeler {
           });
           for (std::size_t r = 0; r < std::min<std::size_t>(list.size(), kPartners); ++r) keep[list[r].second] = 1;
         }
-        std::vector<std::pair<std::size_t, std::size_t>> kept_pairs;
+        std::vector<Pair> kept_pairs;
         std::vector<std::vector<Match>> kept_matches;
         for (std::size_t k = 0; k < pairs.size(); ++k)
-          if (keep[k]) {
+          if (keep[k] || k >= env_pairs_from) {
             kept_pairs.push_back(pairs[k]);
             kept_matches.push_back(std::move(matches[k]));
           }
@@ -759,26 +855,28 @@ class PoseIcp : public Modeler {
         matches.swap(kept_matches);
       }
       ceres::Problem problem;
-      for (Node& c : nodes) {
+      for (std::size_t i = 0; i < n; ++i) {
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<PriorCost, 4, 4>(new PriorCost{1.0 / sigma_m, 1.0 / sigma_rad}), nullptr,
-            c.x);
-        c.linked = false;
+            nodes[i].x);
+        nodes[i].linked = false;
       }
       std::vector<PairCost*> costs(pairs.size(), nullptr);
       parallelFor(pairs.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
           if (matches[k].empty()) continue;
-          const Node& a = nodes[pairs[k].first];
-          const Node& b = nodes[pairs[k].second];
+          const Node& a = nodes[pairs[k].a];
+          const Node& b = nodes[pairs[k].b];
+          const Surface& sa = source(pairs[k]);
+          const Surface& sb = b.own;
           const Eigen::Matrix3d Ra = Eigen::AngleAxisd(a.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           const Eigen::Matrix3d Rb = Eigen::AngleAxisd(b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           Eigen::Matrix<double, 11, 11> H = Eigen::Matrix<double, 11, 11>::Zero();
           for (const Match& m : matches[k]) {
-            const Eigen::Vector3d p = (*a.points)[std::size_t(m.a)].getVector3fMap().cast<double>();
-            const Eigen::Vector3d q = (*b.points)[std::size_t(m.b)].getVector3fMap().cast<double>();
-            const Eigen::Matrix3d M = cov_scale * (Ra * (*a.cov)[std::size_t(m.a)] * Ra.transpose() +
-                                                   Rb * (*b.cov)[std::size_t(m.b)] * Rb.transpose());
+            const Eigen::Vector3d p = (*sa.points)[std::size_t(m.a)].getVector3fMap().cast<double>();
+            const Eigen::Vector3d q = (*sb.points)[std::size_t(m.b)].getVector3fMap().cast<double>();
+            const Eigen::Matrix3d M = cov_scale * (Ra * (*sa.cov)[std::size_t(m.a)] * Ra.transpose() +
+                                                   Rb * (*sb.cov)[std::size_t(m.b)] * Rb.transpose());
             const Eigen::Matrix3d info = M.inverse();
             Eigen::Matrix<double, 3, 11> G;
             G << correctionJacobian(p, a.eye), -correctionJacobian(q, b.eye),
@@ -797,11 +895,12 @@ class PoseIcp : public Modeler {
       });
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         if (!costs[k]) continue;
-        Node& a = nodes[pairs[k].first];
-        Node& b = nodes[pairs[k].second];
+        Node& a = nodes[pairs[k].a];
+        Node& b = nodes[pairs[k].b];
         a.linked = b.linked = true;
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PairCost, 11, 4, 4>(costs[k]), nullptr, a.x, b.x);
       }
+      if (nodes.size() > n && problem.HasParameterBlock(nodes[n].x)) problem.SetParameterBlockConstant(nodes[n].x);
       std::vector<double> before;
       for (const Node& c : nodes) before.insert(before.end(), c.x, c.x + 4);
       ceres::Solver::Options so;
@@ -821,23 +920,45 @@ class PoseIcp : public Modeler {
       // corrections on their way, so only the settled ones are judged.
       const bool settled = change < kSettled || round + 1 == last;
       bool rejected = false;
-      for (Node& c : nodes)
-        if (settled && c.tree && (std::hypot(c.x[0], c.x[1], c.x[2]) > gate_m || std::abs(c.x[3]) > gate_rad)) {
+      for (std::size_t i = 0; i < n; ++i) {
+        Node& c = nodes[i];
+        if (settled && !c.rejected && (std::hypot(c.x[0], c.x[1], c.x[2]) > gate_m || std::abs(c.x[3]) > gate_rad)) {
           spdlog::debug("pose_icp: a joint correction beyond the gate ({:.1f} mm, {:.2f} deg): the prior kept",
                         1e3 * std::hypot(c.x[0], c.x[1], c.x[2]), c.x[3] * 180 / M_PI);
-          c.tree.reset();
+          c.rejected = true;
           std::fill(c.x, c.x + 4, 0.0);
           rejected = true;
         }
+      }
       if (round < joint_rounds_) progress.advance();
       if (rejected && last == joint_rounds_) last = round + 1 + std::max(3, joint_rounds_ / 2);
       if (settled && !rejected) break;
     }
     for (std::size_t i = 0; i < n; ++i) {
-      if (!nodes[i].tree) nodes[i].linked = false;
       corrections[i] = correctionMatrix(nodes[i].x, nodes[i].eye).cast<float>();
-      regs[i].converged = nodes[i].linked;
+      regs[i].converged = nodes[i].linked && !nodes[i].rejected;
     }
+  }
+
+  // The points outside the object's rough bounding cylinder (as the operator gave it) grown by
+  // two registration voxels: what the known environment may explain.
+  Cloud::Ptr beyondObject(const Cloud::Ptr& in) const {
+    const TargetObject& o = ctx_->target().object();
+    const double clear = 2.0 * reg_voxel_, r = o.radius_m + clear;
+    const double z0 = o.center_m.z() - o.height_m / 2 - clear, z1 = o.center_m.z() + o.height_m / 2 + clear;
+    Cloud::Ptr out(new Cloud);
+    for (const auto& p : *in)
+      if (p.z < z0 || p.z > z1 || std::hypot(p.x - o.center_m.x(), p.y - o.center_m.y()) > r) out->push_back(p);
+    return out;
+  }
+
+  // Where a cloud's points may anchor it to the known environment: the target volume grown by
+  // environment_margin_m.
+  Box3d anchorRegion() const {
+    Box3d region = ctx_->target().box();
+    region.extend(region.min() - Eigen::Vector3d::Constant(env_margin_));
+    region.extend(region.max() + Eigen::Vector3d::Constant(env_margin_));
+    return region;
   }
 
   // The correction of a cloud's points applied to its camera.
@@ -939,6 +1060,8 @@ class PoseIcp : public Modeler {
   std::string registration_ = "joint";
   double point_sigma_ = 0.002;
   int pair_points_ = 200, joint_rounds_ = 20;
+  bool anchor_ = true;
+  double env_margin_ = 0.5;
   static constexpr int kGicpNeighbours = 20;  // PCL's GICP default (k_correspondences_)
   static constexpr int kMinPairMatches = 30;
   static constexpr std::size_t kPartners = 8;

@@ -227,3 +227,42 @@ TEST(PoseIcp, JointRegistrationMakesGpsLikeCloudsConsistent) {
   EXPECT_LT(mean(joint, c, true), 0.3 * mean(joint, c, false))
       << "prior " << mean(joint, c, false) << " joint " << mean(joint, c, true);
 }
+
+// The cage of the thesis' flights with the cereal box on its podium; its floor, walls and podium
+// are the known environment (map.prior: environment). Twelve GPS-like clouds on a circle: matched
+// to each other they agree, but the model lies where their priors put it on average; matched to
+// the podium and walls as well, it lies where they are (measured: priors 57.5 mm / 0.84 deg,
+// clouds alone 32.9 mm / 0.31 deg, with the environment 2.8 mm / 0.04 deg).
+TEST(PoseIcp, TheKnownEnvironmentPutsTheModelWhereItIs) {
+  WorldModel map;
+  const sim::Scene scene = sim::makeBuiltinScene("cage", "cereal");
+  test::ContextSpec spec;
+  spec.target = TargetVolume(scene.target, 1.5, TargetVolume::Shape::Cube);
+  spec.workspace = scene.workspace;
+  spec.uav.start = View({0.6, 0, 1.16}, kPi, deg2rad(30.5));
+  PlanningContext ctx = spec.make(map);
+  sim::Mesh environment;
+  for (const auto& o : scene.objects())
+    if (!o.is_target) environment.append(o.mesh);
+  auto ex = test::makeExecutor(ctx, "sim_uav", &scene, "{positioning: gps, help_clouds: false, pixel_step: 2}");
+  Circle c;
+  for (int i = 0; i < 12; ++i) {
+    const double a = 2 * kPi * i / 12;
+    auto r = ex->execute({View({0.6 * std::cos(a), 0.6 * std::sin(a), 1.16}, a + kPi, deg2rad(30.5))}, i);
+    c.captures.push_back(r.captures.back());
+    c.truth.push_back(r.true_poses.back());
+  }
+  ctx.setPoseErrorModel(ex->poseErrorModel());
+  const ModelResult blind = test::makeModeler(ctx, "pose_icp")->build(c.captures, "");
+  ctx.setEnvironment(&environment);
+  const ModelResult anchored = test::makeModeler(ctx, "pose_icp")->build(c.captures, "");
+  const ModelResult off = test::makeModeler(ctx, "pose_icp", "{environment_anchor: false}")->build(c.captures, "");
+  ASSERT_EQ(anchored.status, ModelStatus::Success) << anchored.message;
+  for (const auto& r : anchored.registrations) EXPECT_TRUE(r.converged) << "cloud " << r.index;
+  EXPECT_LT(mean(anchored, c, true), 0.2 * mean(blind, c, true));
+  EXPECT_LT(mean(anchored, c, true, true), 0.5 * mean(blind, c, true, true));
+  ASSERT_EQ(off.registrations.size(), blind.registrations.size());
+  for (std::size_t k = 0; k < off.registrations.size(); ++k)
+    EXPECT_TRUE(off.registrations[k].T_world_camera_refined.isApprox(blind.registrations[k].T_world_camera_refined, 0))
+        << "environment_anchor: false is the registration without an environment";
+}
