@@ -124,26 +124,30 @@ std::vector<Eigen::Vector3f> readPcd(const std::string& path) {
 }  // namespace vantage
 
 namespace vantage {
-void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& pts) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    out << "ply\nformat binary_little_endian 1.0\ncomment written by vantage\nelement vertex " << pts.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-    for (const auto& p : pts) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
-  });
-}
-
-void writeMeshPly(const std::string& path, const std::vector<Eigen::Vector3f>& vertices,
-                  const std::vector<Eigen::Vector3i>& triangles) {
+namespace {
+// Binary PLY: the vertices, and a face element when `triangles` is given (even empty).
+void writePlyFile(const std::string& path, const std::vector<Eigen::Vector3f>& vertices,
+                  const std::vector<Eigen::Vector3i>* triangles) {
   writeFileAtomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\ncomment written by vantage\nelement vertex " << vertices.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << triangles.size()
-        << "\nproperty list uchar int vertex_indices\nend_header\n";
+        << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (triangles) out << "element face " << triangles->size() << "\nproperty list uchar int vertex_indices\n";
+    out << "end_header\n";
     for (const auto& p : vertices) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
+    if (!triangles) return;
     const char three = 3;
-    for (const auto& t : triangles) {
+    for (const auto& t : *triangles) {
       out.write(&three, 1);
       out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(int));
     }
   });
+}
+}  // namespace
+
+void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& pts) { writePlyFile(path, pts, nullptr); }
+
+void writeMeshPly(const std::string& path, const std::vector<Eigen::Vector3f>& vertices,
+                  const std::vector<Eigen::Vector3i>& triangles) {
+  writePlyFile(path, vertices, &triangles);
 }
 }  // namespace vantage

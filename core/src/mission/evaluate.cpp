@@ -53,33 +53,31 @@ void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* mod
   s.views_5mm = views_5mm_.result();
   s.views_10mm = views_10mm_.result();
   if (!model || model->empty()) return;
-  const std::vector<Eigen::Vector3f> near = nearTarget(*model);
-  FScoreAccumulator m5(scene_, samples_, 0.005, threads_), m10(scene_, samples_, 0.010, threads_);
-  m5.add(near);
-  m10.add(near);
-  s.model_5mm = m5.result();
-  s.model_10mm = m10.result();
   // Accuracy against every true surface near the target (the stand's top is real, too).
   sim::Mesh all;
   for (const auto& o : scene_.objects()) all.append(o.mesh);
   std::vector<Eigen::Vector3f> surface;
   for (const auto& p : sampleSurface(all, 400000, 54321))
     if (near_target_.contains(p.cast<double>())) surface.push_back(p);
-  s.model_accuracy_m = meanNearestDistance(*model, surface, threads_);
-  s.model_completeness_m = meanNearestDistance(samples_, *model, threads_);
+  // The F-scores of `scored` at 5 and 10 mm; the accuracy and completeness of `points`.
+  const auto measure = [&](const std::vector<Eigen::Vector3f>& scored, const std::vector<Eigen::Vector3f>& points,
+                           auto& at_5mm, auto& at_10mm, auto& accuracy, auto& completeness) {
+    FScoreAccumulator f5(scene_, samples_, 0.005, threads_), f10(scene_, samples_, 0.010, threads_);
+    f5.add(scored);
+    f10.add(scored);
+    at_5mm = f5.result();
+    at_10mm = f10.result();
+    accuracy = meanNearestDistance(points, surface, threads_);
+    completeness = meanNearestDistance(samples_, points, threads_);
+  };
+  measure(nearTarget(*model), *model, s.model_5mm, s.model_10mm, s.model_accuracy_m, s.model_completeness_m);
   s.model_chamfer_m = 0.5 * (*s.model_accuracy_m + *s.model_completeness_m);
   if (!mesh) return;
   // As many samples as the ground truth's per square metre would be more on a large mesh; 100,000
   // put one every ~2 mm on a 0.3 m object, below the 5 mm threshold.
   const std::vector<Eigen::Vector3f> on_mesh = sampleSurface(*mesh, 100000, 6789);
   if (on_mesh.empty()) return;
-  FScoreAccumulator f5(scene_, samples_, 0.005, threads_), f10(scene_, samples_, 0.010, threads_);
-  f5.add(on_mesh);
-  f10.add(on_mesh);
-  s.mesh_5mm = f5.result();
-  s.mesh_10mm = f10.result();
-  s.mesh_accuracy_m = meanNearestDistance(on_mesh, surface, threads_);
-  s.mesh_completeness_m = meanNearestDistance(samples_, on_mesh, threads_);
+  measure(on_mesh, on_mesh, s.mesh_5mm, s.mesh_10mm, s.mesh_accuracy_m, s.mesh_completeness_m);
 }
 
 std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, const std::vector<Capture>& captures,
