@@ -13,7 +13,9 @@
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <nanoflann.hpp>
 #include <unordered_map>
@@ -688,30 +690,61 @@ class PoseIcp : public Modeler {
 
   // The known environment's surfaces inside `region`, sampled on a grid of `spacing` over each
   // triangle, with the triangles' outward normals (a wall's far face then faces away from every
-  // camera inside, and no cloud point matches it).
+  // camera inside, and no cloud point matches it). Only the part of a triangle over the region is
+  // visited, and the spacing doubles until the samples fit kMaxKnownPoints (a site's ground).
   static Cloud::Ptr sampleKnown(const sim::Mesh& mesh, const Box3d& region, double spacing,
                                 std::vector<Eigen::Vector3f>& normals) {
-    Cloud::Ptr out(new Cloud);
-    for (const auto& t : mesh.triangles) {
-      const Eigen::Vector3d a = mesh.vertices[std::size_t(t[0])].cast<double>();
-      const Eigen::Vector3d ab = mesh.vertices[std::size_t(t[1])].cast<double>() - a;
-      const Eigen::Vector3d ac = mesh.vertices[std::size_t(t[2])].cast<double>() - a;
-      const Eigen::Vector3d n = ab.cross(ac);
-      if (n.norm() <= 0) continue;
-      Box3d bounds(a, a);
-      bounds.extend(a + ab);
-      bounds.extend(a + ac);
-      if (!bounds.intersects(region)) continue;
-      const int nu = int(std::ceil(ab.norm() / spacing)), nv = int(std::ceil(ac.norm() / spacing));
-      for (int i = 0; i <= nu; ++i)
-        for (int j = 0; j * nu <= (nu - i) * nv; ++j) {
-          const Eigen::Vector3d p = a + (double(i) / nu) * ab + (double(j) / nv) * ac;
-          if (!region.contains(p)) continue;
-          out->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
-          normals.push_back(n.normalized().cast<float>());
+    for (;; spacing *= 2) {
+      Cloud::Ptr out(new Cloud);
+      normals.clear();
+      bool fits = true;
+      for (std::size_t k = 0; k < mesh.triangles.size() && fits; ++k) {
+        const Eigen::Vector3i& t = mesh.triangles[k];
+        const Eigen::Vector3d a = mesh.vertices[std::size_t(t[0])].cast<double>();
+        const Eigen::Vector3d ab = mesh.vertices[std::size_t(t[1])].cast<double>() - a;
+        const Eigen::Vector3d ac = mesh.vertices[std::size_t(t[2])].cast<double>() - a;
+        const Eigen::Vector3d n = ab.cross(ac);
+        if (n.norm() <= 0) continue;
+        Box3d bounds(a, a);
+        bounds.extend(a + ab);
+        bounds.extend(a + ac);
+        if (!bounds.intersects(region)) continue;
+        // The region's part of the triangle's plane lies within its corners' projections (u, v).
+        Eigen::Matrix2d gram;
+        gram << ab.dot(ab), ab.dot(ac), ab.dot(ac), ac.dot(ac);
+        const Eigen::Matrix2d to_uv = gram.inverse();
+        Eigen::Vector2d lo(1, 1), hi(0, 0);
+        for (int c = 0; c < 8; ++c) {
+          const Eigen::Vector3d d = region.corner(Box3d::CornerType(c)) - a;
+          const Eigen::Vector2d uv = to_uv * Eigen::Vector2d(d.dot(ab), d.dot(ac));
+          lo = lo.cwiseMin(uv);
+          hi = hi.cwiseMax(uv);
         }
+        const auto nu = std::int64_t(std::ceil(ab.norm() / spacing)), nv = std::int64_t(std::ceil(ac.norm() / spacing));
+        const auto first = [](double f, std::int64_t n) {
+          return std::clamp(std::int64_t(std::floor(f * n)), std::int64_t(0), n);
+        };
+        const auto last = [](double f, std::int64_t n) {
+          return std::clamp(std::int64_t(std::ceil(f * n)), std::int64_t(0), n);
+        };
+        for (std::int64_t i = first(lo.x(), nu); i <= last(hi.x(), nu) && fits; ++i)
+          for (std::int64_t j = first(lo.y(), nv); j <= last(hi.y(), nv) && j * nu <= (nu - i) * nv; ++j) {
+            const Eigen::Vector3d p = a + (double(i) / double(nu)) * ab + (double(j) / double(nv)) * ac;
+            if (!region.contains(p)) continue;
+            out->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+            normals.push_back(n.normalized().cast<float>());
+            if (out->size() > kMaxKnownPoints) {
+              fits = false;
+              break;
+            }
+          }
+      }
+      if (fits) return out;
+      spdlog::warn(
+          "pose_icp: the known environment near the target at {:.4f} m spacing is over {} points; sampled "
+          "more coarsely",
+          spacing, kMaxKnownPoints);
     }
-    return out;
   }
 
   // All clouds registered at once: every pair that overlaps contributes point-to-point matches
@@ -1055,7 +1088,8 @@ class PoseIcp : public Modeler {
   int max_iter_ = 60, outlier_k_ = 16;
   double max_corr_m_ = 0.15, max_corr_rad_ = 0.17;
   double gate_sigmas_ = 3.0, icp_sigma_deg_ = 0.2;
-  static constexpr double kMaxMeshCells = 1 << 25;  // 13 bytes a cell: 416 MiB a volume
+  static constexpr double kMaxMeshCells = 1 << 25;         // 13 bytes a cell: 416 MiB a volume
+  static constexpr std::size_t kMaxKnownPoints = 1 << 21;  // ~100 bytes a point with its covariance
   std::string mesh_ = "tsdf";
   std::string registration_ = "joint";
   double point_sigma_ = 0.002;
