@@ -88,13 +88,14 @@ World buildWorld(const MissionConfig& cfg, std::shared_ptr<const sim::Scene> sce
               "shrink target.radius_m, target.height_m or target.scale, or coarsen map.resolution_m");
   // The environment prior samples every surface up to the map's resolution.
   w.map = std::make_unique<WorldModel>(cfg.map.options(w.camera.far_m));
-  if (cfg.map.prior == MapPrior::Environment && w.scene)
+  if (cfg.map.prior == MapPrior::Environment && w.scene) {
     for (const auto& o : w.scene->objects())
       if (!o.is_target) w.environment.append(o.mesh);
-  if (with_prior && cfg.map.prior == MapPrior::Environment && w.scene) {
-    Box3d region = w.workspace;
-    region.extend(w.target.box());
-    insertEnvironmentPrior(*w.map, *w.scene, region);
+    if (with_prior) {
+      Box3d region = w.workspace;
+      region.extend(w.target.box());
+      insertEnvironmentPrior(*w.map, *w.scene, region);
+    }
   }
   return w;
 }

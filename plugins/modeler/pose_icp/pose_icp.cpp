@@ -705,6 +705,7 @@ class PoseIcp : public Modeler {
         const Eigen::Vector3d ac = mesh.vertices[std::size_t(t[2])].cast<double>() - a;
         const Eigen::Vector3d n = ab.cross(ac);
         if (n.norm() <= 0) continue;
+        const Eigen::Vector3f normal = n.normalized().cast<float>();
         Box3d bounds(a, a);
         bounds.extend(a + ab);
         bounds.extend(a + ac);
@@ -732,7 +733,7 @@ class PoseIcp : public Modeler {
             const Eigen::Vector3d p = a + (double(i) / double(nu)) * ab + (double(j) / double(nv)) * ac;
             if (!region.contains(p)) continue;
             out->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
-            normals.push_back(n.normalized().cast<float>());
+            normals.push_back(normal);
             if (out->size() > kMaxKnownPoints) {
               fits = false;
               break;
