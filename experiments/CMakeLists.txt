@@ -8,6 +8,7 @@ add_library(vantage_experiments SHARED
   src/sweep_database.cpp
   src/sweep_plan.cpp
   src/sweep_runner.cpp
+  src/vdb_peer.cpp
   src/viewer.cpp)
 add_library(vantage::experiments ALIAS vantage_experiments)
 set_target_properties(vantage_experiments PROPERTIES OUTPUT_NAME vantage_experiments EXPORT_NAME experiments
@@ -23,6 +24,17 @@ target_link_libraries(vantage_experiments PUBLIC vantage_core
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(vantage_experiments PRIVATE PkgConfig::HTTPLIB)
+
+# The benchmarks' second peer (src/vdb_peer.cpp): OpenVDB 10 from Debian, which ships no CMake
+# config of its own; its headers need Imath's and TBB's.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+find_package(Imath CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+target_include_directories(vantage_experiments SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+target_link_libraries(vantage_experiments PRIVATE ${OPENVDB_LIBRARY} Imath::Imath TBB::tbb)
+# OpenVDB's headers stay in a translation unit of their own (and out of the sanitizer's unity build).
+set_source_files_properties(src/vdb_peer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The report's plotting script, found next to the executable (../share/vantage).
 configure_file(plot_report.py ${PROJECT_BINARY_DIR}/share/vantage/plot_report.py COPYONLY)

@@ -321,6 +321,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   bench_eval->add_option("--reference-views", bench_opt.reference_subset, "views of the sweep the reference scores")
       ->check(CLI::Range(1, 1000000));
+  bench_eval->add_option("--vdb-views", bench_opt.vdb_subset, "views of the sweep OpenVDB's DDA scores")
+      ->check(CLI::Range(1, 1000000));
   auto* bench_scale = bench->add_subcommand(
       "scale", "cost per view and per map update against resolution, target size and rays, beside OctoMap's");
   BenchScaleOptions bench_scale_opt;

@@ -26,6 +26,7 @@
 #include "vantage/target_volume.hpp"
 #include "vantage/view_ray_caster.hpp"
 #include "vantage/world_model.hpp"
+#include "vdb_peer.hpp"
 
 namespace vantage::experiments {
 
@@ -54,6 +55,16 @@ bool sameMap(const WorldModel& a, const WorldModel& b) {
     if (!n || n->getLogOdds() != it->getLogOdds()) return false;
   }
   return true;
+}
+
+// The largest relative difference between two score lists.
+double maxRelDiff(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double m = std::max(std::abs(a[i]), std::abs(b[i]));
+    if (m > 0) worst = std::max(worst, std::abs(a[i] - b[i]) / m);
+  }
+  return worst;
 }
 
 // A cloud from `view` inserted into `map` (empty) and, OctoMap's way, into an empty map of the
@@ -162,10 +173,26 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
   r.fast_s_per_view = r.sweep_s / double(sweep.size());
   r.reference_sweep_s = r.reference_s_per_view * double(sweep.size());
   r.ratio = r.reference_s_per_view / r.fast_s_per_view;
-  for (std::size_t i = 0; i < subset.size(); ++i) {
-    const double m = std::max(std::abs(subset_fast[i]), std::abs(subset_ref[i]));
-    if (m > 0) r.max_rel_diff = std::max(r.max_rel_diff, std::abs(subset_fast[i] - subset_ref[i]) / m);
+  r.max_rel_diff = maxRelDiff(subset_fast, subset_ref);
+
+  // OpenVDB's DDA on its own fixed subset (it is fast enough for more views than the reference).
+  const VdbPeer vdb(map);
+  r.vdb_build_s = vdb.buildSeconds();
+  r.vdb_mib = vdb.memoryMiB();
+  std::vector<View> vdb_views;
+  std::vector<double> vdb_fast;
+  for (int i = 0; i < opt.vdb_subset; ++i) {
+    const std::size_t k = any(pick);
+    vdb_views.push_back(sweep[k]);
+    vdb_fast.push_back(sweep_scores[k]);
   }
+  std::vector<double> vdb_scores;
+  t = Clock::now();
+  vdb.scoreBatch(vdb_views, camera, 0.8, fast.targetBox(), gaussian(), vdb_scores, r.threads);
+  r.vdb_views = vdb_views.size();
+  r.vdb_s_per_view = since(t) / double(vdb_views.size());
+  r.vdb_ratio = r.vdb_s_per_view / r.fast_s_per_view;
+  r.vdb_max_rel_diff = maxRelDiff(vdb_fast, vdb_scores);
   return r;
 }
 
@@ -251,10 +278,18 @@ ScalePoint scalePoint(const std::string& varies, double res, double w, int step,
   reference.scoreBatch(map, some, ref, threads, gaussian());
   p.reference_views = some.size();
   p.octomap_s_per_view = some.empty() ? 0 : since(t) / double(some.size());
-  for (std::size_t i = 0; i < some.size(); ++i) {
-    const double m = std::max(std::abs(fast_some[i]), std::abs(ref[i]));
-    if (m > 0) p.max_rel_diff = std::max(p.max_rel_diff, std::abs(fast_some[i] - ref[i]) / m);
-  }
+  p.max_rel_diff = maxRelDiff(fast_some, ref);
+  // OpenVDB's DDA on every view, on the same threads and rays.
+  CameraModel rays = s.camera;
+  rays.ray_step_px = step;
+  const VdbPeer vdb(map);
+  p.vdb_mib = vdb.memoryMiB();
+  p.vdb_build_s = vdb.buildSeconds();
+  std::vector<double> vdb_scores;
+  t = Clock::now();
+  vdb.scoreBatch(s.views, rays, 0.8, fast.targetBox(), gaussian(), vdb_scores, threads);
+  p.vdb_s_per_view = since(t) / double(s.views.size());
+  p.vdb_max_rel_diff = maxRelDiff(scores, vdb_scores);
   return p;
 }
 }  // namespace
@@ -295,29 +330,33 @@ std::string toJson(const BenchScaleResult& r) {
                         {"rays", p.rays_per_view},
                         {"voxel_steps", p.voxel_steps_per_view},
                         {"ns_per_voxel_step", 1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view)},
-                        {"max_rel_diff", p.max_rel_diff}}},
-                      {"memory_mib", {{"snapshot", p.snapshot_mib}, {"octree", p.octree_mib}}},
+                        {"max_rel_diff", p.max_rel_diff},
+                        {"openvdb_s", p.vdb_s_per_view},
+                        {"openvdb_ratio", p.vdb_s_per_view / p.s_per_view},
+                        {"openvdb_max_rel_diff", p.vdb_max_rel_diff}}},
+                      {"memory_mib", {{"snapshot", p.snapshot_mib}, {"octree", p.octree_mib}, {"openvdb", p.vdb_mib}}},
+                      {"openvdb_build_s", p.vdb_build_s},
                       {"snapshot_cells", p.snapshot_cells}});
   return nlohmann::json{{"threads", r.threads}, {"points", points}, {"peak_rss_mib", r.peak_rss_mib}}.dump(2);
 }
 
 std::string toText(const BenchScaleResult& r) {
   std::string out = "scale: a box target (w x w/2 x w) on a floor, 24 views on a circle of radius w + 1 m, " +
-                    std::to_string(r.threads) + " thread(s); OctoMap's way beside each point\n";
+                    std::to_string(r.threads) + " thread(s); OctoMap's way and OpenVDB's DDA beside each point\n";
   out +=
       "  varies      res     target  rays       | map update: Vantage  OctoMap  ratio same | per view: Vantage   "
-      "OctoMap   ratio  voxel steps  ns/step | snapshot MiB  octree MiB\n";
+      "OctoMap   ratio  OpenVDB   ratio  voxel steps  ns/step | snapshot MiB  octree MiB  OpenVDB MiB\n";
   char buf[512];
   for (const ScalePoint& p : r.points) {
     std::snprintf(buf, sizeof buf,
                   "  %-10s  %5.3f m %5.1f m  %3d x %-3d  | %9.3f s %7.3f s %5.1fx  %-4s | %9.3f ms %8.2f ms %6.0fx "
-                  "%11.0f %8.1f | "
-                  "%12.1f %11.1f\n",
+                  "%7.2f ms %5.1fx %11.0f %8.1f | "
+                  "%12.1f %11.1f %12.1f\n",
                   p.varies.c_str(), p.resolution_m, p.target_m, p.rays_w, p.rays_h, p.map_update_s,
                   p.map_update_octomap_s, p.map_update_octomap_s / p.map_update_s, p.same_map ? "yes" : "NO",
                   1e3 * p.s_per_view, 1e3 * p.octomap_s_per_view, p.octomap_s_per_view / p.s_per_view,
-                  p.voxel_steps_per_view, 1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view), p.snapshot_mib,
-                  p.octree_mib);
+                  1e3 * p.vdb_s_per_view, p.vdb_s_per_view / p.s_per_view, p.voxel_steps_per_view,
+                  1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view), p.snapshot_mib, p.octree_mib, p.vdb_mib);
     out += buf;
   }
   std::snprintf(buf, sizeof buf, "  process peak resident memory: %.0f MiB\n", r.peak_rss_mib);
@@ -338,6 +377,13 @@ std::string toJson(const BenchEvalResult& r) {
       {"rays_per_s", r.rays_per_s},
       {"voxel_steps_per_s", r.voxel_steps_per_s},
       {"max_rel_diff", r.max_rel_diff},
+      {"openvdb",
+       {{"views", r.vdb_views},
+        {"s_per_view", r.vdb_s_per_view},
+        {"ratio", r.vdb_ratio},
+        {"max_rel_diff", r.vdb_max_rel_diff},
+        {"build_s", r.vdb_build_s},
+        {"grid_mib", r.vdb_mib}}},
       {"map_update",
        {{"points", r.cloud_points},
         {"octomap_s", r.map_update_octomap_s},
@@ -355,10 +401,13 @@ std::string toText(const BenchEvalResult& r) {
                 "                  per view: reference %.3f ms, fast %.4f ms\n"
                 "  throughput    : %.1f M rays/s, %.1f M voxel steps/s\n"
                 "  largest score difference fast vs reference: %.2e (relative)\n"
+                "  OpenVDB DDA   : %zu views, %.4f ms a view -> fast %.1fx; largest difference %.2e; grid %.1f MiB, "
+                "built in %.3f s\n"
                 "  map update    : %zu points, OctoMap insertPointCloud %.3f s, Vantage %.3f s (%.1fx), same map: %s\n",
                 r.threads, 1e3 * r.one_view_reference_s, 1e3 * r.one_view_fast_s, r.one_view_ratio, r.sweep_views,
                 r.sweep_s, r.reference_sweep_s, r.ratio, 1e3 * r.reference_s_per_view, 1e3 * r.fast_s_per_view,
-                r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff, r.cloud_points, r.map_update_octomap_s,
+                r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff, r.vdb_views, 1e3 * r.vdb_s_per_view,
+                r.vdb_ratio, r.vdb_max_rel_diff, r.vdb_mib, r.vdb_build_s, r.cloud_points, r.map_update_octomap_s,
                 r.map_update_s, r.map_update_octomap_s / r.map_update_s, r.map_update_same ? "yes" : "NO");
   return buf;
 }

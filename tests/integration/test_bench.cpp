@@ -32,6 +32,12 @@ TEST(Bench, EvalReportsTheSweepWithEqualScores) {
   EXPECT_LT(j["max_rel_diff"].get<double>(), 1e-3);
   EXPECT_TRUE(j["map_update"]["same_map"].get<bool>());
   EXPECT_GT(j["map_update"]["points"].get<int>(), 150000);
+  // The second peer walks the same cells in the same order (OpenVDB's DDA over a grid of the
+  // same map): the same scores to the last bit but for summation order.
+  EXPECT_EQ(j["openvdb"]["views"], 6000);
+  EXPECT_LT(j["openvdb"]["max_rel_diff"].get<double>(), 1e-9);
+  EXPECT_GT(j["openvdb"]["ratio"].get<double>(), 0);
+  EXPECT_GT(j["openvdb"]["grid_mib"].get<double>(), 0);
 }
 
 // A short mission (one view) twice: every stage is reported, the medians add up to the total,
@@ -66,7 +72,7 @@ TEST(Bench, MissionReportsEveryStageAndTheSameNumbersEachRun) {
   EXPECT_LT(j["model_chamfer_m"].get<double>(), 0.1);
 }
 
-// Five scale points, each beside OctoMap's way: the same map, the same scores, four times the
+// Five scale points, each beside OctoMap's way and OpenVDB's: the same map, the same scores, four times the
 // rays at half the pixel step, a snapshot that holds the views, and the memory the report gives
 // is the snapshot's cells at two floats each.
 TEST(Bench, ScaleReportsEveryPointBesideOctoMap) {
@@ -84,6 +90,8 @@ TEST(Bench, ScaleReportsEveryPointBesideOctoMap) {
     EXPECT_LT(p[i]["view"]["max_rel_diff"].get<double>(), 1e-3) << i;
     EXPECT_EQ(p[i]["view"]["octomap_views"], 2);
     EXPECT_GT(p[i]["view"]["ratio"].get<double>(), 0) << i;
+    EXPECT_LT(p[i]["view"]["openvdb_max_rel_diff"].get<double>(), 1e-9) << i;
+    EXPECT_GT(p[i]["view"]["openvdb_ratio"].get<double>(), 0) << i;
     const double cells = p[i]["snapshot_cells"].get<double>();
     EXPECT_DOUBLE_EQ(p[i]["memory_mib"]["snapshot"].get<double>(), cells * 8 / (1 << 20)) << i;
   }

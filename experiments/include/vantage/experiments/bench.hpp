@@ -16,6 +16,7 @@ struct BenchEvalOptions {
   int reference_subset = 300;   ///< views of the sweep scored by the reference, then scaled up
   int single_view_repeats = 5;  ///< passes over the 24 initial views for the one-view timing
   int grid_n = 14;              ///< the validation set: 24 x n^3 views
+  int vdb_subset = 6000;        ///< views of the sweep OpenVDB's DDA scores (the second peer)
   std::uint64_t seed = 1;
 };
 
@@ -30,6 +31,10 @@ struct BenchEvalResult {
   double reference_sweep_s = 0;  ///< estimated: reference_s_per_view * sweep_views
   double rays_per_s = 0, voxel_steps_per_s = 0;
   double max_rel_diff = 0;  ///< fast vs reference over the subset
+  // The second peer: the same map as an OpenVDB grid, rays marched by its DDA, on a subset.
+  std::size_t vdb_views = 0;
+  double vdb_s_per_view = 0, vdb_ratio = 0;  ///< ratio: OpenVDB's time per view over the fast engine's
+  double vdb_max_rel_diff = 0, vdb_build_s = 0, vdb_mib = 0;
   std::size_t cloud_points = 0;
   double map_update_octomap_s = 0, map_update_s = 0;
   bool map_update_same = false;
@@ -83,7 +88,9 @@ struct ScalePoint {
   double rays_per_view = 0, voxel_steps_per_view = 0;  ///< fast engine
   std::size_t snapshot_cells = 0;
   double snapshot_mib = 0, octree_mib = 0;
-  double max_rel_diff = 0;  ///< fast vs reference scores
+  double max_rel_diff = 0;                          ///< fast vs reference scores
+  double vdb_s_per_view = 0, vdb_max_rel_diff = 0;  ///< OpenVDB's DDA on all the views
+  double vdb_mib = 0, vdb_build_s = 0;              ///< its grid of the same map
 };
 
 struct BenchScaleResult {
