@@ -26,13 +26,17 @@ def main(src, out):
         top.loglog(x, [1e3 * p["view"]["octomap_s"] for p in pts], "s--", label="OctoMap's way")
         if all("openvdb_s" in p["view"] for p in pts):  # older reports have no second peer
             top.loglog(x, [1e3 * p["view"]["openvdb_s"] for p in pts], "^:", label="OpenVDB's DDA")
+        if all("sparse_s" in p["view"] for p in pts):
+            top.loglog(x, [1e3 * p["view"]["sparse_s"] for p in pts], "d-.", label="Vantage (sparse snapshot)")
         top.set_xlabel(label)
         top.set_ylabel("ms per view")
         top.grid(True, which="both", alpha=0.3)
-        bottom.loglog(x, [p["memory_mib"]["snapshot"] for p in pts], "o-", label="snapshot")
+        bottom.loglog(x, [p["memory_mib"]["snapshot"] for p in pts], "o-", label="dense snapshot")
         bottom.loglog(x, [p["memory_mib"]["octree"] for p in pts], "s--", label="OctoMap tree")
         if all("openvdb" in p["memory_mib"] for p in pts):
             bottom.loglog(x, [p["memory_mib"]["openvdb"] for p in pts], "^:", label="OpenVDB grid")
+        if all("sparse_snapshot" in p["memory_mib"] for p in pts):
+            bottom.loglog(x, [p["memory_mib"]["sparse_snapshot"] for p in pts], "d-.", label="sparse snapshot")
         bottom.set_xlabel(label)
         bottom.set_ylabel("MiB")
         bottom.grid(True, which="both", alpha=0.3)

@@ -1,5 +1,7 @@
 #include "vantage/view_ray_caster.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 
 #include "vantage/context.hpp"
@@ -71,30 +73,48 @@ namespace {
 constexpr double kSnapshotMargin_m = 0.5;
 }  // namespace
 
-void ViewRayCaster::checkSnapshotBudget(double res, const Box3d& reach) const {
-  const Eigen::Vector3d extent = reach.sizes() + Eigen::Vector3d::Constant(2 * kSnapshotMargin_m + 2 * res);
-  // A float of occupancy and a float of clearance per cell.
-  const double mib = (extent / res).prod() * 2 * sizeof(float) / (1 << 20);
-  checkBudget(mib, memory_budget_mb_, "the scorer's map snapshot (the target volume and the views around it)", "MiB",
-              "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
-}
-
-const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views, int threads) {
+void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& views, int threads) {
   snapTarget(map.resolution());
   Box3d need = target_;
   for (const auto& v : views) need.extend(v.position_m);
-  const bool fresh = have_grid_ && grid_.revision() == map.revision() && grid_.bounds().contains(need);
-  if (!fresh) {
-    // A margin so that small moves (hill climbing) reuse the snapshot.
-    checkSnapshotBudget(map.resolution(), need);
-    Box3d region = need;
-    region.extend(need.min() - Eigen::Vector3d::Constant(kSnapshotMargin_m));
-    region.extend(need.max() + Eigen::Vector3d::Constant(kSnapshotMargin_m));
+  const Box3d held = sparse_mode_ ? sparse_grid_.bounds() : grid_.bounds();
+  const std::uint64_t revision = sparse_mode_ ? sparse_grid_.revision() : grid_.revision();
+  if (have_grid_ && revision == map.revision() && held.contains(need)) return;
+  // A margin so that small moves (hill climbing) reuse the snapshot.
+  Box3d region = need;
+  region.extend(need.min() - Eigen::Vector3d::Constant(kSnapshotMargin_m));
+  region.extend(need.max() + Eigen::Vector3d::Constant(kSnapshotMargin_m));
+  const double res = map.resolution();
+  const Eigen::Vector3d extent = region.sizes() + Eigen::Vector3d::Constant(2 * res);
+  // A float of occupancy and a float of clearance per cell.
+  const double dense_mib = (extent / res).prod() * 2 * sizeof(float) / (1 << 20);
+  sparse_mode_ = dense_mib > std::min(dense_limit_mib_, memory_budget_mb_);
+  if (sparse_mode_) {
+    grid_ = OccupancyGrid();  // give its memory back before the sparse one is built
+    sparse_grid_ = SparseOccupancyGrid(map, region);
+    // Once per rebuild (per map update), so that a user sees why scoring walks every cell.
+    spdlog::debug("scorer snapshot: sparse, {} blocks, {:.1f} MiB (dense would take {:.0f} MiB, over {:.0f})",
+                  sparse_grid_.blocks(), sparse_grid_.memoryMiB(), dense_mib,
+                  std::min(dense_limit_mib_, memory_budget_mb_));
+    checkBudget(sparse_grid_.memoryMiB(), memory_budget_mb_,
+                "the scorer's sparse map snapshot (what the map knows around the target and the views)", "MiB",
+                "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
+  } else {
+    sparse_grid_ = SparseOccupancyGrid();
     grid_ = OccupancyGrid(map, region);
     grid_.computeClearance(occupied_, threads);  // empty-space skipping before the target (scoreView)
-    have_grid_ = true;
-    ++generation_;
   }
+  have_grid_ = true;
+  ++generation_;
+}
+
+const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views, int threads) {
+  prepare(map, views, threads);
+  if (sparse_mode_)
+    throw ConfigError("this scorer keeps data per cell of a dense map snapshot, which here would pass " +
+                      std::to_string(int(std::min(dense_limit_mib_, memory_budget_mb_))) +
+                      " MiB; choose a scorer without per-cell side data (gaussian, entropy, the visibility gains), "
+                      "move the views nearer the target, or coarsen map.resolution_m");
   return grid_;
 }
 

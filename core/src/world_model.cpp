@@ -12,6 +12,7 @@
 #include "vantage/io.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/parallel.hpp"
+#include "vantage/sparse_occupancy_grid.hpp"
 
 namespace vantage {
 
@@ -269,28 +270,27 @@ void OccupancyGrid::computeClearance(float occupied, int threads) {
   for (auto& c : clearance_) c = std::sqrt(c);
 }
 
-OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {
-  revision_ = map.revision();
-  long lo[3], n[3];
+namespace {
+// The cells of a snapshot over `region`: whole cells of the map from key-aligned `lo`, `n` a side.
+void alignRegion(double res, const Box3d& region, long lo[3], long n[3], Eigen::Vector3d& origin) {
   for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<long>(std::floor(region.min()[a] / res_));
-    const long hi = static_cast<long>(std::ceil(region.max()[a] / res_));
+    lo[a] = static_cast<long>(std::floor(region.min()[a] / res));
+    const long hi = static_cast<long>(std::ceil(region.max()[a] / res));
     n[a] = std::max(1L, hi - lo[a]);
-    origin_[a] = lo[a] * res_;
+    origin[a] = lo[a] * res;
   }
-  nx_ = static_cast<int>(n[0]);
-  ny_ = static_cast<int>(n[1]);
-  nz_ = static_cast<int>(n[2]);
-  p_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0.5f);
-  const octomap::OcTree& tree = map.octree();
+}
+
+// Calls fill(c0, c1, p) for every leaf of `tree` over those cells: [c0, c1) the leaf's cells
+// (a pruned leaf spans several) clipped to the snapshot, p its occupancy.
+template <class Fill>
+void forEachLeafIn(const octomap::OcTree& tree, const long lo[3], const long n[3], Fill&& fill) {
   if (tree.size() == 0) return;
   const long offset = static_cast<long>(tree.coordToKey(0.0));  // tree_max_val is protected
   auto key = [&](long i) { return static_cast<octomap::key_type>(i + offset); };
   octomap::OcTreeKey kmin(key(lo[0]), key(lo[1]), key(lo[2]));
   octomap::OcTreeKey kmax(key(lo[0] + n[0] - 1), key(lo[1] + n[1] - 1), key(lo[2] + n[2] - 1));
   for (auto it = tree.begin_leafs_bbx(kmin, kmax), end = tree.end_leafs_bbx(); it != end; ++it) {
-    const float p = static_cast<float>(it->getOccupancy());
-    // A pruned leaf spans several cells: fill all of them inside the grid.
     const octomap::OcTreeKey k = it.getIndexKey();
     const long span = 1L << (tree.getTreeDepth() - it.getDepth());
     long c0[3], c1[3];
@@ -298,10 +298,48 @@ OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(
       c0[a] = std::max(0L, static_cast<long>(k[a]) - offset - lo[a]);
       c1[a] = std::min(n[a], static_cast<long>(k[a]) - offset - lo[a] + span);
     }
+    fill(c0, c1, static_cast<float>(it->getOccupancy()));
+  }
+}
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {
+  revision_ = map.revision();
+  long lo[3], n[3];
+  alignRegion(res_, region, lo, n, origin_);
+  nx_ = static_cast<int>(n[0]);
+  ny_ = static_cast<int>(n[1]);
+  nz_ = static_cast<int>(n[2]);
+  p_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0.5f);
+  forEachLeafIn(map.octree(), lo, n, [&](const long c0[3], const long c1[3], float p) {
     for (long z = c0[2]; z < c1[2]; ++z)
       for (long y = c0[1]; y < c1[1]; ++y)
         for (long x = c0[0]; x < c1[0]; ++x) p_[index(int(x), int(y), int(z))] = p;
-  }
+  });
+}
+
+SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {
+  revision_ = map.revision();
+  long lo[3], n[3];
+  alignRegion(res_, region, lo, n, origin_);
+  for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(n[a]);
+  constexpr std::size_t kCells = std::size_t(kBlock) * kBlock * kBlock;
+  forEachLeafIn(map.octree(), lo, n, [&](const long c0[3], const long c1[3], float p) {
+    for (long z = c0[2]; z < c1[2]; ++z)
+      for (long y = c0[1]; y < c1[1]; ++y)
+        for (long x = c0[0]; x < c1[0]; ++x) {
+          const int ix = int(x), iy = int(y), iz = int(z);
+          auto [it, fresh] =
+              offset_.try_emplace(blockKey(ix >> kBlockBits, iy >> kBlockBits, iz >> kBlockBits), p_.size());
+          if (fresh) p_.resize(p_.size() + kCells, 0.5f);
+          p_[it->second + std::size_t(inBlock(ix, iy, iz))] = p;
+        }
+  });
+}
+
+float SparseOccupancyGrid::at(int ix, int iy, int iz) const {
+  const float* b = block(ix >> kBlockBits, iy >> kBlockBits, iz >> kBlockBits);
+  return b ? b[inBlock(ix, iy, iz)] : 0.5f;
 }
 
 }  // namespace vantage

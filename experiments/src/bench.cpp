@@ -279,6 +279,17 @@ ScalePoint scalePoint(const std::string& varies, double res, double w, int step,
   p.reference_views = some.size();
   p.octomap_s_per_view = some.empty() ? 0 : since(t) / double(some.size());
   p.max_rel_diff = maxRelDiff(fast_some, ref);
+  // The same engine on its sparse snapshot (what a scene past the dense limit gets).
+  ViewRayCaster sparse;
+  sparse.configure(s.camera, step, 0.8, target.box());
+  sparse.setDenseLimit(0);
+  std::vector<double> sparse_scores(s.views.size());
+  sparse.scoreBatch(map, s.views, sparse_scores, threads, gaussian());  // builds the snapshot, not timed
+  p.sparse_mib = sparse.sparseSnapshot().memoryMiB();
+  t = Clock::now();
+  sparse.scoreBatch(map, s.views, sparse_scores, threads, gaussian());
+  p.sparse_s_per_view = since(t) / double(s.views.size());
+  p.sparse_max_rel_diff = maxRelDiff(scores, sparse_scores);
   // OpenVDB's DDA on every view, on the same threads and rays.
   CameraModel rays = s.camera;
   rays.ray_step_px = step;
@@ -333,8 +344,15 @@ std::string toJson(const BenchScaleResult& r) {
                         {"max_rel_diff", p.max_rel_diff},
                         {"openvdb_s", p.vdb_s_per_view},
                         {"openvdb_ratio", p.vdb_s_per_view / p.s_per_view},
-                        {"openvdb_max_rel_diff", p.vdb_max_rel_diff}}},
-                      {"memory_mib", {{"snapshot", p.snapshot_mib}, {"octree", p.octree_mib}, {"openvdb", p.vdb_mib}}},
+                        {"openvdb_max_rel_diff", p.vdb_max_rel_diff},
+                        {"sparse_s", p.sparse_s_per_view},
+                        {"sparse_ratio", p.sparse_s_per_view / p.s_per_view},
+                        {"sparse_max_rel_diff", p.sparse_max_rel_diff}}},
+                      {"memory_mib",
+                       {{"snapshot", p.snapshot_mib},
+                        {"sparse_snapshot", p.sparse_mib},
+                        {"octree", p.octree_mib},
+                        {"openvdb", p.vdb_mib}}},
                       {"openvdb_build_s", p.vdb_build_s},
                       {"snapshot_cells", p.snapshot_cells}});
   return nlohmann::json{{"threads", r.threads}, {"points", points}, {"peak_rss_mib", r.peak_rss_mib}}.dump(2);
@@ -342,21 +360,25 @@ std::string toJson(const BenchScaleResult& r) {
 
 std::string toText(const BenchScaleResult& r) {
   std::string out = "scale: a box target (w x w/2 x w) on a floor, 24 views on a circle of radius w + 1 m, " +
-                    std::to_string(r.threads) + " thread(s); OctoMap's way and OpenVDB's DDA beside each point\n";
+                    std::to_string(r.threads) +
+                    " thread(s); OctoMap's way, OpenVDB's DDA and Vantage's sparse snapshot beside each point\n";
   out +=
       "  varies      res     target  rays       | map update: Vantage  OctoMap  ratio same | per view: Vantage   "
-      "OctoMap   ratio  OpenVDB   ratio  voxel steps  ns/step | snapshot MiB  octree MiB  OpenVDB MiB\n";
+      "OctoMap   ratio  OpenVDB   ratio   sparse   ratio  voxel steps  ns/step | snapshot MiB  sparse MiB  octree MiB  "
+      "OpenVDB MiB\n";
   char buf[512];
   for (const ScalePoint& p : r.points) {
     std::snprintf(buf, sizeof buf,
                   "  %-10s  %5.3f m %5.1f m  %3d x %-3d  | %9.3f s %7.3f s %5.1fx  %-4s | %9.3f ms %8.2f ms %6.0fx "
-                  "%7.2f ms %5.1fx %11.0f %8.1f | "
-                  "%12.1f %11.1f %12.1f\n",
+                  "%7.2f ms %5.1fx %6.2f ms %5.1fx %11.0f %8.1f | "
+                  "%12.1f %11.1f %11.1f %12.1f\n",
                   p.varies.c_str(), p.resolution_m, p.target_m, p.rays_w, p.rays_h, p.map_update_s,
                   p.map_update_octomap_s, p.map_update_octomap_s / p.map_update_s, p.same_map ? "yes" : "NO",
                   1e3 * p.s_per_view, 1e3 * p.octomap_s_per_view, p.octomap_s_per_view / p.s_per_view,
-                  1e3 * p.vdb_s_per_view, p.vdb_s_per_view / p.s_per_view, p.voxel_steps_per_view,
-                  1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view), p.snapshot_mib, p.octree_mib, p.vdb_mib);
+                  1e3 * p.vdb_s_per_view, p.vdb_s_per_view / p.s_per_view, 1e3 * p.sparse_s_per_view,
+                  p.sparse_s_per_view / p.s_per_view, p.voxel_steps_per_view,
+                  1e9 * p.s_per_view / std::max(1.0, p.voxel_steps_per_view), p.snapshot_mib, p.sparse_mib,
+                  p.octree_mib, p.vdb_mib);
     out += buf;
   }
   std::snprintf(buf, sizeof buf, "  process peak resident memory: %.0f MiB\n", r.peak_rss_mib);

@@ -32,8 +32,8 @@ VdbPeer::VdbPeer(const WorldModel& map) : impl_(std::make_unique<Impl>()) {
   const unsigned depth = tree.getTreeDepth();
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     const octomap::OcTreeKey k = it.getIndexKey();
-    const openvdb::Coord lo(int(k[0]) - kOctoMapKeyOffset, int(k[1]) - kOctoMapKeyOffset,
-                            int(k[2]) - kOctoMapKeyOffset);
+    const openvdb::Coord lo(static_cast<int>(k[0]) - kOctoMapKeyOffset, static_cast<int>(k[1]) - kOctoMapKeyOffset,
+                            static_cast<int>(k[2]) - kOctoMapKeyOffset);
     const float p = float(it->getOccupancy());
     const int cells = 1 << (depth - it.getDepth());
     if (cells == 1)

@@ -8,7 +8,10 @@
 #include <random>
 
 #include "test_support.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/information.hpp"
 #include "vantage/roles/scorer.hpp"
+#include "vantage/sparse_occupancy_grid.hpp"
 #include "vantage/view_ray_caster.hpp"
 
 using namespace vantage;
@@ -87,6 +90,50 @@ TEST_P(EngineEquality, FastEqualsReference) {
   EXPECT_LE(edge_cases * 10, compared);
 }
 
+// A mission whose dense snapshot would pass the budget scores on the sparse one: the same scores
+// for every scorer that reads only the cells its rays visit; a scorer with side data per dense
+// cell says it cannot.
+TEST_P(EngineEquality, SparseSnapshotScoresAsTheDenseOne) {
+  const bool needs_dense = GetParam() == "proximity_count" || GetParam() == "area_factor" || GetParam() == "python";
+  std::mt19937 rng(77);
+  double worst = 0.0;
+  int compared = 0;
+  for (int m = 0; m < 2; ++m) {
+    WorldModel map;
+    randomMap(map, rng);
+    test::ContextSpec spec;
+    if (m % 2) spec.target = TargetVolume({{0.013, -0.007, 1.004}, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);
+    const PlanningContext dense_ctx = spec.make(map);
+    Budget small;
+    small.memory_mb = 1;  // the views' dense snapshot takes ~12 MiB; the sparse one ~0.2
+    const PlanningContext sparse_ctx(map, spec.camera, spec.target, spec.workspace, spec.uav, spec.seed, spec.threads,
+                                     small);
+    const std::string yaml = test::withRequired(Role::Scorer, GetParam(), "{}");
+    auto dense = test::makeScorer(dense_ctx, GetParam(), yaml);
+    auto sparse = test::makeScorer(sparse_ctx, GetParam(), yaml);
+    const auto views = randomViews(rng, test::kSanitized ? 10 : 40);
+    std::vector<double> a(views.size()), b(views.size());
+    dense->scoreBatch(views, a);
+    if (needs_dense) {
+      try {
+        sparse->scoreBatch(views, b);
+        ADD_FAILURE() << GetParam() << " scored on a sparse snapshot it cannot read";
+      } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("dense map snapshot"), std::string::npos) << e.what();
+      }
+      return;
+    }
+    sparse->scoreBatch(views, b);
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(1e-9, std::max(std::abs(a[i]), std::abs(b[i]))));
+      ++compared;
+    }
+  }
+  std::cout << "[ measured ] " << GetParam() << ": sparse vs dense, largest relative difference " << worst << " over "
+            << compared << " views\n";
+  EXPECT_LT(worst, 1e-9);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllRayCastingScorers, EngineEquality, ::testing::ValuesIn(rayCastingScorers()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
@@ -118,4 +165,61 @@ TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
   // The culling pays: far fewer rays cast than the 3072 per view.
   EXPECT_LT(caster.stats().rays_cast, 3072u * views.size() / 3);
   EXPECT_EQ(caster.stats().views, views.size());
+}
+
+// The sparse snapshot holds the dense one's cells, in blocks only where the map knows something.
+TEST(SparseOccupancyGrid, HoldsTheDenseCellsInBlocksWhereTheMapKnowsSomething) {
+  std::mt19937 rng(5);
+  WorldModel map;
+  randomMap(map, rng);
+  // Off the block grid on purpose: the region starts mid-block and ends mid-block.
+  const Box3d region(Eigen::Vector3d(-0.61, -0.47, 0.33), Eigen::Vector3d(0.52, 0.58, 1.71));
+  const OccupancyGrid dense(map, region);
+  const SparseOccupancyGrid sparse(map, region);
+  ASSERT_EQ(sparse.nx(), dense.nx());
+  ASSERT_EQ(sparse.ny(), dense.ny());
+  ASSERT_EQ(sparse.nz(), dense.nz());
+  EXPECT_TRUE(sparse.origin() == dense.origin());
+  std::size_t known = 0;
+  for (int z = 0; z < dense.nz(); ++z)
+    for (int y = 0; y < dense.ny(); ++y)
+      for (int x = 0; x < dense.nx(); ++x) {
+        ASSERT_EQ(sparse.at(x, y, z), dense.at(x, y, z)) << x << " " << y << " " << z;
+        known += dense.at(x, y, z) != 0.5f;
+      }
+  // The random map's cells lie within 0.45 m of (0, 0, 1): 36 x 36 x 36 cells, at most
+  // 6 x 6 x 6 blocks of 8^3 (5 x 5 x 5 whole ones, straddling one more per axis at most).
+  EXPECT_GT(known, 2000u);
+  EXPECT_LE(sparse.blocks(), 6u * 6u * 6u);
+  EXPECT_LT(sparse.memoryMiB(), 0.5);
+  // An empty map: no block, every cell unknown.
+  const SparseOccupancyGrid empty(WorldModel(), region);
+  EXPECT_EQ(empty.blocks(), 0u);
+  EXPECT_EQ(empty.at(3, 4, 5), 0.5f);
+}
+
+// Where even the sparse snapshot passes the budget, scoring stops with the budget error.
+TEST(ViewRayCaster, ASparseSnapshotOverTheBudgetIsRefused) {
+  std::mt19937 rng(6);
+  WorldModel map;
+  randomMap(map, rng);
+  const PlanningContext ctx = test::makeContext(map);
+  ViewRayCaster caster;
+  caster.configure(ctx.camera(), 10, 0.8, ctx.target().box());
+  const auto views = randomViews(rng, 4);
+  std::vector<double> out(views.size());
+  caster.setMemoryBudget(1);  // dense ~12 MiB: sparse, ~0.2 MiB
+  caster.scoreBatch(map, views, out, 1, GaussianKernel::make(0.5, 0.1, 1.0));
+  EXPECT_TRUE(caster.sparse());
+  EXPECT_GT(caster.sparseSnapshot().blocks(), 0u);
+  ViewRayCaster tight;
+  tight.configure(ctx.camera(), 10, 0.8, ctx.target().box());
+  tight.setMemoryBudget(0.01);
+  try {
+    tight.scoreBatch(map, views, out, 1, GaussianKernel::make(0.5, 0.1, 1.0));
+    ADD_FAILURE() << "a sparse snapshot over the budget was built";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sparse map snapshot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("budget.memory_mb"), std::string::npos) << e.what();
+  }
 }

@@ -92,6 +92,8 @@ TEST(Bench, ScaleReportsEveryPointBesideOctoMap) {
     EXPECT_GT(p[i]["view"]["ratio"].get<double>(), 0) << i;
     EXPECT_LT(p[i]["view"]["openvdb_max_rel_diff"].get<double>(), 1e-9) << i;
     EXPECT_GT(p[i]["view"]["openvdb_ratio"].get<double>(), 0) << i;
+    EXPECT_LT(p[i]["view"]["sparse_max_rel_diff"].get<double>(), 1e-9) << i;
+    EXPECT_GT(p[i]["memory_mib"]["sparse_snapshot"].get<double>(), 0) << i;
     const double cells = p[i]["snapshot_cells"].get<double>();
     EXPECT_DOUBLE_EQ(p[i]["memory_mib"]["snapshot"].get<double>(), cells * 8 / (1 << 20)) << i;
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -104,6 +105,36 @@ TEST(Missions, SameConfigAndSeedSameNumbers) {
   other.push_back({"seed", "2"});
   const MissionSummary c = run("configs/thesis.yaml", test::tempDir("det_c"), other);
   EXPECT_NE(a.model_chamfer_m, c.model_chamfer_m) << "the seed drives the positioning noise";
+}
+
+// A scene whose dense snapshot would pass the budget is scored on the sparse one: the same
+// mission, view for view. (fcl: octomap_clearance's own dense field would not fit 2 MiB.)
+TEST(Missions, TheSparseSnapshotFliesTheSameMission) {
+  const std::vector<Override> base = {{"termination.max_views", "2"},
+                                      {"output.save_clouds", "false"},
+                                      {"collision_checker", "fcl"},
+                                      {"modeler.method", "none"}};
+  auto sparse = base;
+  sparse.push_back({"budget.memory_mb", "2"});  // the dense snapshot takes 3 MiB
+  const std::string dense_dir = test::tempDir("sparse_dense"), sparse_dir = test::tempDir("sparse_sparse");
+  const MissionSummary a = run("configs/thesis.yaml", dense_dir, base);
+  const MissionSummary b = run("configs/thesis.yaml", sparse_dir, sparse);
+  auto logged = [](const std::string& dir) {
+    std::ifstream in(dir + "/log.txt");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(logged(dense_dir).find("scorer snapshot: sparse"), std::string::npos);
+  EXPECT_NE(logged(sparse_dir).find("scorer snapshot: sparse"), std::string::npos);
+  ASSERT_EQ(a.status, MissionStatus::Success) << a.reason;
+  ASSERT_EQ(b.status, MissionStatus::Success) << b.reason;
+  ASSERT_EQ(a.iterations.size(), 2u);
+  ASSERT_EQ(b.iterations.size(), 2u);
+  for (std::size_t i = 0; i < a.iterations.size(); ++i) {
+    EXPECT_EQ(a.iterations[i].max_score, b.iterations[i].max_score) << i;
+    EXPECT_EQ(a.iterations[i].views_evaluated, b.iterations[i].views_evaluated) << i;
+    EXPECT_EQ(a.iterations[i].unknown_after, b.iterations[i].unknown_after) << i;
+    EXPECT_TRUE(a.iterations[i].chosen.position_m == b.iterations[i].chosen.position_m) << i;
+  }
 }
 
 // Every config shipped in configs/ (the ablations included) runs to completion with a model; two

@@ -3,6 +3,7 @@
 // scorers plug into the traversal (the benchmark uses the same ones), and the base class that
 // wires a kernel into the traversal engine.
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "vantage/context.hpp"
@@ -92,7 +93,7 @@ class RayCastingScorer : public Scorer {
         .withUnit("px");
     p.choice("engine", &RayCastingScorer::engine_,
              {{"fast", ViewRayCaster::Engine::Fast}, {"reference", ViewRayCaster::Engine::Reference}},
-             "fast: dense snapshot + culling; reference: OctoMap key rays (for checking)");
+             "fast: map snapshot (dense; sparse past 1 GiB) + culling; reference: OctoMap key rays (for checking)");
   }
   /// For gains built on surfaces: the occupancy above which a cell is a (seen) surface. Lower than
   /// the ray-stopping threshold by default: one hit (P = 0.7) makes a surface, two stop rays.
@@ -106,16 +107,16 @@ class RayCastingScorer : public Scorer {
     ctx_ = &ctx;
     caster_.configure(ctx.camera(), ray_step_px_, occupied_threshold_, ctx.target().box(), engine_);
     caster_.setMemoryBudget(ctx.budget().memory_mb);
-    Box3d reach = ctx.target().box();
-    for (const auto& v : ctx.initialViews()) reach.extend(v.position_m);
-    caster_.checkSnapshotBudget(ctx.map().resolution(), reach);
     self().configureKernel(ctx);
   }
 
   void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
-    const OccupancyGrid& grid = caster_.snapshot(ctx_->map(), views, ctx_->threads());
+    caster_.prepare(ctx_->map(), views, ctx_->threads());
     if (caster_.generation() != prepared_) {
-      self().prepare(grid);
+      // Only a scorer with side data per cell needs the dense snapshot (snapshot() says so where
+      // the snapshot is sparse); the others score either.
+      if constexpr (!std::is_same_v<decltype(&Derived::prepare), void (RayCastingScorer::*)(const OccupancyGrid&)>)
+        self().prepare(caster_.snapshot(ctx_->map(), views, ctx_->threads()));
       prepared_ = caster_.generation();
     }
     caster_.scoreBatch(ctx_->map(), views, scores, ctx_->threads(), self().kernel());

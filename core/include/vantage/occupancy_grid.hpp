@@ -14,6 +14,9 @@ namespace vantage {
 
 class WorldModel;
 
+/// The cell index kernels get for a cell outside the snapshot (or from a sparse one).
+constexpr std::size_t kNoCell = ~std::size_t(0);
+
 class OccupancyGrid {
  public:
   OccupancyGrid() = default;
@@ -84,53 +87,83 @@ inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const 
   return true;
 }
 
-template <class Kernel>
-void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
-                             Kernel&& kernel) const {
+namespace detail {
+/// Amanatides-Woo state of a segment through a grid of `n` cells of size `res` from `lo`: the
+/// cell it starts in, the step per axis, where it crosses the next boundary on each axis and how
+/// far apart those crossings are, and the segment [t0, t1] clipped to the grid.
+struct CellWalk {
+  int cell[3], step[3];
+  double t_next[3], t_delta[3];
   double t0, t1;
-  if (!clipRayToBox(bounds(), origin, dir, t_begin, t_end, t0, t1)) return;
+};
+
+/// False when the segment misses the grid. Shared by the dense and the sparse snapshot, so that
+/// both visit the same cells with the same entry and exit parameters.
+inline bool startCellWalk(const Eigen::Vector3d& lo, double res, const int n[3], const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& dir, double t_begin, double t_end, CellWalk& w) {
+  const Box3d bounds(lo, lo + res * Eigen::Vector3d(n[0], n[1], n[2]));
+  if (!clipRayToBox(bounds, origin, dir, t_begin, t_end, w.t0, w.t1)) return false;
   // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly
   // on a cell face (a box aligned with the map) starts in the cell behind the face.
-  const Eigen::Vector3d start = origin + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0)));
-  int cell[3], step[3], limit[3] = {nx_, ny_, nz_};
-  double t_next[3], t_delta[3];
+  const Eigen::Vector3d start = origin + dir * (w.t0 + std::min(1e-9, 0.5 * (w.t1 - w.t0)));
   for (int a = 0; a < 3; ++a) {
-    int c = static_cast<int>(std::floor((start[a] - origin_[a]) / res_));
+    int c = static_cast<int>(std::floor((start[a] - lo[a]) / res));
     if (c < 0) c = 0;
-    if (c >= limit[a]) c = limit[a] - 1;
-    cell[a] = c;
+    if (c >= n[a]) c = n[a] - 1;
+    w.cell[a] = c;
     if (dir[a] > 0.0) {
-      step[a] = 1;
-      t_delta[a] = res_ / dir[a];
-      t_next[a] = (origin_[a] + (c + 1) * res_ - origin[a]) / dir[a];
+      w.step[a] = 1;
+      w.t_delta[a] = res / dir[a];
+      w.t_next[a] = (lo[a] + (c + 1) * res - origin[a]) / dir[a];
     } else if (dir[a] < 0.0) {
-      step[a] = -1;
-      t_delta[a] = -res_ / dir[a];
-      t_next[a] = (origin_[a] + c * res_ - origin[a]) / dir[a];
+      w.step[a] = -1;
+      w.t_delta[a] = -res / dir[a];
+      w.t_next[a] = (lo[a] + c * res - origin[a]) / dir[a];
     } else {
-      step[a] = 0;
-      t_delta[a] = std::numeric_limits<double>::infinity();
-      t_next[a] = std::numeric_limits<double>::infinity();
+      w.step[a] = 0;
+      w.t_delta[a] = std::numeric_limits<double>::infinity();
+      w.t_next[a] = std::numeric_limits<double>::infinity();
     }
   }
-  // The linear index moves by a fixed stride per axis step: no multiplication per voxel.
-  const std::ptrdiff_t stride[3] = {step[0], step[1] * std::ptrdiff_t(nx_), step[2] * std::ptrdiff_t(nx_) * ny_};
-  std::size_t idx = index(cell[0], cell[1], cell[2]);
-  const float* p = p_.data();
-  double t = t0;
+  return true;
+}
+
+/// Steps `w` through its cells up to t1: visit(t_enter, t_exit) for the cell it is in (false
+/// stops the walk), then moved(axis) once it has stepped along `axis` into a cell inside `n`.
+template <class Visit, class Moved>
+void walkCells(CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) {
+  double t = w.t0;
+  const double t1 = w.t1;
   // A cell entered at t1 (up to rounding of the boundary sums) has no length inside the segment.
   const double t_stop = t1 - 1e-9;
   while (t < t_stop) {
     // The axis whose boundary comes first is where the ray leaves this cell.
-    const int a = (t_next[0] < t_next[1]) ? (t_next[0] < t_next[2] ? 0 : 2) : (t_next[1] < t_next[2] ? 1 : 2);
-    const double t_exit = t_next[a] < t1 ? t_next[a] : t1;
-    if (!kernel(idx, p[idx], t, t_exit)) return;
-    t = t_next[a];
-    cell[a] += step[a];
-    if (cell[a] < 0 || cell[a] >= limit[a]) return;
-    idx += stride[a];
-    t_next[a] += t_delta[a];
+    const int a =
+        (w.t_next[0] < w.t_next[1]) ? (w.t_next[0] < w.t_next[2] ? 0 : 2) : (w.t_next[1] < w.t_next[2] ? 1 : 2);
+    const double t_exit = w.t_next[a] < t1 ? w.t_next[a] : t1;
+    if (!visit(t, t_exit)) return;
+    t = w.t_next[a];
+    w.cell[a] += w.step[a];
+    if (w.cell[a] < 0 || w.cell[a] >= n[a]) return;
+    moved(a);
+    w.t_next[a] += w.t_delta[a];
   }
+}
+}  // namespace detail
+
+template <class Kernel>
+void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
+                             Kernel&& kernel) const {
+  const int limit[3] = {nx_, ny_, nz_};
+  detail::CellWalk w;
+  if (!detail::startCellWalk(origin_, res_, limit, origin, dir, t_begin, t_end, w)) return;
+  // The linear index moves by a fixed stride per axis step: no multiplication per voxel.
+  const std::ptrdiff_t stride[3] = {w.step[0], w.step[1] * std::ptrdiff_t(nx_), w.step[2] * std::ptrdiff_t(nx_) * ny_};
+  std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);
+  const float* p = p_.data();
+  detail::walkCells(
+      w, limit, [&](double t_enter, double t_exit) { return kernel(idx, p[idx], t_enter, t_exit); },
+      [&](int a) { idx += stride[a]; });
 }
 
 }  // namespace vantage

@@ -1,8 +1,10 @@
 #pragma once
 // The traversal engine every ray-casting scorer uses.
 //
-// Per batch: a dense snapshot of the map over the region the rays can reach (the target volume
-// and the views; cached by map revision). Per view: only the rays whose pixels can see the target
+// Per batch: a snapshot of the map over the region the rays can reach (the target volume and the
+// views; cached by map revision) — dense, or, where a dense one would pass denseLimit() (a site at
+// a fine resolution), sparse blocks of what the map knows (no empty-space skipping then; the
+// same scores). Per view: only the rays whose pixels can see the target
 // volume — the image rectangle bounding the projection of its 8 corners, then an exact slab test
 // per ray. Per ray: Amanatides-Woo traversal from the camera to where the ray leaves the target
 // volume (or the far range), stopped by the first cell with P > occupied_threshold, also outside
@@ -24,17 +26,17 @@
 // occupied cells. Both give the same scores up to floating-point summation order and the choice
 // of neighbour where a ray runs exactly through a cell edge (tests/core/test_view_ray_caster.cpp).
 #include <atomic>
+#include <type_traits>
 #include <vector>
 
 #include "vantage/camera_model.hpp"
 #include "vantage/geometry.hpp"
 #include "vantage/occupancy_grid.hpp"
 #include "vantage/parallel.hpp"
+#include "vantage/sparse_occupancy_grid.hpp"
 #include "vantage/world_model.hpp"
 
 namespace vantage {
-
-constexpr std::size_t kNoCell = ~std::size_t(0);
 
 /// A kernel declaring `static constexpr bool kCountedOnly = true` ignores cells that are not
 /// counted (outside the target or the range): the engine may then skip empty space in front of
@@ -76,20 +78,29 @@ class ViewRayCaster {
   void scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores, int threads,
                   const Kernel& kernel);
 
-  template <class Kernel>
-  double scoreView(const OccupancyGrid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
+  /// `grid`: the dense or the sparse snapshot (prepare()).
+  template <class Kernel, class Grid>
+  double scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
   template <class Kernel>
   double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
                             RayCastStats* stats = nullptr) const;
 
-  /// Snapshots larger than this are refused (ConfigError naming budget.memory_mb).
+  /// A sparse snapshot larger than this is refused (ConfigError naming budget.memory_mb); a
+  /// dense one larger than this is made sparse.
   void setMemoryBudget(double memory_mb) { memory_budget_mb_ = memory_mb; }
-  /// Throws ConfigError when a snapshot covering `reach` (views and target, plus the margin)
-  /// would exceed the memory budget.
-  void checkSnapshotBudget(double resolution_m, const Box3d& reach) const;
+  /// Dense snapshots up to this size (MiB, two floats a cell); larger ones are sparse.
+  void setDenseLimit(double mib) { dense_limit_mib_ = mib; }
+  double denseLimit() const { return dense_limit_mib_; }
 
-  /// The snapshot for `views` on `map`: rebuilt when the map changed or the views reach outside it.
+  /// Builds the snapshot for `views` on `map` unless the one held still covers them for this
+  /// revision of the map.
+  void prepare(const WorldModel& map, const std::vector<View>& views, int threads = 1);
+  /// Whether the snapshot prepare() holds is the sparse one.
+  bool sparse() const { return sparse_mode_; }
+  /// The dense snapshot (prepared), for scorers that keep side data per cell of it. Throws
+  /// ConfigError where the snapshot is sparse: such a scorer cannot score that scene.
   const OccupancyGrid& snapshot(const WorldModel& map, const std::vector<View>& views, int threads = 1);
+  const SparseOccupancyGrid& sparseSnapshot() const { return sparse_grid_; }
 
   Engine engine() const { return engine_; }
   /// Incremented whenever snapshot() rebuilds its grid: side data derived from it (a distance
@@ -115,8 +126,9 @@ class ViewRayCaster {
   double snapped_res_ = 0.0;
   Engine engine_ = Engine::Fast;
   OccupancyGrid grid_;
-  bool have_grid_ = false;
-  double memory_budget_mb_ = 8192;
+  SparseOccupancyGrid sparse_grid_;
+  bool have_grid_ = false, sparse_mode_ = false;
+  double memory_budget_mb_ = 8192, dense_limit_mib_ = 1024;
   std::uint64_t generation_ = 0;
   mutable std::atomic<std::uint64_t> n_views_{0}, n_rays_{0}, n_steps_{0};
 };
@@ -126,8 +138,9 @@ class ViewRayCaster {
 template <class Kernel>
 void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores,
                                int threads, const Kernel& kernel) {
+  prepare(map, views, threads);
   if (engine_ == Engine::Reference) {
-    snapshot(map, views, threads);  // the reference reads OctoMap; the grid only names cells for kernels
+    // The reference reads OctoMap; the dense grid (if any) only names cells for kernels.
     parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
       RayCastStats st;
       for (std::size_t i = b; i < e; ++i) scores[i] = scoreViewReference(map, views[i], kernel, &st);
@@ -135,16 +148,17 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
     });
     return;
   }
-  const OccupancyGrid& grid = snapshot(map, views, threads);
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
     RayCastStats st;
-    for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(grid, views[i], kernel, &st);
+    for (std::size_t i = b; i < e; ++i)
+      scores[i] =
+          sparse_mode_ ? scoreView(sparse_grid_, views[i], kernel, &st) : scoreView(grid_, views[i], kernel, &st);
     n_views_ += st.views, n_rays_ += st.rays_cast, n_steps_ += st.voxel_steps;
   });
 }
 
-template <class Kernel>
-double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Kernel kernel, RayCastStats* stats) const {
+template <class Kernel, class Grid>
+double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats) const {
   const Pose T = view.T_world_camera();
   int c0, c1, r0, r1;
   if (stats) ++stats->views;
@@ -164,7 +178,7 @@ double ViewRayCaster::scoreView(const OccupancyGrid& grid, const View& view, Ker
       kernel.beginRay();
       bool stopped = false;
       double t_start = 0.0;
-      if constexpr (CountedOnly<Kernel>::value) {
+      if constexpr (CountedOnly<Kernel>::value && std::is_same_v<Grid, OccupancyGrid>) {
         // Empty-space skipping up to where counting starts (t0): from a point in a cell whose
         // centre is d cells from the nearest occupied centre, a move of (d - sqrt 3) cells cannot
         // touch an occupied cell. Close to one, the exact traversal takes over.

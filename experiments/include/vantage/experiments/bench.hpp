@@ -88,9 +88,11 @@ struct ScalePoint {
   double rays_per_view = 0, voxel_steps_per_view = 0;  ///< fast engine
   std::size_t snapshot_cells = 0;
   double snapshot_mib = 0, octree_mib = 0;
-  double max_rel_diff = 0;                          ///< fast vs reference scores
-  double vdb_s_per_view = 0, vdb_max_rel_diff = 0;  ///< OpenVDB's DDA on all the views
-  double vdb_mib = 0, vdb_build_s = 0;              ///< its grid of the same map
+  double max_rel_diff = 0;                                ///< fast vs reference scores
+  double vdb_s_per_view = 0, vdb_max_rel_diff = 0;        ///< OpenVDB's DDA on all the views
+  double vdb_mib = 0, vdb_build_s = 0;                    ///< its grid of the same map
+  double sparse_s_per_view = 0, sparse_max_rel_diff = 0;  ///< Vantage on its sparse snapshot
+  double sparse_mib = 0;
 };
 
 struct BenchScaleResult {
