@@ -6,8 +6,9 @@
 // What counts as the plugin ABI (VANTAGE_PLUGIN_ABI_VERSION, checked when a library is loaded):
 // the layout of PluginDescriptor, the role interfaces in roles/ (their virtual functions and the
 // types they pass: View, Capture, PlanningContext, the result structs), Plugin, ParamSchema and
-// ParamBinder. Any change to those bumps the number; a library built for another number is
-// reported and skipped. Adding a free function or a new header does not.
+// ParamBinder, and the helpers a plugin embeds whose functions live in the core (ViewRayCaster,
+// RayCastingScorer and the snapshots they hold). Any change to those bumps the number; a library
+// built for another number is reported and skipped. Adding a free function or a new header does not.
 #include <boost/dll/alias.hpp>
 #include <string>
 #include <type_traits>
