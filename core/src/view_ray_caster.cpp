@@ -88,6 +88,7 @@ void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& view
   const Eigen::Vector3d extent = region.sizes() + Eigen::Vector3d::Constant(2 * res);
   // A float of occupancy and a float of clearance per cell.
   const double dense_mib = (extent / res).prod() * 2 * sizeof(float) / (1 << 20);
+  have_grid_ = false;  // until the new one is built and within the budget
   sparse_mode_ = dense_mib > std::min(dense_limit_mib_, memory_budget_mb_);
   if (sparse_mode_) {
     grid_ = OccupancyGrid();  // give its memory back before the sparse one is built

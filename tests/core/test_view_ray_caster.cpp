@@ -222,4 +222,11 @@ TEST(ViewRayCaster, ASparseSnapshotOverTheBudgetIsRefused) {
     EXPECT_NE(std::string(e.what()).find("sparse map snapshot"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("budget.memory_mb"), std::string::npos) << e.what();
   }
+  // Nor is it kept: after a map update that makes the held one stale and the new one too large,
+  // scoring refuses every time rather than read the refused snapshot.
+  caster.setMemoryBudget(0.01);
+  map.setCell(Eigen::Vector3d(0.2, 0.1, 1.1), 0.9);
+  map.finishEdits();
+  EXPECT_THROW(caster.scoreBatch(map, views, out, 1, GaussianKernel::make(0.5, 0.1, 1.0)), ConfigError);
+  EXPECT_THROW(caster.scoreBatch(map, views, out, 1, GaussianKernel::make(0.5, 0.1, 1.0)), ConfigError);
 }
