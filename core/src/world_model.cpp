@@ -325,14 +325,17 @@ SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& reg
   for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(n[a]);
   constexpr std::size_t kCells = std::size_t(kBlock) * kBlock * kBlock;
   forEachLeafIn(map.octree(), lo, n, [&](const long c0[3], const long c1[3], float p) {
-    for (long z = c0[2]; z < c1[2]; ++z)
-      for (long y = c0[1]; y < c1[1]; ++y)
-        for (long x = c0[0]; x < c1[0]; ++x) {
-          const int ix = int(x), iy = int(y), iz = int(z);
-          auto [it, fresh] =
-              offset_.try_emplace(blockKey(ix >> kBlockBits, iy >> kBlockBits, iz >> kBlockBits), p_.size());
+    // A pruned leaf spans many cells: one block lookup per block it covers, not one per cell.
+    for (long bz = c0[2] >> kBlockBits; bz <= (c1[2] - 1) >> kBlockBits; ++bz)
+      for (long by = c0[1] >> kBlockBits; by <= (c1[1] - 1) >> kBlockBits; ++by)
+        for (long bx = c0[0] >> kBlockBits; bx <= (c1[0] - 1) >> kBlockBits; ++bx) {
+          auto [it, fresh] = offset_.try_emplace(blockKey(int(bx), int(by), int(bz)), p_.size());
           if (fresh) p_.resize(p_.size() + kCells, 0.5f);
-          p_[it->second + std::size_t(inBlock(ix, iy, iz))] = p;
+          float* b = p_.data() + it->second;
+          for (long z = std::max(c0[2], bz << kBlockBits); z < std::min(c1[2], (bz + 1) << kBlockBits); ++z)
+            for (long y = std::max(c0[1], by << kBlockBits); y < std::min(c1[1], (by + 1) << kBlockBits); ++y)
+              for (long x = std::max(c0[0], bx << kBlockBits); x < std::min(c1[0], (bx + 1) << kBlockBits); ++x)
+                b[inBlock(int(x), int(y), int(z))] = p;
         }
   });
 }
