@@ -45,7 +45,14 @@ void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, 
       for (std::size_t line = begin; line < end; ++line) {
         const std::size_t i = line % std::size_t(n[u]), j = line / std::size_t(n[u]);
         const std::size_t base = i * stride[u] + j * stride[w];
-        for (int q = 0; q < n[axis]; ++q) f[q] = grid[base + q * stride[axis]];
+        bool constant = true;
+        for (int q = 0; q < n[axis]; ++q) {
+          f[q] = grid[base + q * stride[axis]];
+          constant = constant && f[q] == f[0];
+        }
+        // A line of one value is its own transform (each cell's nearest parabola is its own):
+        // most lines of the first passes hold no obstacle.
+        if (constant) continue;
         edt1d(f.data(), n[axis], d.data(), v.data(), z.data());
         for (int q = 0; q < n[axis]; ++q) grid[base + q * stride[axis]] = float(d[q]);
       }

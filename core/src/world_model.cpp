@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "vantage/detail/octomap_ray.hpp"
 #include "vantage/distance_transform.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/io.hpp"
@@ -124,17 +125,17 @@ void WorldModel::insertCloud(const std::vector<Eigen::Vector3f>& points, const E
   parallelFor(workers, int(workers), [&](std::size_t w0, std::size_t w1) {
     for (std::size_t w = w0; w < w1; ++w) {
       if (dense) free_bits[w].allocate(), occupied_bits[w].allocate();
-      octomap::KeyRay ray;
+      KeyBitmap& bits = free_bits[w];
+      octomap::KeySet& keys = free_sets[w];
       for (std::size_t i = w * chunk; i < std::min(points.size(), (w + 1) * chunk); ++i) {
         const octomap::point3d p(points[i].x(), points[i].y(), points[i].z());
         const bool hit = inRange(p);
-        if (tree_->computeRayKeys(o, hit ? p : rayEnd(p), ray)) {
-          if (dense) {
-            for (const auto& k : ray)
-              if (!free_bits[w].set(k)) free_sets[w].insert(k);
-          } else {
-            free_sets[w].insert(ray.begin(), ray.end());
-          }
+        if (dense) {
+          detail::forEachRayKey(*tree_, o, hit ? p : rayEnd(p), [&](const octomap::OcTreeKey& k) {
+            if (!bits.set(k)) keys.insert(k);
+          });
+        } else {
+          detail::forEachRayKey(*tree_, o, hit ? p : rayEnd(p), [&](const octomap::OcTreeKey& k) { keys.insert(k); });
         }
         octomap::OcTreeKey key;
         if (hit && tree_->coordToKeyChecked(p, key)) {

@@ -57,6 +57,11 @@ bool sameMap(const WorldModel& a, const WorldModel& b) {
   return true;
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 // The largest relative difference between two score lists.
 double maxRelDiff(const std::vector<double>& a, const std::vector<double>& b) {
   double worst = 0;
@@ -68,7 +73,10 @@ double maxRelDiff(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 // A cloud from `view` inserted into `map` (empty) and, OctoMap's way, into an empty map of the
-// same options: both times, and whether the two maps are the same leaf for leaf.
+// same options: the median of kMapUpdateRepeats updates each way (alternated, each into an empty
+// map: one update is a tenth of a second, and one slow one on a shared machine moved the ratio
+// from 2 to 3), and whether the two maps are the same leaf for leaf.
+constexpr int kMapUpdateRepeats = 3;
 struct MapUpdateTiming {
   std::size_t points = 0;
   double octomap_s = 0, vantage_s = 0;
@@ -78,14 +86,22 @@ MapUpdateTiming timeMapUpdate(WorldModel& map, const std::vector<Eigen::Vector3f
                               int threads) {
   MapUpdateTiming m;
   m.points = cloud.size();
-  WorldModel reference(map.options());
-  auto t = Clock::now();
-  reference.insertCloudReference(cloud, view.position_m);
-  m.octomap_s = since(t);
-  t = Clock::now();
-  map.insertCloud(cloud, view.position_m, threads);
-  m.vantage_s = since(t);
-  m.same = sameMap(map, reference) && sameMap(reference, map);
+  std::vector<double> octomap_s, vantage_s;
+  for (int k = 0; k < kMapUpdateRepeats; ++k) {
+    WorldModel reference(map.options()), fast(map.options());
+    auto t = Clock::now();
+    reference.insertCloudReference(cloud, view.position_m);
+    octomap_s.push_back(since(t));
+    t = Clock::now();
+    fast.insertCloud(cloud, view.position_m, threads);
+    vantage_s.push_back(since(t));
+    if (k + 1 == kMapUpdateRepeats) {
+      m.same = sameMap(fast, reference) && sameMap(reference, fast);
+      map = std::move(fast);
+    }
+  }
+  m.octomap_s = median(octomap_s);
+  m.vantage_s = median(vantage_s);
   return m;
 }
 }  // namespace
@@ -475,10 +491,6 @@ BenchMissionResult benchMission(const BenchMissionOptions& opt, const PluginRegi
     throw;
   }
   std::filesystem::remove_all(scratch);
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
   for (const auto& stage : order) r.median_stage_s.emplace_back(stage, median(stages[stage]));
   r.median_total_s = median(r.totals_s);
   return r;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "test_support.hpp"
+#include "vantage/detail/octomap_ray.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/world_model.hpp"
 
@@ -165,4 +166,46 @@ TEST(WorldModel, ParallelInsertionEqualsOctoMap) {
   compare(fine, fine_reference);
   compare(fine_reference, fine);
   EXPECT_GT(compared, 500000u);  // 1,302,160 leaves each way when written
+}
+
+// insertCloud's walk lists the keys computeRayKeys lists, in its order, and refuses what it
+// refuses: random rays in a 4 m cube, rays along the axes and the diagonals from cell centres
+// and corners (where crossings tie), rays within one cell, and ends beyond the tree's keys.
+TEST(WorldModel, RayWalkListsOctoMapsKeys) {
+  octomap::OcTree tree(0.025);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  std::vector<std::pair<octomap::point3d, octomap::point3d>> rays;
+  for (int i = 0; i < 20000; ++i)
+    rays.emplace_back(octomap::point3d(u(rng), u(rng), u(rng)), octomap::point3d(u(rng), u(rng), u(rng)));
+  const octomap::point3d centre(0.0125f, 0.0125f, 0.0125f), corner(0.025f, 0.05f, -0.075f);
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const octomap::point3d d{float(dx), float(dy), float(dz)};
+        rays.emplace_back(centre, centre + d * 1.0f);
+        rays.emplace_back(corner, corner + d * 0.75f);
+        rays.emplace_back(centre, centre + d * 0.005f);  // inside the start's cell
+      }
+  rays.emplace_back(centre, octomap::point3d(1e5f, 0.0f, 0.0f));  // beyond +-819 m of keys
+  rays.emplace_back(octomap::point3d(0.0f, -1e5f, 0.0f), centre);
+  octomap::KeyRay expected;
+  std::vector<octomap::OcTreeKey> walked;
+  std::size_t keys = 0, refused = 0;
+  for (const auto& [from, to] : rays) {
+    walked.clear();
+    const bool ok = detail::forEachRayKey(tree, from, to, [&](const octomap::OcTreeKey& k) { walked.push_back(k); });
+    ASSERT_EQ(ok, tree.computeRayKeys(from, to, expected));
+    refused += !ok;
+    if (!ok) {
+      EXPECT_TRUE(walked.empty());
+      continue;
+    }
+    ASSERT_EQ(walked.size(), expected.size());
+    std::size_t i = 0;
+    for (const auto& k : expected) ASSERT_EQ(walked[i++], k) << "key " << i - 1 << " of the ray to " << to;
+    keys += walked.size();
+  }
+  EXPECT_EQ(refused, 2u);
+  EXPECT_GT(keys, 20000u * 50);  // a random ray crosses about 80 cells of 2.5 cm
 }

@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -179,6 +180,20 @@ Gicp::MatricesVectorPtr gicpCovariances(const Cloud& at, const NanoflannSearch& 
   return out;
 }
 
+// std::lround for |x| < 2^31, inline: libm's call was a third of the volume's fusion. x - i is
+// exact (the fraction of a float), so halves round away from zero exactly as lround does.
+inline long roundHalfAway(float x) {
+  const long i = long(x);
+  const float f = x - float(i);
+  return i + long(f >= 0.5f) - long(f <= -0.5f);
+}
+
+// Four lanes of x, y, z (and an idle one), as one SSE register holds them (GCC's and Clang's
+// vector extensions: each lane rounds as the scalar operation would).
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+using U4 = std::uint32_t __attribute__((vector_size(16)));
+
 // A truncated signed distance field over the target box (Curless & Levoy's weighted average,
 // as KinectFusion fuses depth images). Away from every point a voxel is free where a ray crossed
 // it before its point, hidden where it lay only behind points (inside the object, or in its
@@ -191,6 +206,9 @@ class TsdfVolume {
   TsdfVolume(const Box3d& box, double voxel_m, double truncation_m)
       : origin_(box.min().cast<float>()), voxel_(float(voxel_m)), trunc_(float(truncation_m)) {
     for (int a = 0; a < 3; ++a) n_[a] = std::max(2, int(std::ceil(box.sizes()[a] / voxel_m)) + 1);
+    origin4_ = F4{origin_.x(), origin_.y(), origin_.z(), 0.0f};
+    voxel4_ = F4{voxel_, voxel_, voxel_, 1.0f};
+    n4_ = I4{n_[0], n_[1], n_[2], 1};
     const std::size_t cells = std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]);
     sum_um_.assign(cells, 0);
     count_.assign(cells, 0);
@@ -211,6 +229,7 @@ class TsdfVolume {
   // it (a voxel met twice in a row counts once).
   void integrate(const Cloud& points, const Eigen::Vector3f& eye) {
     const float step = 0.5f * voxel_;
+    const F4 eye4 = {eye.x(), eye.y(), eye.z(), 0.0f};
     for (const auto& q : points) {
       const Eigen::Vector3f p = q.getVector3fMap();
       const Eigen::Vector3f d = p - eye;
@@ -219,10 +238,11 @@ class TsdfVolume {
       const Eigen::Vector3f dir = d / length;
       float t0 = 0, t1 = std::numeric_limits<float>::max();
       if (!clip(eye, dir, t0, t1)) continue;
+      const F4 dir4 = {dir.x(), dir.y(), dir.z(), 0.0f};
       std::size_t last = std::size_t(-1);
       for (float t = t0; t <= t1; t += (std::abs(length - t) > 2 * trunc_ ? voxel_ : step)) {
-        const Eigen::Vector3f x = eye + t * dir;
-        const std::size_t c = cellAt(x);
+        const F4 t4 = {t, t, t, t};
+        const std::size_t c = cellAt(eye4 + t4 * dir4);
         if (c == std::size_t(-1) || c == last) continue;
         last = c;
         const float sdf = length - t;
@@ -231,7 +251,7 @@ class TsdfVolume {
         } else if (sdf < -trunc_) {
           free_[c] |= kHidden;
         } else {
-          sum_um_[c] += std::lround(std::max(sdf, -trunc_) * 1e6f);
+          sum_um_[c] += roundHalfAway(std::max(sdf, -trunc_) * 1e6f);
           ++count_[c];
         }
       }
@@ -253,12 +273,16 @@ class TsdfVolume {
   std::size_t index(int i, int j, int k) const {
     return (std::size_t(k) * std::size_t(n_[1]) + std::size_t(j)) * std::size_t(n_[0]) + std::size_t(i);
   }
-  std::size_t cellAt(const Eigen::Vector3f& x) const {
-    int ijk[3];
-    for (int a = 0; a < 3; ++a) {
-      ijk[a] = int(std::lround((x[a] - origin_[a]) / voxel_));
-      if (ijk[a] < 0 || ijk[a] >= n_[a]) return std::size_t(-1);
-    }
+  // The cell nearest x (std::lround of (x - origin) / voxel on each axis, the three at once:
+  // the same quotients as one by one, rounded as roundHalfAway does); -1 outside the grid.
+  std::size_t cellAt(const F4& x) const {
+    const F4 y = (x - origin4_) / voxel4_;
+    I4 ijk = __builtin_convertvector(y, I4);
+    const F4 fraction = y - __builtin_convertvector(ijk, F4);
+    ijk -= fraction >= F4{0.5f, 0.5f, 0.5f, 0.5f};  // a true lane is -1
+    ijk += fraction <= F4{-0.5f, -0.5f, -0.5f, -0.5f};
+    const U4 outside = U4(ijk) >= U4(n4_);  // a negative index is a large unsigned one
+    if (outside[0] | outside[1] | outside[2]) return std::size_t(-1);
     return index(ijk[0], ijk[1], ijk[2]);
   }
   // Clips [t0, t1] of the ray to the grid's box (slab test); false when it misses.
@@ -280,6 +304,8 @@ class TsdfVolume {
   Eigen::Vector3f origin_;
   float voxel_, trunc_;
   int n_[3] = {0, 0, 0};
+  F4 origin4_, voxel4_;  // the fourth lane idles (0 / 1, index 0 of 1)
+  I4 n4_;
   std::vector<std::int64_t> sum_um_;  // signed distances in micrometres, summed (64 bits: no count overflows)
   std::vector<std::uint32_t> count_;
   static constexpr char kFree = 1, kHidden = 2;
@@ -549,6 +575,13 @@ class PoseIcp : public Modeler {
 
   ModelResult build(const std::vector<Capture>& captures, const std::string& out_dir) override {
     ModelResult res;
+    // Each part's wall time, on the debug log: where a model's seconds go.
+    auto mark = std::chrono::steady_clock::now();
+    const auto lap = [&mark](const char* part) {
+      const auto now = std::chrono::steady_clock::now();
+      spdlog::debug("pose_icp: {} {:.3f} s", part, std::chrono::duration<double>(now - mark).count());
+      mark = now;
+    };
     Box3d region = ctx_->target().box();
     region.extend(region.min() - Eigen::Vector3d::Constant(margin_));
     region.extend(region.max() + Eigen::Vector3d::Constant(margin_));
@@ -576,6 +609,7 @@ class PoseIcp : public Modeler {
       registerJointly(clouds, anchors, used, corrections, res.registrations);
     else
       align = registerSequentially(clouds, used, corrections, res.registrations);
+    lap("registration");
     Cloud::Ptr model(new Cloud);
     for (std::size_t k = 0; k < used.size(); ++k) {
       res.registrations[k].T_world_camera_refined =
@@ -597,6 +631,7 @@ class PoseIcp : public Modeler {
     }
     res.points_world.reserve(fused->size());
     for (const auto& p : *fused) res.points_world.emplace_back(p.x, p.y, p.z);
+    lap("fusion");
     if (mesh_ != "none") {
       // Whole clouds, not cropped: a ray to the floor beyond the box carves the free space it
       // crosses inside it. Every second point: a millimetre or two apart at these ranges, below
@@ -632,7 +667,9 @@ class PoseIcp : public Modeler {
           }
       });
       for (std::size_t part = 1; part < parts.size(); ++part) parts[0].merge(parts[part]);
+      lap("mesh volume");
       res.mesh = parts[0].extract();
+      lap("marching cubes");
     }
     if (!out_dir.empty()) {
       writePly(out_dir + "/model.ply", res.points_world);
@@ -641,6 +678,7 @@ class PoseIcp : public Modeler {
         writeMeshPly(out_dir + "/model_mesh.ply", res.mesh.vertices, res.mesh.triangles);
         res.mesh_file = "model_mesh.ply";
       }
+      lap("writing");
     }
     return res;
   }
