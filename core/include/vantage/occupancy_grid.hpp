@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "vantage/geometry.hpp"
@@ -128,25 +129,39 @@ inline bool startCellWalk(const Eigen::Vector3d& lo, double res, const int n[3],
   return true;
 }
 
-/// Steps `w` through its cells up to t1: visit(t_enter, t_exit) for the cell it is in (false
-/// stops the walk), then moved(axis) once it has stepped along `axis` into a cell inside `n`.
+/// Steps `w` through its cells up to t1: visit(t_enter, t_exit, cx, cy, cz) for the cell it is
+/// in (false stops the walk), then moved(axis, cx, cy, cz) once it has stepped along `axis` into
+/// a cell inside `n`. The walk's state lives in registers, one branch per axis: kept in w's
+/// arrays and indexed by the axis, each step waited on the last one's store (OctoMap's walk, the
+/// same change: 10.6 to 3.2 ns a step).
 template <class Visit, class Moved>
-void walkCells(CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) {
+void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) {
   double t = w.t0;
   const double t1 = w.t1;
   // A cell entered at t1 (up to rounding of the boundary sums) has no length inside the segment.
   const double t_stop = t1 - 1e-9;
+  int cx = w.cell[0], cy = w.cell[1], cz = w.cell[2];
+  double nx = w.t_next[0], ny = w.t_next[1], nz = w.t_next[2];
+  // Leaves the cell through the boundary at `next` on axis A; false when the walk ends.
+  const auto leave = [&](auto axis, double& next, int& cell) {
+    constexpr int A = decltype(axis)::value;
+    if (!visit(t, next < t1 ? next : t1, cx, cy, cz)) return false;
+    t = next;
+    cell += w.step[A];
+    if (cell < 0 || cell >= n[A]) return false;
+    moved(A, cx, cy, cz);
+    next += w.t_delta[A];
+    return true;
+  };
+  using X = std::integral_constant<int, 0>;
+  using Y = std::integral_constant<int, 1>;
+  using Z = std::integral_constant<int, 2>;
   while (t < t_stop) {
-    // The axis whose boundary comes first is where the ray leaves this cell.
-    const int a =
-        (w.t_next[0] < w.t_next[1]) ? (w.t_next[0] < w.t_next[2] ? 0 : 2) : (w.t_next[1] < w.t_next[2] ? 1 : 2);
-    const double t_exit = w.t_next[a] < t1 ? w.t_next[a] : t1;
-    if (!visit(t, t_exit)) return;
-    t = w.t_next[a];
-    w.cell[a] += w.step[a];
-    if (w.cell[a] < 0 || w.cell[a] >= n[a]) return;
-    moved(a);
-    w.t_next[a] += w.t_delta[a];
+    // The axis whose boundary comes first is where the ray leaves this cell (x only when
+    // strictly first, else y only when strictly before z).
+    const bool go = nx < ny ? (nx < nz ? leave(X{}, nx, cx) : leave(Z{}, nz, cz))
+                            : (ny < nz ? leave(Y{}, ny, cy) : leave(Z{}, nz, cz));
+    if (!go) return;
   }
 }
 }  // namespace detail
@@ -162,8 +177,8 @@ void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3
   std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);
   const float* p = p_.data();
   detail::walkCells(
-      w, limit, [&](double t_enter, double t_exit) { return kernel(idx, p[idx], t_enter, t_exit); },
-      [&](int a) { idx += stride[a]; });
+      w, limit, [&](double t_enter, double t_exit, int, int, int) { return kernel(idx, p[idx], t_enter, t_exit); },
+      [&](int a, int, int, int) { idx += stride[a]; });
 }
 
 }  // namespace vantage

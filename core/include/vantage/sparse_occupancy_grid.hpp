@@ -70,13 +70,14 @@ void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::V
   const float* b = block(bx, by, bz);
   detail::walkCells(
       w, n_,
-      [&](double t_enter, double t_exit) {
-        return kernel(kNoCell, b ? b[inBlock(w.cell[0], w.cell[1], w.cell[2])] : 0.5f, t_enter, t_exit);
+      [&](double t_enter, double t_exit, int cx, int cy, int cz) {
+        return kernel(kNoCell, b ? b[inBlock(cx, cy, cz)] : 0.5f, t_enter, t_exit);
       },
-      [&](int a) {
+      [&](int a, int cx, int cy, int cz) {
+        const int now = (a == 0 ? cx : a == 1 ? cy : cz) >> kBlockBits;
         int& cur = a == 0 ? bx : (a == 1 ? by : bz);
-        if ((w.cell[a] >> kBlockBits) == cur) return;
-        cur = w.cell[a] >> kBlockBits;
+        if (now == cur) return;
+        cur = now;
         b = block(bx, by, bz);
       });
 }
