@@ -93,6 +93,36 @@ TEST(Scene, BuiltinScenesPlaceTheTarget) {
   EXPECT_THROW(makeBuiltinScene("cage", "piano"), ConfigError);
 }
 
+// The packets of 8 give every ray the distance the single-ray cast gives, to the bit: a 640-ray
+// fan from each of 24 poses around the validation target (hits on the target, the stand and the
+// floor, misses above the horizon), and fans of 1 to 9 rays (a packet's masked tail).
+TEST(Scene, AFanCastsEachRayAsASingleCastDoes) {
+  const Scene s = makeBuiltinScene("thesis_validation");
+  std::vector<Eigen::Vector3d> dirs;
+  std::vector<double> fan;
+  std::size_t rays = 0, hits = 0;
+  for (int k = 0; k < 24; ++k) {
+    const double yaw = k * 2 * kPi / 24;
+    const Eigen::Vector3d o(0.6 * std::cos(yaw), 0.6 * std::sin(yaw), 1.0 + 0.05 * (k % 5));
+    for (std::size_t n : {std::size_t(640), std::size_t(1 + k % 9)}) {
+      dirs.clear();
+      for (std::size_t c = 0; c < n; ++c) {
+        const double a = yaw + kPi + 0.5 * (double(c) / 640 - 0.5), tilt = -0.6 + 1.2 * double(c % 48) / 48;
+        dirs.emplace_back(std::cos(a), std::sin(a), tilt);
+      }
+      fan.assign(n, 0.0);
+      s.intersectFan(o, dirs.data(), n, 3.0, fan.data());
+      for (std::size_t c = 0; c < n; ++c) {
+        ASSERT_EQ(fan[c], s.intersect(o, dirs[c], 3.0)) << "pose " << k << " ray " << c;
+        ++rays;
+        hits += fan[c] > 0;
+      }
+    }
+  }
+  EXPECT_GT(hits, rays / 4);
+  EXPECT_LT(hits, rays);  // some rays miss everything within 3 m
+}
+
 TEST(Scene, ObjectMeshIsFittedToItsSize) {
   const Scene s = makeBuiltinScene("thesis_validation", "", std::string(VANTAGE_TEST_DATA_DIR) + "/meshes/tetra.obj");
   const Box3d b = s.targetMesh().bounds();

@@ -19,12 +19,12 @@ std::vector<float> DepthCamera::depthImage(const Pose& T, std::mt19937_64* rng) 
   // The rays on the threads, the noise after them in pixel order: the same draws at any count.
   std::vector<double> hit(depth.size());
   parallelFor(std::size_t(h), threads_, [&](std::size_t r0, std::size_t r1) {
-    for (int r = int(r0); r < int(r1); ++r)
-      for (int c = 0; c < w; ++c) {
-        // A camera-frame ray with z = 1: the hit distance along it is the depth.
-        const Eigen::Vector3d ray = camera_.pixelRay((c + 0.5) * step_, (r + 0.5) * step_);
-        hit[static_cast<std::size_t>(r) * w + c] = scene_.intersect(o, R * ray, camera_.far_m);
-      }
+    std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(w));
+    for (int r = int(r0); r < int(r1); ++r) {
+      // Camera-frame rays with z = 1: the hit distance along one is its depth.
+      for (int c = 0; c < w; ++c) dirs[std::size_t(c)] = R * camera_.pixelRay((c + 0.5) * step_, (r + 0.5) * step_);
+      scene_.intersectFan(o, dirs.data(), dirs.size(), camera_.far_m, &hit[static_cast<std::size_t>(r) * w]);
+    }
   });
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (std::size_t i = 0; i < depth.size(); ++i) {

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -85,6 +86,40 @@ double Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(bvh_->scene, &ctx, &rh);
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0 : double(rh.ray.tfar);
+}
+
+void Scene::intersectFan(const Eigen::Vector3d& origin, const Eigen::Vector3d* dirs, std::size_t count, double t_max,
+                         double* t) const {
+  if (!bvh_) build();
+  constexpr std::size_t kLanes = 8;
+  for (std::size_t first = 0; first < count; first += kLanes) {
+    const std::size_t lanes = std::min(kLanes, count - first);
+    alignas(32) int valid[kLanes];
+    alignas(32) RTCRayHit8 rh;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      // A lane past the end repeats the last ray, masked off.
+      const Eigen::Vector3d& d = dirs[first + std::min(l, lanes - 1)];
+      valid[l] = l < lanes ? -1 : 0;
+      rh.ray.org_x[l] = float(origin.x());
+      rh.ray.org_y[l] = float(origin.y());
+      rh.ray.org_z[l] = float(origin.z());
+      rh.ray.dir_x[l] = float(d.x());
+      rh.ray.dir_y[l] = float(d.y());
+      rh.ray.dir_z[l] = float(d.z());
+      rh.ray.tnear[l] = 0.f;
+      rh.ray.tfar[l] = float(t_max);
+      rh.ray.mask[l] = 0xFFFFFFFFu;
+      rh.ray.flags[l] = 0;
+      rh.ray.time[l] = 0.f;
+      rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcIntersect8(valid, bvh_->scene, &ctx, &rh);
+    for (std::size_t l = 0; l < lanes; ++l)
+      t[first + l] = rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID ? -1.0 : double(rh.ray.tfar[l]);
+  }
 }
 
 namespace {
