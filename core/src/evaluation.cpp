@@ -149,18 +149,29 @@ std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vecto
 }
 
 FScoreAccumulator::FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples,
-                                     double threshold_m, int threads)
-    : scene_(&scene), samples_(&surface_samples), threshold_m_(threshold_m), threads_(threads) {}
+                                     std::vector<double> thresholds_m, int threads)
+    : scene_(&scene),
+      samples_(&surface_samples),
+      thresholds_m_(std::move(thresholds_m)),
+      threads_(threads),
+      precise_(thresholds_m_.size(), 0),
+      recalled_(thresholds_m_.size(), 0),
+      covered_(thresholds_m_.size()) {}
 
 void FScoreAccumulator::add(const std::vector<Eigen::Vector3f>& points) {
+  if (thresholds_m_.empty()) return;
   points_ += points.size();
-  std::vector<std::size_t> precise(points.size(), 0);  // per point, so the count is the same at any split
+  const double reach = *std::max_element(thresholds_m_.begin(), thresholds_m_.end());
+  std::vector<double> d(points.size());  // per point, so the counts are the same at any split
   parallelFor(points.size(), threads_, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      precise[i] = scene_->distanceToSurface(points[i], threshold_m_) <= threshold_m_;
+    for (std::size_t i = begin; i < end; ++i) d[i] = scene_->distanceToSurface(points[i], reach);
   });
-  for (std::size_t p : precise) precise_ += p;
-  recalled_ = markCovered(*samples_, points, threshold_m_, covered_, threads_);
+  for (std::size_t k = 0; k < thresholds_m_.size(); ++k) {
+    // What distanceToSurface(p, t) <= t would say: it finds a surface only under float(t).
+    const double t = thresholds_m_[k], under = double(float(t));
+    precise_[k] += std::size_t(std::count_if(d.begin(), d.end(), [&](double x) { return x < under && x <= t; }));
+    recalled_[k] = markCovered(*samples_, points, t, covered_[k], threads_);
+  }
 }
 
 double meanNearestDistance(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,
@@ -171,10 +182,11 @@ double meanNearestDistance(const std::vector<Eigen::Vector3f>& from, const std::
   return sum / double(from.size());
 }
 
-FScore FScoreAccumulator::result() const {
+FScore FScoreAccumulator::result(std::size_t k) const {
   FScore f;
-  if (points_ > 0) f.precision = double(precise_) / double(points_);
-  if (!samples_->empty()) f.recall = double(recalled_) / double(samples_->size());
+  if (k >= thresholds_m_.size()) return f;
+  if (points_ > 0) f.precision = double(precise_[k]) / double(points_);
+  if (!samples_->empty()) f.recall = double(recalled_[k]) / double(samples_->size());
   if (f.precision + f.recall > 0) f.fscore = 2 * f.precision * f.recall / (f.precision + f.recall);
   return f;
 }

@@ -246,17 +246,18 @@ TEST(Evaluation, FScoreOfAHandMadeCloudOnAKnownSurface) {
   // Two batches: the figures accumulate.
   const std::vector<Eigen::Vector3f> first(cloud.begin(), cloud.begin() + cloud.size() / 2),
       second(cloud.begin() + cloud.size() / 2, cloud.end());
-  for (const double threshold : {0.005, 0.010}) {
-    FScoreAccumulator acc(scene, samples, threshold);
-    acc.add(first);
-    acc.add(second);
-    const FScore f = acc.result();
+  FScoreAccumulator acc(scene, samples, {0.005, 0.010});
+  acc.add(first);
+  acc.add(second);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double threshold = k == 0 ? 0.005 : 0.010;
+    const FScore f = acc.result(k);
     EXPECT_DOUBLE_EQ(f.precision, threshold < 0.007 ? on / total : (on + above) / total) << threshold;
     EXPECT_NEAR(f.recall, recalled(threshold), 1e-12) << threshold;
     EXPECT_NEAR(f.recall, 0.5 + threshold, 0.01) << "the half square and a strip as wide as the threshold";
     EXPECT_DOUBLE_EQ(f.fscore, 2 * f.precision * f.recall / (f.precision + f.recall));
   }
-  FScoreAccumulator none(scene, samples, 0.005);
+  FScoreAccumulator none(scene, samples, {0.005});
   EXPECT_EQ(none.result().fscore, 0.0);
 }
 

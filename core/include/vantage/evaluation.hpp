@@ -44,25 +44,29 @@ struct FScore {
   double fscore = 0;
 };
 
-/// Precision, recall and F-score at a fixed threshold for points that arrive in batches.
+/// Precision, recall and F-score at fixed thresholds for points that arrive in batches.
 /// Precision measures exact point-to-surface distances to every object of `scene` (the stand's
 /// top is true surface too); recall counts the `surface_samples` (the target's) a point came near.
+/// One distance query a point serves every threshold (searched to the largest: the nearest
+/// surface within it is the one a search to a smaller threshold finds, so the figures are each
+/// threshold's own).
 class FScoreAccumulator {
  public:
   /// `threads` workers measure a batch; the figures are the same at any count.
-  FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples, double threshold_m,
-                    int threads = 1);
+  FScoreAccumulator(const sim::Scene& scene, const std::vector<Eigen::Vector3f>& surface_samples,
+                    std::vector<double> thresholds_m, int threads = 1);
   void add(const std::vector<Eigen::Vector3f>& points);
-  FScore result() const;
-  double thresholdM() const { return threshold_m_; }
+  /// At thresholds_m[k].
+  FScore result(std::size_t k = 0) const;
 
  private:
   const sim::Scene* scene_;
   const std::vector<Eigen::Vector3f>* samples_;
-  double threshold_m_;
+  std::vector<double> thresholds_m_;
   int threads_;
-  std::size_t points_ = 0, precise_ = 0, recalled_ = 0;
-  std::vector<char> covered_;
+  std::size_t points_ = 0;
+  std::vector<std::size_t> precise_, recalled_;
+  std::vector<std::vector<char>> covered_;
 };
 
 /// Mean distance from each point of `from` to its nearest point of `to` (0 if either is empty);

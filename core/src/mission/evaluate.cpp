@@ -16,8 +16,7 @@ GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const Targ
       resolution_m_(resolution_m),
       threads_(threads),
       samples_(sampleSurface(scene.targetMesh(), 20000, 12345)),
-      views_5mm_(scene, samples_, 0.005, threads),
-      views_10mm_(scene, samples_, 0.010, threads) {
+      views_(scene, samples_, {0.005, 0.010}, threads) {
   near_target_.extend(near_target_.min() - Eigen::Vector3d::Constant(2 * resolution_m));
   near_target_.extend(near_target_.max() + Eigen::Vector3d::Constant(2 * resolution_m));
 }
@@ -41,17 +40,16 @@ void GroundTruthEvaluation::addCaptures(const std::vector<Capture>& captures, co
     if (captures[k].kind == CaptureKind::Main) main.insert(main.end(), near.begin(), near.end());
   }
   row.lenient_coverage = shareOfSamples(markCovered(samples_, all, resolution_m_, covered_, threads_));
-  views_5mm_.add(main);
-  views_10mm_.add(main);
-  row.views_5mm = views_5mm_.result();
-  row.views_10mm = views_10mm_.result();
+  views_.add(main);
+  row.views_5mm = views_.result(0);
+  row.views_10mm = views_.result(1);
 }
 
 void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* model, const sim::Mesh* mesh,
                                          MissionSummary& s) const {
   s.lenient_coverage = shareOfSamples(std::size_t(std::count(covered_.begin(), covered_.end(), char(1))));
-  s.views_5mm = views_5mm_.result();
-  s.views_10mm = views_10mm_.result();
+  s.views_5mm = views_.result(0);
+  s.views_10mm = views_.result(1);
   if (!model || model->empty()) return;
   // Accuracy against every true surface near the target (the stand's top is real, too).
   sim::Mesh all;
@@ -62,11 +60,10 @@ void GroundTruthEvaluation::finalMetrics(const std::vector<Eigen::Vector3f>* mod
   // The F-scores of `scored` at 5 and 10 mm; the accuracy and completeness of `points`.
   const auto measure = [&](const std::vector<Eigen::Vector3f>& scored, const std::vector<Eigen::Vector3f>& points,
                            auto& at_5mm, auto& at_10mm, auto& accuracy, auto& completeness) {
-    FScoreAccumulator f5(scene_, samples_, 0.005, threads_), f10(scene_, samples_, 0.010, threads_);
-    f5.add(scored);
-    f10.add(scored);
-    at_5mm = f5.result();
-    at_10mm = f10.result();
+    FScoreAccumulator f(scene_, samples_, {0.005, 0.010}, threads_);
+    f.add(scored);
+    at_5mm = f.result(0);
+    at_10mm = f.result(1);
     accuracy = meanNearestDistance(points, surface, threads_);
     completeness = meanNearestDistance(samples_, points, threads_);
   };

@@ -91,7 +91,7 @@ class GroundTruthEvaluation {
   int threads_;
   std::vector<Eigen::Vector3f> samples_;
   std::vector<char> covered_;  // per sample: a point of any cloud came within one voxel
-  FScoreAccumulator views_5mm_, views_10mm_;
+  FScoreAccumulator views_;    // at 5 and 10 mm
 };
 /// Per cloud: the modeller's outcome and, where the true pose is known, the translation and
 /// rotation errors of the prior and of the refined pose.
