@@ -30,7 +30,11 @@ void edt1d(const double* f, int n, double* d, int* v, double* z) {
 }
 }  // namespace
 
-void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads) {
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads, float cap) {
+  // min(., cap) before and after every pass gives min(distance, cap): a pass's value is a min of
+  // (q - p)^2 + f_p, and capping every f_p at the cap changes only terms that end above it.
+  if (cap < kNoObstacle)
+    for (float& g : grid) g = std::min(g, cap);
   const int n[3] = {nx, ny, nz};
   const int nmax = std::max({nx, ny, nz});
   const std::size_t stride[3] = {1, std::size_t(nx), std::size_t(nx) * std::size_t(ny)};
@@ -54,10 +58,14 @@ void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, 
         // most lines of the first passes hold no obstacle.
         if (constant) continue;
         edt1d(f.data(), n[axis], d.data(), v.data(), z.data());
-        for (int q = 0; q < n[axis]; ++q) grid[base + q * stride[axis]] = float(d[q]);
+        for (int q = 0; q < n[axis]; ++q) grid[base + q * stride[axis]] = std::min(float(d[q]), cap);
       }
     });
   }
+}
+
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads) {
+  squaredDistanceTransform(grid, nx, ny, nz, threads, kNoObstacle);
 }
 
 }  // namespace vantage

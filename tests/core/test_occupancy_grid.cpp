@@ -123,4 +123,15 @@ TEST(DistanceTransform, IsTheBruteForceSquaredDistanceAtAnyThreadCount) {
         ASSERT_EQ(serial[i], float(best)) << x << " " << y << " " << z;
         ASSERT_EQ(threaded[i], serial[i]);
       }
+  // Capped: min(distance, cap) in every cell, and lines far from every obstacle hold the cap.
+  for (const float cap : {1.0f, 5.0f, 30.0f}) {
+    std::vector<float> capped = grid;
+    squaredDistanceTransform(capped, nx, ny, nz, 2, cap);
+    std::size_t at_cap = 0;
+    for (std::size_t i = 0; i < capped.size(); ++i) {
+      ASSERT_EQ(capped[i], std::min(serial[i], cap)) << "cell " << i << " cap " << cap;
+      at_cap += capped[i] == cap;
+    }
+    EXPECT_GT(at_cap, capped.size() / 4) << cap;
+  }
 }

@@ -12,6 +12,12 @@ constexpr float kNoObstacle = 1e12f;
 /// and kNoObstacle elsewhere; afterwards each cell holds its squared distance, in cells, to the
 /// nearest obstacle cell (centre to centre), or about kNoObstacle when there is none. The same
 /// result at any thread count.
+///
+/// With `cap` (an integer number of squared cells), each cell holds min(its squared distance,
+/// cap) exactly — what a caller that only asks "nearer than sqrt(cap) cells?" needs. Far from
+/// every obstacle whole lines then hold the cap and are left alone, so the cost follows the
+/// cells near obstacles rather than the grid.
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads, float cap);
 void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads = 1);
 
 }  // namespace vantage

@@ -52,8 +52,7 @@ class OctomapClearance : public CollisionChecker {
       c[a] = int(std::floor((p[a] - origin_[a]) / res_));
       if (c[a] < 0 || c[a] >= n_[a]) return false;
     }
-    const float d2 = dist2_[(std::size_t(c[2]) * n_[1] + c[1]) * n_[0] + c[0]];
-    return d2 * res_ * res_ > clearance_ * clearance_;
+    return beyondClearance(dist2_[(std::size_t(c[2]) * n_[1] + c[1]) * n_[0] + c[0]]);
   }
 
   bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
@@ -112,8 +111,16 @@ class OctomapClearance : public CollisionChecker {
             for (long x = c0[0]; x < c1[0]; ++x) dist2_[(std::size_t(z) * n_[1] + y) * n_[0] + x] = value;
       }
     }
-    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2], ctx_->threads());
+    // isFree asks only whether the nearest obstacle is beyond the clearance: squared distances
+    // from the first free one (`cap`, the least integer isFree calls free) on read as the cap.
+    float cap = std::floor(float(clearance_ * clearance_ / (res_ * res_)));
+    while (cap > 0 && beyondClearance(cap - 1)) cap -= 1;
+    while (!beyondClearance(cap)) cap += 1;
+    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2], ctx_->threads(), cap);
   }
+
+  // The obstacle nearest a cell is farther than the clearance (d2: its squared distance in cells).
+  bool beyondClearance(float d2) const { return double(d2) * res_ * res_ > clearance_ * clearance_; }
 
   const PlanningContext* ctx_ = nullptr;
   double clearance_param_ = -1.0, step_param_ = 0.0;
