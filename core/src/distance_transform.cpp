@@ -38,8 +38,31 @@ void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, 
   const int n[3] = {nx, ny, nz};
   const int nmax = std::max({nx, ny, nz});
   const std::size_t stride[3] = {1, std::size_t(nx), std::size_t(nx) * std::size_t(ny)};
+  const float empty = std::min(cap, kNoObstacle);  // a cell no obstacle is near (within the cap)
+  // Which lines of the next pass hold a cell that is not empty: found by one sweep in memory
+  // order, so that the strided passes read only those (reading every line along z to find it
+  // constant cost more than transforming the few near obstacles).
+  std::vector<char> active;
+  const auto findActive = [&](int axis) {
+    const int u = (axis + 1) % 3;
+    active.assign(std::size_t(nx) * ny * nz / std::size_t(n[axis]), 0);
+    // Line (i along u, j along w) is active[i + j n[u]]; the sweep splits z (axis 1: its lines
+    // are (z, x)) or y (axis 2: (x, y)), so no two workers write the same flag.
+    const int outer = axis == 1 ? nz : ny;
+    parallelFor(std::size_t(outer), threads, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t o = begin; o < end; ++o)
+        for (int b = 0; b < (axis == 1 ? ny : nz); ++b) {
+          const std::size_t y = axis == 1 ? std::size_t(b) : o, z = axis == 1 ? o : std::size_t(b);
+          const float* row = grid.data() + z * stride[2] + y * stride[1];
+          for (int x = 0; x < nx; ++x)
+            if (row[x] != empty)
+              active[axis == 1 ? o + std::size_t(x) * std::size_t(n[u]) : std::size_t(x) + y * std::size_t(nx)] = 1;
+        }
+    });
+  };
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    if (axis > 0) findActive(axis);
     // Every line along `axis` is transformed on its own, so splitting them over threads changes
     // nothing in the result.
     parallelFor(std::size_t(n[u]) * std::size_t(n[w]), threads, [&](std::size_t begin, std::size_t end) {
@@ -47,6 +70,7 @@ void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, 
       std::vector<double> f(m), d(m), z(m + 1);
       std::vector<int> v(m);
       for (std::size_t line = begin; line < end; ++line) {
+        if (axis > 0 && !active[line]) continue;  // all empty: its own transform
         const std::size_t i = line % std::size_t(n[u]), j = line / std::size_t(n[u]);
         const std::size_t base = i * stride[u] + j * stride[w];
         bool constant = true;
@@ -55,7 +79,7 @@ void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, 
           constant = constant && f[q] == f[0];
         }
         // A line of one value is its own transform (each cell's nearest parabola is its own):
-        // most lines of the first passes hold no obstacle.
+        // most lines of the first pass hold no obstacle.
         if (constant) continue;
         edt1d(f.data(), n[axis], d.data(), v.data(), z.data());
         for (int q = 0; q < n[axis]; ++q) grid[base + q * stride[axis]] = std::min(float(d[q]), cap);
