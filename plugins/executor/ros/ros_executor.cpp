@@ -14,10 +14,13 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
+#include <boost/make_shared.hpp>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -78,7 +81,12 @@ class RosUav : public Executor {
     streaming_ = false;
     if (stream_thread_.joinable()) stream_thread_.join();
     if (spinner_) spinner_->stop();
-    std::lock_guard<std::mutex> lock(bag_mutex_);
+    {
+      std::lock_guard<std::mutex> lock(bag_mutex_);
+      bag_open_ = false;
+    }
+    bag_cv_.notify_one();
+    if (bag_thread_.joinable()) bag_thread_.join();  // writes what is queued, then returns
     if (bag_) {
       bag_->close();
       std::error_code ec;
@@ -103,6 +111,8 @@ class RosUav : public Executor {
       } catch (const rosbag::BagException& e) {
         throw IoError(bag_path_ + ".active: cannot write the rosbag: " + e.what());
       }
+      bag_open_ = true;
+      bag_thread_ = std::thread([this] { writeBag(); });
     }
     setpoint_pub_ = nh_->advertise<geometry_msgs::PoseStamped>(setpoint_topic_, 10);
     pose_sub_ = nh_->subscribe(pose_topic_, 50, &RosUav::onPose, this, ros::TransportHints().tcpNoDelay());
@@ -194,7 +204,7 @@ class RosUav : public Executor {
       poses_.push_back(s);
       while (poses_.size() > 2000) poses_.pop_front();
     }
-    record(pose_topic_, *m);
+    record(pose_topic_, m);
   }
   // Only the clouds that become captures go into the bag: a depth camera's full stream is
   // gigabytes per mission.
@@ -202,11 +212,37 @@ class RosUav : public Executor {
     std::lock_guard<std::mutex> lock(cloud_mutex_);
     cloud_ = m;
   }
+  // Queued for the bag's own thread: a write can wait seconds on a busy disk (the kernel throttles
+  // writers when dirty pages pile up), and the setpoint stream, which PX4 leaves offboard mode
+  // without, must never wait on one (a 1.2 s gap was measured while other tests wrote files).
   template <class M>
-  void record(const std::string& topic, const M& m) {
+  void record(const std::string& topic, const boost::shared_ptr<const M>& m) {
     if (!bag_) return;
-    std::lock_guard<std::mutex> lock(bag_mutex_);
-    bag_->write(topic, m.header.stamp.isZero() ? ros::Time::now() : m.header.stamp, m);
+    const ros::Time t = m->header.stamp.isZero() ? ros::Time::now() : m->header.stamp;
+    {
+      std::lock_guard<std::mutex> lock(bag_mutex_);
+      bag_queue_.push_back([topic, t, m](rosbag::Bag& bag) { bag.write(topic, t, m); });
+    }
+    bag_cv_.notify_one();
+  }
+  void writeBag() {
+    for (;;) {
+      std::deque<std::function<void(rosbag::Bag&)>> batch;
+      {
+        std::unique_lock<std::mutex> lock(bag_mutex_);
+        bag_cv_.wait(lock, [this] { return !bag_queue_.empty() || !bag_open_; });
+        if (bag_queue_.empty()) return;
+        batch.swap(bag_queue_);
+      }
+      for (auto& write : batch) {
+        try {
+          write(*bag_);
+        } catch (const rosbag::BagException& e) {
+          spdlog::error("ros: the rosbag {}.active stops recording: {}", bag_path_, e.what());
+          return;
+        }
+      }
+    }
   }
 
   double flown() const {
@@ -269,7 +305,7 @@ class RosUav : public Executor {
         sp = rb::setpoint(target_p_, target_yaw_, frame_id_, ros::Time::now());
       }
       setpoint_pub_.publish(sp);
-      record(setpoint_topic_, sp);
+      record(setpoint_topic_, boost::make_shared<const geometry_msgs::PoseStamped>(sp));
       ++published_;
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       std::this_thread::sleep_until(next);
@@ -356,7 +392,7 @@ class RosUav : public Executor {
           why = "no pose near the cloud's stamp";
           return std::nullopt;
         }
-        record(cloud_topic_, *c);
+        record(cloud_topic_, c);
         Capture cap;
         cap.kind = kind;
         cap.iteration = iteration;
@@ -403,7 +439,11 @@ class RosUav : public Executor {
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<rosbag::Bag> bag_;
-  std::mutex bag_mutex_;
+  std::mutex bag_mutex_;  // guards the queue and bag_open_; only bag_thread_ writes the bag
+  std::condition_variable bag_cv_;
+  std::deque<std::function<void(rosbag::Bag&)>> bag_queue_;
+  bool bag_open_ = false;
+  std::thread bag_thread_;
 
   mutable std::mutex pose_mutex_, cloud_mutex_, target_mutex_;
   std::deque<StampedPose> poses_;

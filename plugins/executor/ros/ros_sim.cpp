@@ -16,6 +16,7 @@
 #include <iomanip>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include "ros_bridge.hpp"
@@ -136,16 +137,21 @@ int main(int argc, char** argv) {
     double target_yaw = 0.0;
     std::optional<ros::WallTime> first_setpoint;
     std::ofstream splog;
+    std::string splog_pending;  // lines received, not yet written (guarded by m)
     if (!setpoint_log.empty()) splog.open(setpoint_log);
-    splog << std::fixed << std::setprecision(9);
     auto onSetpoint = [&](const geometry_msgs::PoseStamped::ConstPtr& msg) {
       const Pose T = rb::fromMsg(msg->pose);
       const Eigen::Vector3d p = T.translation();
       const double yaw = rb::yawOf(T);
       std::lock_guard<std::mutex> lock(m);
-      if (splog.is_open())
-        splog << ros::WallTime::now().toSec() << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << yaw
-              << std::endl;
+      // Kept in memory here and written by the main loop: a write to a busy disk can block for
+      // seconds, and the stamps would then be of when the spinner got to the setpoint.
+      if (splog.is_open()) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%.9f,%.9f,%.9f,%.9f,%.9f\n", ros::WallTime::now().toSec(), p.x(), p.y(),
+                      p.z(), yaw);
+        splog_pending += line;
+      }
       if (!first_setpoint) first_setpoint = ros::WallTime::now();
       // A new goal: the UAV will arrive with a fresh positioning error.
       if (!target_p || (p - *target_p).norm() > 1e-4 || std::abs(wrapAngle(yaw - target_yaw)) > 1e-4) {
@@ -160,6 +166,14 @@ int main(int argc, char** argv) {
     ros::AsyncSpinner spinner(1);
     spinner.start();
 
+    const auto writeSetpoints = [&] {
+      std::string lines;
+      {
+        std::lock_guard<std::mutex> lock(m);
+        lines.swap(splog_pending);
+      }
+      if (!lines.empty()) splog << lines << std::flush;
+    };
     auto since_first = [&]() -> double {
       return first_setpoint ? (ros::WallTime::now() - *first_setpoint).toSec() : -1.0;
     };
@@ -218,8 +232,10 @@ int main(int argc, char** argv) {
         pose_pub.publish(pose);
         tf_pub.sendTransform(toTf(rb::fromMsg(pose.pose), frame, rb::kBodyFrame, pose.header.stamp));
       }
+      writeSetpoints();
       rate.sleep();
     }
+    writeSetpoints();
     cloud_thread.join();
     spinner.stop();
     ros::shutdown();
