@@ -142,15 +142,19 @@ void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) 
   const double t_stop = t1 - 1e-9;
   int cx = w.cell[0], cy = w.cell[1], cz = w.cell[2];
   double nx = w.t_next[0], ny = w.t_next[1], nz = w.t_next[2];
+  // Copies of what the walk only reads: through `w` and `n` every store of a kernel could alias
+  // them, and they would be loaded again each step.
+  const int step[3] = {w.step[0], w.step[1], w.step[2]}, limit[3] = {n[0], n[1], n[2]};
+  const double delta[3] = {w.t_delta[0], w.t_delta[1], w.t_delta[2]};
   // Leaves the cell through the boundary at `next` on axis A; false when the walk ends.
   const auto leave = [&](auto axis, double& next, int& cell) {
     constexpr int A = decltype(axis)::value;
     if (!visit(t, next < t1 ? next : t1, cx, cy, cz)) return false;
     t = next;
-    cell += w.step[A];
-    if (cell < 0 || cell >= n[A]) return false;
+    cell += step[A];
+    if (cell < 0 || cell >= limit[A]) return false;
     moved(A, cx, cy, cz);
-    next += w.t_delta[A];
+    next += delta[A];
     return true;
   };
   using X = std::integral_constant<int, 0>;
