@@ -221,6 +221,7 @@ class RosUav : public Executor {
     const ros::Time t = m->header.stamp.isZero() ? ros::Time::now() : m->header.stamp;
     {
       std::lock_guard<std::mutex> lock(bag_mutex_);
+      if (!bag_open_) return;  // closing, or a write failed
       bag_queue_.push_back([topic, t, m](rosbag::Bag& bag) { bag.write(topic, t, m); });
     }
     bag_cv_.notify_one();
@@ -239,6 +240,9 @@ class RosUav : public Executor {
           write(*bag_);
         } catch (const rosbag::BagException& e) {
           spdlog::error("ros: the rosbag {}.active stops recording: {}", bag_path_, e.what());
+          std::lock_guard<std::mutex> lock(bag_mutex_);
+          bag_open_ = false;  // nothing more is queued
+          bag_queue_.clear();
           return;
         }
       }
