@@ -7,4 +7,5 @@ set:
   output.save_clouds: false
   output.save_views: false
   output.save_map: false
+  modeler.mesh: none  # no table reads the surface mesh
 seeds: {count: 5, start: 1}

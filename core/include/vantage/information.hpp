@@ -3,6 +3,8 @@
 // scorers plug into the traversal (the benchmark uses the same ones), and the base class that
 // wires a kernel into the traversal engine.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 #include <vector>
 
@@ -29,25 +31,35 @@ inline bool isUnknown(float p) { return p == 0.5f; }
 inline double visibilityFactor(float p, bool legacy) { return legacy ? double(p) : 1.0 - double(p); }
 
 /// Thesis Eq. 4.4: g(p) = k / sqrt(2 pi sigma^2) exp(-(p - mu)^2 / (2 sigma^2)) summed over the
-/// counted cells, with a one-entry memo: consecutive cells of a ray mostly share their
-/// probability (every unknown cell is 0.5), so most exp() calls are saved; exact.
+/// counted cells, memoised: a map holds few distinct probabilities (0.5 for every unknown cell,
+/// and the log-odds sums a few hits and misses reach), so a small cache keyed by p's bits saves
+/// almost every exp() (a one-entry memo still spent 7 % of the sweep in exp); exact.
 struct GaussianKernel {
   static constexpr bool kCountedOnly = true;
   double mu = 0.5, a = 3.989422804014327, b = 50.0;  // defaults: mu 0.5, sigma 0.1, k 1
-  float last_p = -1.0f;
-  double last_g = 0.0;
+  static constexpr int kSlots = 16;
+  // NaN's bits never equal a probability's: every slot starts empty.
+  std::uint32_t key[kSlots] = {0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u,
+                               0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u,
+                               0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u};
+  double value[kSlots] = {};
   static GaussianKernel make(double mu, double sigma, double k) {
-    return {mu, k / std::sqrt(2.0 * kPi * sigma * sigma), 1.0 / (2.0 * sigma * sigma)};
+    GaussianKernel g;
+    g.mu = mu, g.a = k / std::sqrt(2.0 * kPi * sigma * sigma), g.b = 1.0 / (2.0 * sigma * sigma);
+    return g;
   }
   void beginRay() {}
   double cell(std::size_t, float p, bool counted) {
     if (!counted) return 0.0;
-    if (p != last_p) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &p, sizeof bits);
+    const std::uint32_t slot = (bits * 0x9E3779B1u) >> 28;  // Fibonacci hashing: the low mantissa bits vary most
+    if (key[slot] != bits) {
       const double d = double(p) - mu;
-      last_p = p;
-      last_g = a * std::exp(-d * d * b);
+      key[slot] = bits;
+      value[slot] = a * std::exp(-d * d * b);
     }
-    return last_g;
+    return value[slot];
   }
   double endRay(bool) { return 0.0; }
   double finishView(double sum) { return sum; }

@@ -55,7 +55,13 @@ class OccupancyGrid {
   /// `dir` need not be unit length; t is in units of |dir|. Cells outside the grid are skipped.
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
-                Kernel&& kernel) const;
+                Kernel&& kernel) const {
+    traverse(origin, dir, dir.cwiseInverse(), t_begin, t_end, kernel);
+  }
+  /// The same, with dir.cwiseInverse() computed by the caller.
+  template <class Kernel>
+  void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
+                double t_begin, double t_end, Kernel&& kernel) const;
 
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
@@ -67,9 +73,10 @@ class OccupancyGrid {
 };
 
 /// Slab test: the parameter interval [t0, t1] where origin + t*dir is inside `box`, clipped to
-/// [t_min, t_max]. Returns false when the ray misses the box.
-inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_min,
-                         double t_max, double& t0, double& t1) {
+/// [t_min, t_max]. Returns false when the ray misses the box. `inv` is dir.cwiseInverse() (a ray
+/// clipped to several boxes divides once).
+inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                         const Eigen::Vector3d& inv, double t_min, double t_max, double& t0, double& t1) {
   t0 = t_min;
   t1 = t_max;
   for (int a = 0; a < 3; ++a) {
@@ -77,15 +84,18 @@ inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const 
       if (origin[a] < box.min()[a] || origin[a] > box.max()[a]) return false;
       continue;
     }
-    const double inv = 1.0 / dir[a];
-    double ta = (box.min()[a] - origin[a]) * inv;
-    double tb = (box.max()[a] - origin[a]) * inv;
+    double ta = (box.min()[a] - origin[a]) * inv[a];
+    double tb = (box.max()[a] - origin[a]) * inv[a];
     if (ta > tb) std::swap(ta, tb);
     if (ta > t0) t0 = ta;
     if (tb < t1) t1 = tb;
     if (t0 > t1) return false;
   }
   return true;
+}
+inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_min,
+                         double t_max, double& t0, double& t1) {
+  return clipRayToBox(box, origin, dir, dir.cwiseInverse(), t_min, t_max, t0, t1);
 }
 
 namespace detail {
@@ -101,9 +111,10 @@ struct CellWalk {
 /// False when the segment misses the grid. Shared by the dense and the sparse snapshot, so that
 /// both visit the same cells with the same entry and exit parameters.
 inline bool startCellWalk(const Eigen::Vector3d& lo, double res, const int n[3], const Eigen::Vector3d& origin,
-                          const Eigen::Vector3d& dir, double t_begin, double t_end, CellWalk& w) {
+                          const Eigen::Vector3d& dir, const Eigen::Vector3d& inv, double t_begin, double t_end,
+                          CellWalk& w) {
   const Box3d bounds(lo, lo + res * Eigen::Vector3d(n[0], n[1], n[2]));
-  if (!clipRayToBox(bounds, origin, dir, t_begin, t_end, w.t0, w.t1)) return false;
+  if (!clipRayToBox(bounds, origin, dir, inv, t_begin, t_end, w.t0, w.t1)) return false;
   // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly
   // on a cell face (a box aligned with the map) starts in the cell behind the face.
   const Eigen::Vector3d start = origin + dir * (w.t0 + std::min(1e-9, 0.5 * (w.t1 - w.t0)));
@@ -171,11 +182,11 @@ void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) 
 }  // namespace detail
 
 template <class Kernel>
-void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
-                             Kernel&& kernel) const {
+void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
+                             double t_begin, double t_end, Kernel&& kernel) const {
   const int limit[3] = {nx_, ny_, nz_};
   detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, limit, origin, dir, t_begin, t_end, w)) return;
+  if (!detail::startCellWalk(origin_, res_, limit, origin, dir, inv_dir, t_begin, t_end, w)) return;
   // The linear index moves by a fixed stride per axis step: no multiplication per voxel.
   const std::ptrdiff_t stride[3] = {w.step[0], w.step[1] * std::ptrdiff_t(nx_), w.step[2] * std::ptrdiff_t(nx_) * ny_};
   std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);

@@ -37,7 +37,12 @@ class SparseOccupancyGrid {
   /// As OccupancyGrid::traverse, except that a cell has no linear index: the kernel gets kNoCell.
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
-                Kernel&& kernel) const;
+                Kernel&& kernel) const {
+    traverse(origin, dir, dir.cwiseInverse(), t_begin, t_end, kernel);
+  }
+  template <class Kernel>
+  void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
+                double t_begin, double t_end, Kernel&& kernel) const;
 
  private:
   static std::uint64_t blockKey(int bx, int by, int bz) {
@@ -61,10 +66,11 @@ class SparseOccupancyGrid {
 };
 
 template <class Kernel>
-void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin,
-                                   double t_end, Kernel&& kernel) const {
+void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                   const Eigen::Vector3d& inv_dir, double t_begin, double t_end,
+                                   Kernel&& kernel) const {
   detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, n_, origin, dir, t_begin, t_end, w)) return;
+  if (!detail::startCellWalk(origin_, res_, n_, origin, dir, inv_dir, t_begin, t_end, w)) return;
   // The block is looked up only when the ray enters another one (every few cells).
   int bx = w.cell[0] >> kBlockBits, by = w.cell[1] >> kBlockBits, bz = w.cell[2] >> kBlockBits;
   const float* b = block(bx, by, bz);

@@ -168,12 +168,17 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
   const float occ = occupied_;
   double total = 0.0;
   std::uint64_t rays = 0, steps = 0;
+  // Every ray's empty-space skipping (below) starts in the camera's cell: its clearance, once.
+  double camera_clear = 0.0;
+  if constexpr (CountedOnly<Kernel>::value && std::is_same_v<Grid, OccupancyGrid>)
+    camera_clear = grid.clearance()[grid.cellIndexAt(o)] - 1.75;
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c) {
       // The ray's z is 1 in the camera frame, so its parameter is the depth: [near, far] bounds it.
       const Eigen::Vector3d dir = R * rays_[std::size_t(r) * cols_ + c];
+      const Eigen::Vector3d inv = dir.cwiseInverse();  // the target's and the grid's slab tests share it
       double t0, t1;
-      if (!clipRayToBox(target_, o, dir, near_m_, far_m_, t0, t1)) continue;
+      if (!clipRayToBox(target_, o, dir, inv, near_m_, far_m_, t0, t1)) continue;
       ++rays;
       kernel.beginRay();
       bool stopped = false;
@@ -186,18 +191,22 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
         const float* clear = grid.clearance().data();
         bool blocked = false;
         double t = 0.0;
-        while (t < t0) {
-          const std::size_t idx = grid.cellIndexAt(o + dir * t);
-          const double d = clear[idx] - 1.75;
-          if (d < 2.0) break;
-          t += d / cells_per_t;
+        if (camera_clear >= 2.0 && t < t0) {
+          t = camera_clear / cells_per_t;
           ++steps;
+          while (t < t0) {
+            const std::size_t idx = grid.cellIndexAt(o + dir * t);
+            const double d = clear[idx] - 1.75;
+            if (d < 2.0) break;
+            t += d / cells_per_t;
+            ++steps;
+          }
         }
         if (t < t0) {
           // The cell where counting starts belongs to the counting pass below, also when it
           // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
           const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
-          grid.traverse(o, dir, t, t0, [&](std::size_t idx, float p, double, double) {
+          grid.traverse(o, dir, inv, t, t0, [&](std::size_t idx, float p, double, double) {
             if (idx == first_counted) return false;
             ++steps;
             if (p > occ) blocked = true;
@@ -210,7 +219,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
         }
         t_start = t0;
       }
-      grid.traverse(o, dir, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
+      grid.traverse(o, dir, inv, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
         ++steps;
         total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
         if (p > occ) {

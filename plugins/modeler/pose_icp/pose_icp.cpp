@@ -140,42 +140,46 @@ constexpr double kGicpEpsilon = 0.001;  // PCL's default, which Gicp is left at
 
 // GICP's per-point covariance (PCL's computeCovariances, gicp.hpp, with the same arithmetic:
 // float products summed in double, the two largest singular values set to 1 and the smallest to
-// epsilon). Each point's is independent of the others', so they are computed on the mission's
-// threads and come out the same at any thread count. `at` are the points whose covariances are
-// wanted, the tree's points their neighbours.
+// epsilon) of `p` from its k nearest points of the tree. `nn` and `d2` are scratch.
+Eigen::Matrix3d gicpCovariance(const pcl::PointXYZ& p, const NanoflannSearch& tree, int k, double epsilon,
+                               pcl::Indices& nn, std::vector<float>& d2) {
+  const Cloud& cloud = *tree.getInputCloud();
+  tree.nearestKSearch(p, k, nn, d2);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < k; ++j) {
+    const pcl::PointXYZ& q = cloud[std::size_t(nn[std::size_t(j)])];
+    for (int a = 0; a < 3; ++a) {
+      mean[a] += q.data[a];
+      for (int b = 0; b <= a; ++b) cov(a, b) += q.data[a] * q.data[b];
+    }
+  }
+  mean /= double(k);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b <= a; ++b) {
+      cov(a, b) = cov(a, b) / double(k) - mean[a] * mean[b];
+      cov(b, a) = cov(a, b);
+    }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU);
+  const Eigen::Matrix3d& U = svd.matrixU();
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector3d col = U.col(a);
+    c += (a == 2 ? epsilon : 1.0) * col * col.transpose();
+  }
+  return c;
+}
+
+// The covariances of all of `at` (the tree's points their neighbours). Each point's is
+// independent of the others', so they are computed on the mission's threads and come out the
+// same at any thread count.
 Gicp::MatricesVectorPtr gicpCovariances(const Cloud& at, const NanoflannSearch& tree, int k, double epsilon,
                                         int threads) {
-  const Cloud& cloud = *tree.getInputCloud();
   auto out = std::make_shared<Gicp::MatricesVector>(at.size());
   parallelFor(at.size(), threads, [&](std::size_t begin, std::size_t end) {
     pcl::Indices nn;
     std::vector<float> d2;
-    for (std::size_t i = begin; i < end; ++i) {
-      tree.nearestKSearch(at[i], k, nn, d2);
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (int j = 0; j < k; ++j) {
-        const pcl::PointXYZ& q = cloud[std::size_t(nn[std::size_t(j)])];
-        for (int a = 0; a < 3; ++a) {
-          mean[a] += q.data[a];
-          for (int b = 0; b <= a; ++b) cov(a, b) += q.data[a] * q.data[b];
-        }
-      }
-      mean /= double(k);
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b <= a; ++b) {
-          cov(a, b) = cov(a, b) / double(k) - mean[a] * mean[b];
-          cov(b, a) = cov(a, b);
-        }
-      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU);
-      const Eigen::Matrix3d& U = svd.matrixU();
-      Eigen::Matrix3d& c = (*out)[i];
-      c.setZero();
-      for (int a = 0; a < 3; ++a) {
-        const Eigen::Vector3d col = U.col(a);
-        c += (a == 2 ? epsilon : 1.0) * col * col.transpose();
-      }
-    }
+    for (std::size_t i = begin; i < end; ++i) (*out)[i] = gicpCovariance(at[i], tree, k, epsilon, nn, d2);
   });
   return out;
 }
@@ -685,11 +689,17 @@ class PoseIcp : public Modeler {
 
   // A cloud's points as the joint registration matches them: a tree, GICP's covariances and
   // normals (the covariances' flat direction, facing `eye`, unless given), and their bounds.
+  // Covariances and normals are computed where a match needs them (prepare()): the matching
+  // visits a few hundred points of a source and reaches a fraction of a target, and computing
+  // every point's (a 20-neighbour search each) was a third of a cage mission.
   struct Surface {
     Cloud::Ptr points;                      // placed by the prior; the tree is never rebuilt
     std::shared_ptr<NanoflannSearch> tree;  // over the points (only_matched: those they were kept from)
-    Gicp::MatricesVectorPtr cov;
-    std::vector<Eigen::Vector3f> normals;
+    Gicp::MatricesVectorPtr cov;            // where ready
+    std::vector<Eigen::Vector3f> normals;   // where ready, or given for all
+    std::vector<char> ready;
+    bool given_normals = false;
+    Eigen::Vector3d eye = Eigen::Vector3d::Zero();
     Eigen::Vector3f lo = Eigen::Vector3f::Zero(), hi = Eigen::Vector3f::Zero();
   };
   // `only_matched`: the points are only ever matched from, never to: only those the matching
@@ -707,23 +717,49 @@ class PoseIcp : public Modeler {
       for (std::size_t k = 0; k < s.points->size(); k += stride) kept->push_back((*s.points)[k]);
       s.points = kept;
     }
-    s.cov = gicpCovariances(*s.points, *s.tree, kGicpNeighbours, kGicpEpsilon, ctx_->threads());
+    s.eye = eye;
+    s.cov = std::make_shared<Gicp::MatricesVector>(s.points->size());
+    s.ready.assign(s.points->size(), 0);
+    s.given_normals = !normals.empty();
     s.normals = std::move(normals);
-    if (s.normals.empty()) {
-      s.normals.resize(s.points->size());
-      for (std::size_t k = 0; k < s.points->size(); ++k) {
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es((*s.cov)[k]);
-        Eigen::Vector3f nk = es.eigenvectors().col(0).cast<float>();
-        if (nk.dot(eye.cast<float>() - (*s.points)[k].getVector3fMap()) < 0) nk = -nk;
-        s.normals[k] = nk;
-      }
-    }
+    if (!s.given_normals) s.normals.resize(s.points->size());
     s.lo = s.hi = (*s.points)[0].getVector3fMap();
     for (const auto& p : *s.points) {
       s.lo = s.lo.cwiseMin(p.getVector3fMap());
       s.hi = s.hi.cwiseMax(p.getVector3fMap());
     }
     return s;
+  }
+  std::size_t sourceStride(const Surface& s) const {
+    return std::max<std::size_t>(1, s.points->size() / std::size_t(2 * pair_points_));
+  }
+  // Computes the covariance and normal of each listed point of each surface not yet ready, all
+  // on the threads at once (each point's own arithmetic, so the same at any thread count).
+  void prepare(const std::vector<std::pair<Surface*, std::vector<std::size_t>>>& work) const {
+    std::vector<std::pair<Surface*, std::size_t>> todo;
+    for (const auto& [s, list] : work)
+      for (std::size_t k : list)
+        if (!s->ready[k]) todo.emplace_back(s, k);
+    // Once each (several pairs match into one surface): no two threads write one point.
+    std::sort(todo.begin(), todo.end());
+    todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+    parallelFor(todo.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
+      pcl::Indices nn;
+      std::vector<float> d2;
+      for (std::size_t i = begin; i < end; ++i) {
+        Surface& s = *todo[i].first;
+        const std::size_t k = todo[i].second;
+        Eigen::Matrix3d& c = (*s.cov)[k];
+        c = gicpCovariance((*s.points)[k], *s.tree, kGicpNeighbours, kGicpEpsilon, nn, d2);
+        if (!s.given_normals) {
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
+          Eigen::Vector3f nk = es.eigenvectors().col(0).cast<float>();
+          if (nk.dot(s.eye.cast<float>() - (*s.points)[k].getVector3fMap()) < 0) nk = -nk;
+          s.normals[k] = nk;
+        }
+      }
+    });
+    for (const auto& [s, k] : todo) s->ready[k] = 1;
   }
 
   // The known environment's surfaces inside `region`, sampled on a grid of `spacing` over each
@@ -838,6 +874,16 @@ class PoseIcp : public Modeler {
       env.own = surfaceOf(known_points, env.eye, std::move(normals));
       if (env.own.tree) nodes.push_back(std::move(env));
     }
+    {  // every point the matching visits as a source (its stride), before the first round
+      std::vector<std::pair<Surface*, std::vector<std::size_t>>> sources;
+      for (Node& c : nodes)
+        for (Surface* s : {&c.own, &c.anchor})
+          if (s->tree) {
+            sources.emplace_back(s, std::vector<std::size_t>());
+            for (std::size_t k = 0; k < s->points->size(); k += sourceStride(*s)) sources.back().second.push_back(k);
+          }
+      prepare(sources);
+    }
     // GICP's covariances are unit-scaled with epsilon across the surface: scaled so that the
     // spread across the surface is the points' own (point_sigma_m), along it sqrt(1/epsilon) times.
     const double cov_scale = point_sigma_ * point_sigma_ / kGicpEpsilon;
@@ -870,7 +916,9 @@ class PoseIcp : public Modeler {
       // Coarse to fine: at first matches as far apart as two priors' errors can put them (twice
       // their difference's spread on each axis), or max_correspondence_m; two voxels at the end.
       const double reach_m = std::max(first_reach * std::pow(0.8, round), 2.0 * reg_voxel_);
-      // Matches of every pair at the current corrections (on the threads, each pair its own list).
+      // Matches of every pair at the current corrections (on the threads, each pair its own list):
+      // the nearest point within reach, then (once the targets' normals are ready) only where
+      // both face the same way.
       std::vector<std::vector<Match>> matches(pairs.size());
       parallelFor(pairs.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
         pcl::Indices nn;
@@ -881,22 +929,42 @@ class PoseIcp : public Modeler {
           const Surface& sa = source(pairs[k]);
           const Surface& sb = b.own;
           if (a.rejected || b.rejected) continue;
-          const std::size_t stride = std::max<std::size_t>(1, sa.points->size() / std::size_t(2 * pair_points_));
+          const std::size_t stride = sourceStride(sa);
           const Eigen::Matrix3d Rb_inv = Eigen::AngleAxisd(-b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           const Eigen::Vector3d tb(b.x[0], b.x[1], b.x[2]);
-          const Eigen::Matrix3f Rab =
-              Eigen::AngleAxisf(float(a.x[3] - b.x[3]), Eigen::Vector3f::UnitZ()).toRotationMatrix();
           for (std::size_t ia = 0; ia < sa.points->size(); ia += stride) {
             const Eigen::Vector3d w = corrected(a.x, a.eye, (*sa.points)[ia].getVector3fMap().cast<double>());
             const Eigen::Vector3f in_b = (Rb_inv * (w - b.eye - tb) + b.eye).cast<float>();
             sb.tree->nearestKSearch(pcl::PointXYZ(in_b.x(), in_b.y(), in_b.z()), 1, nn, d2);
-            // The same surface seen from both: near, and facing the same way (a thin object's
-            // far face lies within reach of its near one, facing away).
-            if (!nn.empty() && d2[0] <= reach_m * reach_m &&
-                (Rab * sa.normals[ia]).dot(sb.normals[std::size_t(nn[0])]) >= kMinNormalCos)
-              matches[k].push_back({int(ia), nn[0]});
+            if (!nn.empty() && d2[0] <= reach_m * reach_m) matches[k].push_back({int(ia), nn[0]});
           }
-          if (matches[k].size() < std::size_t(kMinPairMatches)) matches[k].clear();  // too little overlap
+        }
+      });
+      std::vector<std::pair<Surface*, std::vector<std::size_t>>> wanted;
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        if (matches[k].empty()) continue;
+        wanted.emplace_back(&nodes[pairs[k].b].own, std::vector<std::size_t>());
+        for (const Match& m : matches[k]) wanted.back().second.push_back(std::size_t(m.b));
+      }
+      prepare(wanted);
+      parallelFor(pairs.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+          const Node& a = nodes[pairs[k].a];
+          const Node& b = nodes[pairs[k].b];
+          const Surface& sa = source(pairs[k]);
+          const Surface& sb = b.own;
+          const Eigen::Matrix3f Rab =
+              Eigen::AngleAxisf(float(a.x[3] - b.x[3]), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+          // The same surface seen from both: near, and facing the same way (a thin object's
+          // far face lies within reach of its near one, facing away).
+          auto& list = matches[k];
+          list.erase(std::remove_if(list.begin(), list.end(),
+                                    [&](const Match& m) {
+                                      return !((Rab * sa.normals[std::size_t(m.a)]).dot(sb.normals[std::size_t(m.b)]) >=
+                                               kMinNormalCos);
+                                    }),
+                     list.end());
+          if (list.size() < std::size_t(kMinPairMatches)) list.clear();  // too little overlap
         }
       });
       if (round == 0) {

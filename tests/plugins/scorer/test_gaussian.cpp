@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "test_support.hpp"
+#include "vantage/information.hpp"
 #include "vantage/roles/scorer.hpp"
 
 using namespace vantage;
@@ -99,4 +103,26 @@ TEST(Gaussian, BatchesAreIndependentOfThreads) {
   two->scoreBatch(views, s2);
   EXPECT_EQ(s1, s2);
   for (double v : s1) EXPECT_GT(v, 0.0);
+}
+
+// The kernel memoises g(p) in a 16-slot cache keyed by p's bits: every value it returns must be
+// the formula's own for that p, whatever was cached before (4,097 probabilities collide in its
+// slots; each is asked for in a shuffled order, three times over).
+TEST(Gaussian, TheKernelsMemoReturnsEachProbabilitysOwnValue) {
+  GaussianKernel k = GaussianKernel::make(0.45, 0.12, 2.0);
+  const double a = 2.0 / std::sqrt(2.0 * kPi * 0.12 * 0.12), b = 1.0 / (2.0 * 0.12 * 0.12);
+  std::vector<float> ps;
+  for (int i = 0; i <= 4096; ++i) ps.push_back(float(i) / 4096.0f);
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    std::shuffle(ps.begin(), ps.end(), rng);
+    for (float p : ps) {
+      const double d = double(p) - 0.45;
+      ASSERT_EQ(k.cell(0, p, true), a * std::exp(-d * d * b)) << "p = " << p;
+      ASSERT_EQ(k.cell(0, p, false), 0.0);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * 4097);
 }
