@@ -83,6 +83,19 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
     d2.resize(n);
     return int(n);
   }
+  // The nearest point at a squared distance of at most r2, as the k = 1 search finds it when it
+  // lies that near (the same visits in the same order, only branches beyond r2 cut); false when
+  // none does.
+  bool nearestWithin(const pcl::PointXYZ& p, double r2, int& idx, float& d2) const {
+    // The least float above every float <= r2: `d < bound` exactly when d <= r2.
+    float f = float(r2);
+    if (double(f) > r2) f = std::nextafter(f, 0.0f);
+    nanoflann::KNNResultSet<float, int> found(1);
+    found.init(&idx, &d2);
+    d2 = std::nextafter(f, std::numeric_limits<float>::infinity());  // the search's first bound
+    index_->findNeighbors(found, p.data, nanoflann::SearchParams());
+    return found.size() == 1;
+  }
   int radiusSearch(const pcl::PointXYZ&, double, pcl::Indices&, std::vector<float>&, unsigned int) const override {
     throw std::logic_error("NanoflannSearch: radius search is not used by GICP");
   }
@@ -921,8 +934,6 @@ class PoseIcp : public Modeler {
       // both face the same way.
       std::vector<std::vector<Match>> matches(pairs.size());
       parallelFor(pairs.size(), ctx_->threads(), [&](std::size_t begin, std::size_t end) {
-        pcl::Indices nn;
-        std::vector<float> d2;
         for (std::size_t k = begin; k < end; ++k) {
           const Node& a = nodes[pairs[k].a];
           const Node& b = nodes[pairs[k].b];
@@ -932,11 +943,23 @@ class PoseIcp : public Modeler {
           const std::size_t stride = sourceStride(sa);
           const Eigen::Matrix3d Rb_inv = Eigen::AngleAxisd(-b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           const Eigen::Vector3d tb(b.x[0], b.x[1], b.x[2]);
+          int last = -1;  // the point the previous search found: neighbouring queries find near ones
           for (std::size_t ia = 0; ia < sa.points->size(); ia += stride) {
             const Eigen::Vector3d w = corrected(a.x, a.eye, (*sa.points)[ia].getVector3fMap().cast<double>());
             const Eigen::Vector3f in_b = (Rb_inv * (w - b.eye - tb) + b.eye).cast<float>();
-            sb.tree->nearestKSearch(pcl::PointXYZ(in_b.x(), in_b.y(), in_b.z()), 1, nn, d2);
-            if (!nn.empty() && d2[0] <= reach_m * reach_m) matches[k].push_back({int(ia), nn[0]});
+            // The nearest point is no farther than the last one found: a first bound that cuts much
+            // of the search (grown by 1e-5 over the rounding of the distance; any bound at or above
+            // the nearest distance finds the same point).
+            double bound = reach_m * reach_m;
+            if (last >= 0)
+              bound = std::min(
+                  bound, 1.00001 * double((sb.points->at(std::size_t(last)).getVector3fMap() - in_b).squaredNorm()));
+            int j = 0;
+            float dj = 0;
+            if (sb.tree->nearestWithin(pcl::PointXYZ(in_b.x(), in_b.y(), in_b.z()), bound, j, dj)) {
+              matches[k].push_back({int(ia), j});
+              last = j;
+            }
           }
         }
       });
