@@ -8,7 +8,6 @@ add_library(vantage_experiments SHARED
   src/sweep_database.cpp
   src/sweep_plan.cpp
   src/sweep_runner.cpp
-  src/vdb_peer.cpp
   src/viewer.cpp)
 add_library(vantage::experiments ALIAS vantage_experiments)
 set_target_properties(vantage_experiments PROPERTIES OUTPUT_NAME vantage_experiments EXPORT_NAME experiments
@@ -26,15 +25,23 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(vantage_experiments PRIVATE PkgConfig::HTTPLIB)
 
 # The benchmarks' second peer (src/vdb_peer.cpp): OpenVDB 10 from Debian, which ships no CMake
-# config of its own; its headers need Imath's and TBB's.
+# config of its own; its headers need Imath's and TBB's. A module of its own, which `vantage bench`
+# loads on first use (makeVdbPeer): OpenVDB takes about 0.1 s to load, and every `vantage run` of
+# a sweep paid it while linked. Its headers stay in this one translation unit (~30 s to compile).
 find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 find_package(Imath CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
-target_include_directories(vantage_experiments SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
-target_link_libraries(vantage_experiments PRIVATE ${OPENVDB_LIBRARY} Imath::Imath TBB::tbb)
-# OpenVDB's headers stay in a translation unit of their own (and out of the sanitizer's unity build).
-set_source_files_properties(src/vdb_peer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+add_library(vantage_vdb_peer MODULE src/vdb_peer.cpp)
+# Default visibility, not the plugins' hidden one: with hidden inlines the module's copy of a
+# tree type's once-flag (OpenVDB's inline statics) parted from the library's name it guards, and
+# openvdb::initialize() crashed.
+set_target_properties(vantage_vdb_peer PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/vantage)
+target_compile_options(vantage_vdb_peer PRIVATE ${VANTAGE_WARNINGS})
+target_include_directories(vantage_vdb_peer SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+target_link_libraries(vantage_vdb_peer PRIVATE vantage_core ${OPENVDB_LIBRARY} Imath::Imath TBB::tbb)
+add_dependencies(vantage_experiments vantage_vdb_peer)  # whatever builds the benchmarks builds their peer
+install(TARGETS vantage_vdb_peer LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vantage)
 
 # The report's plotting script, found next to the executable (../share/vantage).
 configure_file(plot_report.py ${PROJECT_BINARY_DIR}/share/vantage/plot_report.py COPYONLY)

@@ -5,6 +5,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +31,22 @@
 #include "vdb_peer.hpp"
 
 namespace vantage::experiments {
+
+std::unique_ptr<VdbPeer> makeVdbPeer(const WorldModel& map) {
+  // Loaded once and never unloaded: the peer's code must outlive every peer made.
+  static const auto make = [] {
+    boost::dll::fs::error_code ec;
+    const auto path = boost::dll::this_line_location(ec).parent_path() / "vantage" / "vantage_vdb_peer.so";
+    try {
+      static boost::dll::shared_library lib(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+      return &lib.get<VdbPeer*(const WorldModel&)>("vantage_make_vdb_peer");
+    } catch (const std::exception& e) {
+      throw Error("cannot load the OpenVDB peer '" + path.string() + "': " + e.what() +
+                  " (it is built with vantage; rebuild, or reinstall)");
+    }
+  }();
+  return std::unique_ptr<VdbPeer>(make(map));
+}
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -192,9 +210,9 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
   r.max_rel_diff = maxRelDiff(subset_fast, subset_ref);
 
   // OpenVDB's DDA on its own fixed subset (it is fast enough for more views than the reference).
-  const VdbPeer vdb(map);
-  r.vdb_build_s = vdb.buildSeconds();
-  r.vdb_mib = vdb.memoryMiB();
+  const auto vdb = makeVdbPeer(map);
+  r.vdb_build_s = vdb->buildSeconds();
+  r.vdb_mib = vdb->memoryMiB();
   std::vector<View> vdb_views;
   std::vector<double> vdb_fast;
   for (int i = 0; i < opt.vdb_subset; ++i) {
@@ -204,7 +222,7 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
   }
   std::vector<double> vdb_scores;
   t = Clock::now();
-  vdb.scoreBatch(vdb_views, camera, 0.8, fast.targetBox(), gaussian(), vdb_scores, r.threads);
+  vdb->scoreBatch(vdb_views, camera, 0.8, fast.targetBox(), gaussian(), vdb_scores, r.threads);
   r.vdb_views = vdb_views.size();
   r.vdb_s_per_view = since(t) / double(vdb_views.size());
   r.vdb_ratio = r.vdb_s_per_view / r.fast_s_per_view;
@@ -309,12 +327,12 @@ ScalePoint scalePoint(const std::string& varies, double res, double w, int step,
   // OpenVDB's DDA on every view, on the same threads and rays.
   CameraModel rays = s.camera;
   rays.ray_step_px = step;
-  const VdbPeer vdb(map);
-  p.vdb_mib = vdb.memoryMiB();
-  p.vdb_build_s = vdb.buildSeconds();
+  const auto vdb = makeVdbPeer(map);
+  p.vdb_mib = vdb->memoryMiB();
+  p.vdb_build_s = vdb->buildSeconds();
   std::vector<double> vdb_scores;
   t = Clock::now();
-  vdb.scoreBatch(s.views, rays, 0.8, fast.targetBox(), gaussian(), vdb_scores, threads);
+  vdb->scoreBatch(s.views, rays, 0.8, fast.targetBox(), gaussian(), vdb_scores, threads);
   p.vdb_s_per_view = since(t) / double(s.views.size());
   p.vdb_max_rel_diff = maxRelDiff(scores, vdb_scores);
   return p;

@@ -207,15 +207,17 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   };
   while ((next < todo.size() && !g_stop) || !running.empty()) {
     while (!g_stop && next < todo.size() && int(running.size()) < jobs) {
+      // The last runs to start get the cores the others no longer need: a sweep of five runs on
+      // two cores gives its fifth both (a run's results do not depend on its thread count).
+      const int threads = std::max(threads_per_run, hardwareThreads() / int(todo.size() - next));
       const SweepRun& run = *todo[next++];
       // The run folder belongs to the sweep: a previous attempt's files go before a new one.
       const std::string dir = opt.out_dir + "/runs/" + run.id;
       std::error_code ec;
       fs::remove_all(dir, ec);
       if (ec) throw IoError("cannot clear '" + dir + "': " + ec.message());
-      std::vector<std::string> args = {exe,   "--log-level", "warn",
-                                       "run", plan.base,     "--out",
-                                       dir,   "--set",       "threads=" + std::to_string(threads_per_run)};
+      std::vector<std::string> args = {
+          exe, "--log-level", "warn", "run", plan.base, "--out", dir, "--set", "threads=" + std::to_string(threads)};
       for (const auto& o : run.overrides) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
       running[spawnChild(exe, args, dir + ".out")] = {&run, std::chrono::steady_clock::now()};
     }
@@ -242,7 +244,8 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       }
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // Short: a finished run's cores stay idle until the next is started.
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (std::chrono::steady_clock::now() - last_report > std::chrono::seconds(1)) {
       progress(false);
       last_report = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 #include <openvdb/math/Ray.h>
 #include <openvdb/openvdb.h>
 
+#include <boost/config.hpp>
 #include <chrono>
 #include <mutex>
 
@@ -14,21 +15,33 @@
 
 namespace vantage::experiments {
 
-struct VdbPeer::Impl {
-  openvdb::FloatGrid::Ptr grid;
-  double res = 0;
+namespace {
+
+class OpenVdbPeer final : public VdbPeer {
+ public:
+  explicit OpenVdbPeer(const WorldModel& map);
+  void scoreBatch(const std::vector<View>& views, const CameraModel& camera, double occupied, const Box3d& target_box,
+                  const GaussianKernel& kernel, std::vector<double>& scores, int threads) const override;
+  double memoryMiB() const override { return double(grid_->memUsage()) / (1 << 20); }
+  double buildSeconds() const override { return build_s_; }
+  std::size_t activeVoxels() const override { return std::size_t(grid_->activeVoxelCount()); }
+
+ private:
+  openvdb::FloatGrid::Ptr grid_;
+  double res_ = 0;
+  double build_s_ = 0;
 };
 
-VdbPeer::VdbPeer(const WorldModel& map) : impl_(std::make_unique<Impl>()) {
+OpenVdbPeer::OpenVdbPeer(const WorldModel& map) {
   static std::once_flag once;
   std::call_once(once, [] { openvdb::initialize(); });
   const auto t = std::chrono::steady_clock::now();
   const octomap::OcTree& tree = map.octree();
-  impl_->res = tree.getResolution();
-  impl_->grid = openvdb::FloatGrid::create(0.5f);
+  res_ = tree.getResolution();
+  grid_ = openvdb::FloatGrid::create(0.5f);
   // Index space: voxel (i, j, k) is OctoMap's key minus its offset, spanning [i, i + 1) x ... in
   // units of the resolution — the cells math::DDA walks (it floors the ray's position).
-  openvdb::FloatGrid::Accessor acc = impl_->grid->getAccessor();
+  openvdb::FloatGrid::Accessor acc = grid_->getAccessor();
   const unsigned depth = tree.getTreeDepth();
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     const octomap::OcTreeKey k = it.getIndexKey();
@@ -39,26 +52,21 @@ VdbPeer::VdbPeer(const WorldModel& map) : impl_(std::make_unique<Impl>()) {
     if (cells == 1)
       acc.setValue(lo, p);
     else
-      impl_->grid->tree().fill(openvdb::CoordBBox(lo, lo.offsetBy(cells - 1)), p, true);
+      grid_->tree().fill(openvdb::CoordBBox(lo, lo.offsetBy(cells - 1)), p, true);
   }
   build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-VdbPeer::~VdbPeer() = default;
-
-double VdbPeer::memoryMiB() const { return double(impl_->grid->memUsage()) / (1 << 20); }
-std::size_t VdbPeer::activeVoxels() const { return std::size_t(impl_->grid->activeVoxelCount()); }
-
-void VdbPeer::scoreBatch(const std::vector<View>& views, const CameraModel& camera, double occupied,
-                         const Box3d& target, const GaussianKernel& kernel0, std::vector<double>& scores,
-                         int threads) const {
+void OpenVdbPeer::scoreBatch(const std::vector<View>& views, const CameraModel& camera, double occupied,
+                             const Box3d& target, const GaussianKernel& kernel0, std::vector<double>& scores,
+                             int threads) const {
   using RayT = openvdb::math::Ray<double>;
   const std::vector<Eigen::Vector3d> rays = camera.subsampledRays();
-  const double inv_res = 1.0 / impl_->res, near = camera.near_m, far = camera.far_m;
+  const double inv_res = 1.0 / res_, near = camera.near_m, far = camera.far_m;
   const float occ = float(occupied);
   scores.assign(views.size(), 0.0);
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
-    openvdb::FloatGrid::ConstAccessor acc = impl_->grid->getConstAccessor();  // one per thread
+    openvdb::FloatGrid::ConstAccessor acc = grid_->getConstAccessor();  // one per thread
     for (std::size_t i = b; i < e; ++i) {
       GaussianKernel kernel = kernel0;
       const Pose T = views[i].T_world_camera();
@@ -91,5 +99,10 @@ void VdbPeer::scoreBatch(const std::vector<View>& views, const CameraModel& came
     }
   });
 }
+
+}  // namespace
+
+// What makeVdbPeer (bench.cpp) looks up in this module.
+extern "C" BOOST_SYMBOL_EXPORT VdbPeer* vantage_make_vdb_peer(const WorldModel& map) { return new OpenVdbPeer(map); }
 
 }  // namespace vantage::experiments

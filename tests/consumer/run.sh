@@ -21,6 +21,15 @@ assert s["plugins"]["scorer"] == "unknown_count", s["plugins"]
 assert s["unknown_cells_final"] < s["unknown_cells_initial"], s
 print("consumer plugin ran: unknown cells", s["unknown_cells_initial"], "->", s["unknown_cells_final"])
 PY
+# The benchmarks' OpenVDB peer is a module the installed library loads from lib/vantage/.
+"$work/prefix/bin/vantage" bench scale --resolutions 0.05 --targets 0.3 --ray-steps 16 --reference-views 1 --json \
+  > "$work/scale.json"
+python3 - "$work/scale.json" <<'PY'
+import json, sys
+view = json.load(open(sys.argv[1]))["points"][0]["view"]
+assert view["openvdb_max_rel_diff"] == 0.0 and view["openvdb_s"] > 0, view
+print("installed OpenVDB peer scored", view["views"], "views as the fast engine does")
+PY
 
 # `import vantage` from the installed prefix (where pybind11 was found): the package finds its
 # core library by RPATH and the plugins beside it, the consumer's by VANTAGE_PLUGIN_PATH.

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <iterator>
 
 #include "stages.hpp"
 #include "vantage/errors.hpp"
@@ -161,7 +162,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       stage.add("score", row.t_score_s);
       stage.add("optimize", row.t_optimize_s);
       if (row.plan_status) stage.add("plan", row.t_plan_s);
-      const ExecutionResult& ex = step.execution;
+      ExecutionResult& ex = step.execution;
       if (!ex.captures.empty()) {
         stage.add("execute", row.t_execute_s);
         stage.add("map_update", row.t_map_s);
@@ -179,7 +180,9 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
         metrics = row;
         stage.add("evaluate", seconds(t));
       }
-      captures.insert(captures.end(), ex.captures.begin(), ex.captures.end());
+      // Moved, not copied: a step's clouds are megabytes and the step is done with them.
+      captures.insert(captures.end(), std::make_move_iterator(ex.captures.begin()),
+                      std::make_move_iterator(ex.captures.end()));
       sum.iterations.push_back(row);
       progress(nullptr, false);
       if (step.stop != Termination::None) {
