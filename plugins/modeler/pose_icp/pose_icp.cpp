@@ -1048,7 +1048,10 @@ class PoseIcp : public Modeler {
             const Eigen::Vector3d d = corrected(a.x, a.eye, p) - corrected(b.x, b.eye, q);
             const double r = std::sqrt(d.dot(info * d));
             const double w = r <= kHuberSigmas ? 1.0 : kHuberSigmas / r;
-            H.noalias() += w * G.transpose() * info * G;
+            // 11 x 3 times 3 x 11 coefficient by coefficient: Eigen's general product kernel (its
+            // choice above 20 summed dimensions) cost more than the products, for the same sums.
+            const Eigen::Matrix<double, 11, 3> T = w * G.transpose() * info;
+            H.noalias() += T.lazyProduct(G);
           }
           const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 11, 11>> es(H);
           auto* cost = new PairCost;
