@@ -308,6 +308,9 @@ void MapConfig::declareParameters(ParamBinder<MapConfig>& p) {
   p.add("max_range_m", &MapConfig::max_range_m, "insertion range limit; < 0: the camera's far_m").withUnit("m");
   p.choice("prior", &MapConfig::prior, {{"none", MapPrior::None}, {"environment", MapPrior::Environment}},
            "initial map: none, or environment (the scene without the target, as occupied cells)");
+  p.add("help_clouds", &MapConfig::help_clouds,
+        "insert the help clouds into the map too, each at its estimated pose (the thesis updates the map with the main "
+        "cloud only)");
   p.require(
       "clamp_min < clamp_max", [](const MapConfig& m) { return m.clamp_min < m.clamp_max; }, &MapConfig::clamp_min,
       &MapConfig::clamp_max);

@@ -137,6 +137,35 @@ TEST(Missions, TheSparseSnapshotFliesTheSameMission) {
   }
 }
 
+// map.help_clouds: the help clouds enter the map too (a one-factor experiment of
+// docs/reproduction.md). The first flight is the same either way (the map only changes once it
+// has flown), and the help clouds it took see more of the target than the main cloud alone.
+// Measured (thesis.yaml, seed 1): 739 -> 536 unknown cells after the first view (its one help
+// cloud), 527 -> 51 after the second (13 more).
+TEST(Missions, HelpCloudsEnterTheMapOnlyWhenAsked) {
+  const std::vector<Override> base = {
+      {"termination.max_views", "2"}, {"output.save_clouds", "false"}, {"modeler.method", "none"}};
+  auto with = base, without = base;
+  with.push_back({"map.help_clouds", "true"});
+  without.push_back({"map.help_clouds", "false"});
+  const MissionSummary a = run("configs/thesis.yaml", test::tempDir("help_default"), base);
+  const MissionSummary b = run("configs/thesis.yaml", test::tempDir("help_off"), without);
+  const MissionSummary c = run("configs/thesis.yaml", test::tempDir("help_on"), with);
+  ASSERT_EQ(a.status, MissionStatus::Success) << a.reason;
+  ASSERT_EQ(c.status, MissionStatus::Success) << c.reason;
+  ASSERT_EQ(a.iterations.size(), 2u);
+  ASSERT_EQ(c.iterations.size(), 2u);
+  // Off is the default, to the cell.
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(a.iterations[i].unknown_after, b.iterations[i].unknown_after) << i;
+  // The same first flight, with help clouds on its way.
+  EXPECT_EQ(a.iterations[0].unknown_before, c.iterations[0].unknown_before);
+  EXPECT_TRUE(a.iterations[0].chosen.position_m == c.iterations[0].chosen.position_m);
+  ASSERT_EQ(a.iterations[0].help_clouds, c.iterations[0].help_clouds);
+  ASSERT_GT(c.iterations[0].help_clouds, 0);
+  // Their cells are in the map only when asked.
+  EXPECT_LT(c.iterations[0].unknown_after, a.iterations[0].unknown_after - 100);
+}
+
 // Every config shipped in configs/ (the ablations included) runs to completion with a model; two
 // views keep it short.
 TEST(Missions, EveryShippedConfigCompletesWithAModel) {

@@ -66,6 +66,7 @@ struct MapConfig {
   double clamp_min = 0.1192, clamp_max = 0.971;
   double max_range_m = -1.0;
   MapPrior prior = MapPrior::None;
+  bool help_clouds = false;  ///< insert the help clouds too (the thesis: the main cloud only)
   /// The octree's options; a negative max_range_m takes the camera's far range.
   MapOptions options(double camera_far_m) const;
   static void declareParameters(ParamBinder<MapConfig>& p);

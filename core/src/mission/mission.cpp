@@ -153,7 +153,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
         sum.reason = "interrupted before view " + std::to_string(i);
         break;
       }
-      StepResult step = runStep(i, roles, ctx, map, cfg.termination, views);
+      StepResult step = runStep(i, roles, ctx, map, cfg.termination, views, cfg.map.help_clouds);
       IterationRecord& row = step.record;
       // Unchanged unless this step flies.
       row.lenient_coverage = metrics.lenient_coverage;

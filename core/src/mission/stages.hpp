@@ -56,9 +56,10 @@ struct StepResult {
 };
 
 /// Stage 3 (step.cpp): one next-best-view step: score the initial views, optimize, plan (with
-/// fallback), fly, and insert the main cloud into the map at the estimated pose.
+/// fallback), fly, and insert the main cloud (and the help clouds when `help_clouds`) into the map
+/// at the estimated pose.
 StepResult runStep(int iteration, Roles& roles, PlanningContext& context, WorldModel& map,
-                   const TerminationConfig& termination, std::vector<ViewRow>& views);
+                   const TerminationConfig& termination, std::vector<ViewRow>& views, bool help_clouds);
 
 /// Stage 3b (step.cpp): a path to the best view; when none reaches it, to the next candidates in
 /// score order (termination.plan_attempts in all). Updates the record's chosen view.

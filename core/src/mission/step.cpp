@@ -44,7 +44,7 @@ PlanResult planWithFallback(Roles& roles, const PlanningContext& ctx, const Opti
 }
 
 StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, const TerminationConfig& term,
-                   std::vector<ViewRow>& views) {
+                   std::vector<ViewRow>& views, bool help_clouds) {
   StepResult out;
   IterationRecord& row = out.record;
   row.iteration = i;
@@ -130,9 +130,9 @@ StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, c
   for (const auto& c : ex.captures) {
     if (c.kind == CaptureKind::Help) {
       ++row.help_clouds;
-      continue;
+      if (!help_clouds) continue;
     }
-    // The map is updated with the main cloud at the pose the UAV believes, as a real UAV would.
+    // The map is updated at the pose the UAV believes, as a real UAV would.
     map.insertCloud(toWorld(c.points_camera, c.T_world_camera_estimated), c.T_world_camera_estimated.translation(),
                     ctx.threads());
   }
