@@ -54,24 +54,29 @@ def ms(values, digits=0):
 
 
 def per_step(exp):
-    """step -> list over seeds of the step's row."""
+    """step -> list over seeds of the step's row, with `inside_before`: the unknown cells inside
+    the object before the step's view (the previous row's count after its view)."""
     steps = defaultdict(list)
     for run_id, _, _ in runs(exp):
+        inside = summary(exp, run_id)["object_interior_cells"]
         for row in iterations(exp, run_id):
+            row["inside_before"] = inside
+            inside = row["unknown_inside_object"]
             steps[int(row["iteration"])].append(row)
     return steps
 
 
 md = ["# Reproduction of Welle (2017), chapter 5\n",
       "Mean ± standard deviation over seeds (the seed drives the simulated positioning and depth noise). "
-      "`unknown` is the number of never-observed cells in the target box before the step's view.\n"]
-cols = ["unknown_before", "views_evaluated", "A", "B", "C", "D", "E", "max_score"]
+      "`unknown` is the number of never-observed cells in the target box before the step's view; "
+      "`inside` how many of them lie inside the solid object, where no ray ends.\n"]
+cols = ["unknown_before", "inside_before", "views_evaluated", "A", "B", "C", "D", "E", "max_score"]
 
 for exp, title, thesis in (("validation_exhaustive", "Table 5.1 — exhaustive validation set (24 x 14³ views per step)", THESIS_51),
                            ("validation_hill_climb", "Table 5.2 — hill climbing (n = 24)", THESIS_52)):
     steps = per_step(exp)
-    md.append(f"\n## {title}\n\n| # | seeds | unknown | views | A | B | C | D | E | max score | thesis: unknown, views, A–E, max |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|")
+    md.append(f"\n## {title}\n\n| # | seeds | unknown | inside | views | A | B | C | D | E | max score | thesis: unknown, views, A–E, max |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|")
     with open(out / f"{exp}_table.csv", "w") as f:
         w = csv.writer(f)
         w.writerow(["step", "seeds"] + [f"{c}_{s}" for c in cols for s in ("mean", "sd")])
@@ -113,6 +118,7 @@ md.append(f"\nFirst view: hill climbing reaches {100 * st.mean(hc0) / st.mean(ex
 
 # Table 5.3 / Fig. 6.2: the number of initial views.
 by_n = defaultdict(list)
+inside_n = defaultdict(list)
 curves = defaultdict(lambda: defaultdict(list))
 for run_id, params, _ in runs("n_views"):
     n = int(params["initializer.n"])
@@ -120,13 +126,14 @@ for run_id, params, _ in runs("n_views"):
     # The thesis' Table 5.3 is its row #4: the unknown cells before the 5th view.
     if len(its) >= 5:
         by_n[n].append(float(its[4]["unknown_before"]))
+        inside_n[n].append(float(its[3]["unknown_inside_object"]))
     for r in its:
         curves[n][int(r["iteration"]) + 1].append(float(r["unknown_after"]))
 md.append("\n## Table 5.3 — number of initial views n (hill climbing, unknown cells after 4 views, "
           "before the 5th: the thesis' row #4)\n\n"
-          "| n | seeds | unknown after 4 views | thesis |\n|---|---|---|---|")
+          "| n | seeds | unknown after 4 views | of them inside the object | thesis |\n|---|---|---|---|---|")
 for n in sorted(by_n, reverse=True):
-    md.append(f"| {n} | {len(by_n[n])} | {ms(by_n[n])} | {THESIS_53.get(n, '')} |")
+    md.append(f"| {n} | {len(by_n[n])} | {ms(by_n[n])} | {ms(inside_n[n])} | {THESIS_53.get(n, '')} |")
 fig, ax = plt.subplots(figsize=(7, 4.5))
 for n in sorted(curves, reverse=True):
     ks = sorted(curves[n])

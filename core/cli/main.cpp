@@ -137,8 +137,12 @@ std::vector<Override> overridesOf(const std::vector<std::string>& sets, const st
 
 int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::string& out_dir) {
   std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
-  std::printf("  unknown target cells : %zu -> %zu of %zu\n", s.unknown_cells_initial, s.unknown_cells_final,
+  std::printf("  unknown target cells : %zu -> %zu of %zu", s.unknown_cells_initial, s.unknown_cells_final,
               s.target_cells);
+  if (s.object_interior_cells)
+    std::printf(" (%zu of them among the %zu wholly inside the object)", *s.unknown_inside_object_final,
+                *s.object_interior_cells);
+  std::printf("\n");
   if (s.views_5mm) {
     std::printf("  main clouds at 5 mm  : F-score %.1f %% (precision %.1f %%, recall %.1f %%)\n",
                 100.0 * s.views_5mm->fscore, 100.0 * s.views_5mm->precision, 100.0 * s.views_5mm->recall);

@@ -307,3 +307,63 @@ TEST(Mesh, ClosedSurfaceNeedsEveryEdgeOnceEachWay) {
   EXPECT_TRUE(isClosedSurface(two));
   EXPECT_FALSE(isClosedSurface(Mesh{}));
 }
+
+namespace {
+// Points on the map's grid (cell centres at odd multiples of res / 2), count^3 of them around 0.
+std::vector<Eigen::Vector3d> cellGrid(double res, int count) {
+  std::vector<Eigen::Vector3d> c;
+  const int half = count / 2;
+  for (int i = 0; i < count; ++i)
+    for (int j = 0; j < count; ++j)
+      for (int k = 0; k < count; ++k)
+        c.emplace_back((i - half + 0.5) * res, (j - half + 0.5) * res, (k - half + 0.5) * res);
+  return c;
+}
+}  // namespace
+
+TEST(Scene, EnclosesThePointsInsideAClosedMesh) {
+  // A 0.2 m cube holds 8 x 8 x 8 of the 2.5 cm cell centres; a 12^3 grid puts two layers outside.
+  Scene box;
+  box.add({"box", makeBox({0.2, 0.2, 0.2}), true});
+  int inside = 0;
+  for (const auto& c : cellGrid(0.025, 12)) {
+    const bool analytic = c.cwiseAbs().maxCoeff() < 0.1;
+    EXPECT_EQ(box.encloses(c), analytic) << c.transpose();
+    inside += analytic;
+  }
+  EXPECT_EQ(inside, 512);
+
+  // Two overlapping closed parts enclose their union (a parity count would call the overlap
+  // outside); a mesh facing inward encloses the same points.
+  Scene two;
+  two.add({"a", makeBox({0.2, 0.2, 0.2}), true});
+  Pose shift = Pose::Identity();
+  shift.translation() = Eigen::Vector3d(0.1, 0, 0);
+  two.add({"b", transformed(makeBox({0.2, 0.2, 0.2}), shift), true});
+  EXPECT_TRUE(two.encloses({0.05, 0.01, 0.02}));  // in both
+  EXPECT_TRUE(two.encloses({0.17, 0.01, 0.02}));  // in b only
+  EXPECT_FALSE(two.encloses({0.23, 0.01, 0.02}));
+  Mesh inward = makeBox({0.2, 0.2, 0.2});
+  for (auto& t : inward.triangles) std::swap(t[1], t[2]);
+  Scene flipped;
+  flipped.add({"inward", inward, true});
+  EXPECT_TRUE(flipped.encloses({0.0125, -0.0375, 0.0625}));
+  EXPECT_FALSE(flipped.encloses({0.1125, 0.0, 0.0}));
+
+  // The validation cylinder (r 0.1, h 0.2, a 48-gon): its inside lies between the circles through
+  // the polygon's edge midpoints (r cos(pi / 48)) and its corners (r), so the enclosed cell centres
+  // number between the counts of those two circles.
+  Scene cyl;
+  cyl.add({"cylinder", makeCylinder(0.1, 0.2, 48), true});
+  int n = 0, lo = 0, hi = 0;
+  for (const auto& c : cellGrid(0.025, 12)) {
+    const double rho = std::hypot(c.x(), c.y());
+    const bool in_height = std::abs(c.z()) < 0.1;
+    n += cyl.encloses(c);
+    lo += in_height && rho < 0.1 * std::cos(M_PI / 48);
+    hi += in_height && rho < 0.1;
+  }
+  EXPECT_GE(n, lo);
+  EXPECT_LE(n, hi);
+  EXPECT_GT(lo, 380);  // pi r^2 h / res^3 = 402 cells
+}

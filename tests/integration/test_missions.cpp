@@ -1,6 +1,7 @@
 // End-to-end missions through the mission loop, with asserted, measured outcomes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -32,9 +33,9 @@ std::size_t lines(const std::string& file) {
 }  // namespace
 
 // configs/thesis.yaml: measured on this scene (seed 1): 1728 -> 739 unknown cells with the first
-// view and 322 after 5 (81 % observed; the cylinder's interior, about 400 cells, can never be
-// seen), and 100 % of the object's surface within one voxel of a captured point; model Chamfer
-// 17.8 mm under GPS-like noise. Thresholds sit just below.
+// view and 322 after 5 (81 % observed; 114 of the 322 lie among the 192 cells wholly inside the
+// cylinder, which only the GPS-like pose error lets a ray reach), and 100 % of the object's
+// surface within one voxel of a captured point. Thresholds sit just below.
 TEST(Missions, ThesisConfigModelsTheObject) {
   const std::string dir = test::tempDir("thesis");
   const MissionSummary s = run("configs/thesis.yaml", dir);
@@ -59,6 +60,33 @@ TEST(Missions, ThesisConfigModelsTheObject) {
   ASSERT_EQ(s.iterations.back().views_5mm->fscore, s.views_5mm->fscore);
   for (std::size_t i = 1; i < s.iterations.size(); ++i)
     EXPECT_GE(s.iterations[i].views_5mm->recall, s.iterations[i - 1].views_5mm->recall) << "recall never falls";
+  // The cells wholly inside the solid cylinder (a 48-gon, r 0.1, z 0.9..1.1), no surface within a
+  // cell's half-diagonal h of its centre, on the map's 2.5 cm grid of the 0.3 m target box: the
+  // polygon's inside lies between the circles through its edge midpoints (r cos(pi / 48)) and its
+  // corners (r), so their number lies between the counts of centres more than h inside those two
+  // circles. Which of them stay unknown is measured, not assumed (pose and depth noise let rays in).
+  const double h = 0.5 * std::sqrt(3.0) * 0.025;
+  int lo = 0, hi = 0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      for (int k = 0; k < 12; ++k) {
+        const double x = -0.1375 + 0.025 * i, y = -0.1375 + 0.025 * j, z = 0.8625 + 0.025 * k;
+        const bool in_height = std::abs(z - 1.0) < 0.1 - h;
+        lo += in_height && std::hypot(x, y) < 0.1 * std::cos(M_PI / 48) - h;
+        hi += in_height && std::hypot(x, y) < 0.1 - h;
+      }
+  EXPECT_GT(lo, 150);  // about pi (r - h)^2 (0.2 - 2 h) / res^3
+  ASSERT_TRUE(s.object_interior_cells && s.unknown_inside_object_final);
+  EXPECT_GE(int(*s.object_interior_cells), lo);
+  EXPECT_LE(int(*s.object_interior_cells), hi);
+  std::size_t before = *s.object_interior_cells;
+  for (const auto& it : s.iterations) {
+    ASSERT_TRUE(it.unknown_inside_object);
+    EXPECT_LE(*it.unknown_inside_object, it.unknown_after);
+    EXPECT_LE(*it.unknown_inside_object, before) << "an observed cell stays observed";
+    before = *it.unknown_inside_object;
+  }
+  EXPECT_EQ(*s.unknown_inside_object_final, *s.iterations.back().unknown_inside_object);
   ASSERT_TRUE(s.prior_error_m && s.refined_error_m && s.refined_error_deg && s.model_5mm);
   EXPECT_EQ(s.main_clouds, 5u);
   EXPECT_GT(s.help_clouds, 0u);

@@ -55,6 +55,9 @@ struct IterationRecord {
   /// 10 mm (evaluation.hpp, FScore).
   std::optional<double> lenient_coverage;
   std::optional<FScore> views_5mm, views_10mm;
+  /// Ground truth, a closed target only: of unknown_after, the cells wholly inside the solid
+  /// target (no surface within the cell), where a ray ends only through pose or depth error.
+  std::optional<std::size_t> unknown_inside_object;
   double t_score_s = 0, t_optimize_s = 0, t_plan_s = 0, t_execute_s = 0, t_map_s = 0;
 };
 
@@ -82,7 +85,10 @@ struct MissionSummary {
   double flight_time_s = 0.0;
   /// Why there are no ground-truth metrics ("" when there are).
   std::string no_ground_truth;
-  std::optional<double> lenient_coverage;       ///< as IterationRecord's, after the last view
+  std::optional<double> lenient_coverage;  ///< as IterationRecord's, after the last view
+  /// Target-volume cells wholly inside a closed target, and how many of them were never observed
+  /// at the end.
+  std::optional<std::size_t> object_interior_cells, unknown_inside_object_final;
   std::optional<FScore> views_5mm, views_10mm;  ///< the main clouds at their true poses
   std::optional<FScore> model_5mm, model_10mm;  ///< the modeller's registered, fused cloud
   /// Means over the clouds whose true pose is known: the executor's estimate, and the modeller's.

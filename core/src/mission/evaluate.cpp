@@ -1,6 +1,9 @@
 // Stage 4: metrics against the ground truth, only where one exists.
+#include <cmath>
+
 #include "stages.hpp"
 #include "vantage/evaluation.hpp"
+#include "vantage/parallel.hpp"
 
 namespace vantage::mission {
 
@@ -9,16 +12,57 @@ double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.
 }  // namespace
 
 // The strict thresholds (5 and 10 mm) are those of reconstruction benchmarks at this object size.
-GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m,
+GroundTruthEvaluation::GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, const WorldModel& map,
                                              int threads)
     : scene_(scene),
       near_target_(target.box()),
-      resolution_m_(resolution_m),
+      resolution_m_(map.resolution()),
       threads_(threads),
       samples_(sampleSurface(scene.targetMesh(), 20000, 12345)),
       views_(scene, samples_, {0.005, 0.010}, threads) {
-  near_target_.extend(near_target_.min() - Eigen::Vector3d::Constant(2 * resolution_m));
-  near_target_.extend(near_target_.max() + Eigen::Vector3d::Constant(2 * resolution_m));
+  near_target_.extend(near_target_.min() - Eigen::Vector3d::Constant(2 * resolution_m_));
+  near_target_.extend(near_target_.max() + Eigen::Vector3d::Constant(2 * resolution_m_));
+  // The cells a solid target hides from every view: wholly inside it, no surface within the
+  // cell's circumscribed sphere (a cell the surface crosses holds the points that hit it). Only
+  // those in the target's bounds are tested, so a large target volume around a thin object costs
+  // what the object's bounds hold.
+  const sim::Mesh& mesh = scene.targetMesh();
+  closed_target_ = isClosedSurface(mesh);
+  if (!closed_target_) return;
+  const Box3d bounds = mesh.bounds().intersection(target.box());
+  if (bounds.isEmpty()) return;
+  sim::Scene solid;
+  solid.add({"target", mesh, true});
+  solid.build();
+  const std::vector<Eigen::Vector3d> centres = map.cellCentres(bounds);
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * resolution_m_;
+  std::vector<char> inside(centres.size(), 0);
+  parallelFor(centres.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      inside[i] =
+          solid.encloses(centres[i]) && std::isinf(solid.distanceToSurface(centres[i].cast<float>(), half_diagonal));
+  });
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    if (inside[i]) interior_.push_back(centres[i].cast<float>());  // a cell centre is a float
+}
+
+std::optional<std::size_t> GroundTruthEvaluation::interiorCells() const {
+  return closed_target_ ? std::optional<std::size_t>(interior_.size()) : std::nullopt;
+}
+
+std::optional<std::size_t> GroundTruthEvaluation::unknownInside(const WorldModel& map) const {
+  if (!closed_target_) return std::nullopt;
+  // Millions of cells inside a building-sized target: counted on the threads, in chunks.
+  constexpr std::size_t kChunk = 65536;
+  std::vector<std::size_t> unknown((interior_.size() + kChunk - 1) / kChunk, 0);
+  parallelFor(unknown.size(), threads_, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c)
+      for (std::size_t i = c * kChunk; i < std::min(interior_.size(), (c + 1) * kChunk); ++i)
+        unknown[c] += !map.isObserved(interior_[i].cast<double>());
+  });
+  std::size_t n = 0;
+  for (const std::size_t u : unknown) n += u;
+  return n;
 }
 
 std::vector<Eigen::Vector3f> GroundTruthEvaluation::nearTarget(const std::vector<Eigen::Vector3f>& points) const {

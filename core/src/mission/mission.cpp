@@ -136,12 +136,18 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       sum.no_ground_truth = "the config has no scene (scene.name: none)";
     else if (world.scene->targetMesh().triangles.empty())
       sum.no_ground_truth = "the scene has no target object";
-    else
-      gt.emplace(*world.scene, world.target, map.resolution(), ctx.threads());
+    else {
+      t = Clock::now();
+      gt.emplace(*world.scene, world.target, map, ctx.threads());
+      stage.add("evaluate", seconds(t));
+      if (const auto hidden = gt->interiorCells())
+        spdlog::debug("ground truth: {} target cells wholly inside the object, found in {:.2f} s", *hidden, seconds(t));
+    }
     IterationRecord metrics;  // the ground-truth figures after the last flown step
     if (gt) metrics.lenient_coverage = 0.0, metrics.views_5mm = metrics.views_10mm = FScore{};
 
     sum.unknown_cells_initial = map.countUnknown(world.target.box());
+    if (gt) sum.object_interior_cells = gt->interiorCells();
     auto progress = [&](const std::vector<Eigen::Vector3f>* model, bool done) {
       if (opt.on_progress) opt.on_progress(MissionProgress{sum, views, captures, map, model, done});
     };
@@ -159,6 +165,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       row.lenient_coverage = metrics.lenient_coverage;
       row.views_5mm = metrics.views_5mm;
       row.views_10mm = metrics.views_10mm;
+      if (gt) row.unknown_inside_object = gt->unknownInside(map);
       stage.add("score", row.t_score_s);
       stage.add("optimize", row.t_optimize_s);
       if (row.plan_status) stage.add("plan", row.t_plan_s);
@@ -192,6 +199,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       }
     }
     sum.unknown_cells_final = map.countUnknown(world.target.box());
+    if (gt) sum.unknown_inside_object_final = gt->unknownInside(map);
     const bool interrupted = sum.termination == Termination::Interrupted || stopRequested();
     if (interrupted && sum.termination != Termination::Interrupted) {
       sum.termination = Termination::Interrupted;

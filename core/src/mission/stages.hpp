@@ -69,7 +69,9 @@ PlanResult planWithFallback(Roles& roles, const PlanningContext& context, const 
 /// Stage 4 (evaluate.cpp): metrics against the ground truth. Coverage accumulates as clouds come.
 class GroundTruthEvaluation {
  public:
-  GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, double resolution_m, int threads);
+  /// `map` only lends its cell grid: the target volume's cells wholly inside the solid target are
+  /// found once here.
+  GroundTruthEvaluation(const sim::Scene& scene, const TargetVolume& target, const WorldModel& map, int threads);
   // The accumulators point at samples_: a copy would point at the original's.
   GroundTruthEvaluation(const GroundTruthEvaluation&) = delete;
   GroundTruthEvaluation& operator=(const GroundTruthEvaluation&) = delete;
@@ -77,6 +79,11 @@ class GroundTruthEvaluation {
   /// no truth (`true_poses` empty: a real UAV, ros-sim) — and writes the coverage and F-scores so
   /// far into `row`.
   void addCaptures(const std::vector<Capture>& captures, const std::vector<Pose>& true_poses, IterationRecord& row);
+  /// Of the target volume's cells, those wholly inside the solid target, which no surface point
+  /// falls in (none known when its mesh is not closed), and how many of them `map` has never
+  /// observed.
+  std::optional<std::size_t> interiorCells() const;
+  std::optional<std::size_t> unknownInside(const WorldModel& map) const;
   /// The metrics after the last view, and the model's: accuracy, completeness, Chamfer distance
   /// and F-scores, into `summary`.
   /// `mesh`: the modeller's surface, measured the same way from area-uniform samples of it.
@@ -93,6 +100,8 @@ class GroundTruthEvaluation {
   std::vector<Eigen::Vector3f> samples_;
   std::vector<char> covered_;  // per sample: a point of any cloud came within one voxel
   FScoreAccumulator views_;    // at 5 and 10 mm
+  bool closed_target_ = false;
+  std::vector<Eigen::Vector3f> interior_;  // centres of the target-volume cells wholly inside the target
 };
 /// Per cloud: the modeller's outcome and, where the true pose is known, the translation and
 /// rotation errors of the prior and of the refined pose.

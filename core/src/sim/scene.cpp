@@ -66,26 +66,54 @@ void Scene::build() const {
   bvh_ = std::move(bvh);
 }
 
-double Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const {
-  if (!bvh_) build();
+namespace {
+// One ray's first hit beyond t_near and under t_far; geomID is invalid without one.
+RTCRayHit castOne(RTCScene scene, const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_near,
+                  float t_far) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
-  rh.ray.org_x = float(origin.x());
-  rh.ray.org_y = float(origin.y());
-  rh.ray.org_z = float(origin.z());
-  rh.ray.dir_x = float(dir.x());
-  rh.ray.dir_y = float(dir.y());
-  rh.ray.dir_z = float(dir.z());
-  rh.ray.tnear = 0.f;
-  rh.ray.tfar = float(t_max);
+  rh.ray.org_x = origin.x();
+  rh.ray.org_y = origin.y();
+  rh.ray.org_z = origin.z();
+  rh.ray.dir_x = dir.x();
+  rh.ray.dir_y = dir.y();
+  rh.ray.dir_z = dir.z();
+  rh.ray.tnear = t_near;
+  rh.ray.tfar = t_far;
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.flags = 0;
   rh.ray.time = 0.f;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(bvh_->scene, &ctx, &rh);
+  rtcIntersect1(scene, &ctx, &rh);
+  return rh;
+}
+}  // namespace
+
+double Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const {
+  if (!bvh_) build();
+  const RTCRayHit rh = castOne(bvh_->scene, origin.cast<float>(), dir.cast<float>(), 0.f, float(t_max));
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0 : double(rh.ray.tfar);
+}
+
+bool Scene::encloses(const Eigen::Vector3d& p) const {
+  if (!bvh_) build();
+  // Off every axis, so that a ray along a grid of cell centres does not run along faces or edges.
+  const Eigen::Vector3f dir = Eigen::Vector3f(0.3141f, 0.2718f, 0.9093f).normalized();
+  int winding = 0;
+  float t_near = 0.f;
+  for (int hits = 0; hits < 100000; ++hits) {
+    const RTCRayHit rh = castOne(bvh_->scene, p.cast<float>(), dir, t_near, std::numeric_limits<float>::infinity());
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+    // The face's own winding, not Embree's normal convention, says which side is outside.
+    const Mesh& m = *bvh_->meshes[rh.hit.geomID];
+    const Eigen::Vector3i& tri = m.triangles[rh.hit.primID];
+    const Eigen::Vector3f n = (m.vertices[tri[1]] - m.vertices[tri[0]]).cross(m.vertices[tri[2]] - m.vertices[tri[0]]);
+    winding += n.dot(dir) > 0.f ? 1 : -1;
+    t_near = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity());
+  }
+  return winding != 0;
 }
 
 void Scene::intersectFan(const Eigen::Vector3d& origin, const Eigen::Vector3d* dirs, std::size_t count, double t_max,

@@ -63,6 +63,11 @@ class Scene {
   /// packets of 8 (Embree's packet kernels take coherent rays 1.5 times faster).
   void intersectFan(const Eigen::Vector3d& origin, const Eigen::Vector3d* dirs, std::size_t count, double t_max,
                     double* t) const;
+  /// Whether `p` lies inside a solid the objects' closed meshes enclose: the faces a ray from `p`
+  /// crosses, each counted +1 or -1 by the side it leaves through, do not cancel (a winding number,
+  /// so overlapping closed parts enclose their union). Meaningless for an open mesh
+  /// (evaluation.hpp, isClosedSurface). Thread-safe once built.
+  bool encloses(const Eigen::Vector3d& p) const;
   /// Distance from `p` to the nearest surface of any object when under `max_m`, else infinity.
   /// Exact (point to triangle), thread-safe once built.
   double distanceToSurface(const Eigen::Vector3f& p, double max_m) const;
