@@ -139,7 +139,7 @@ int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::s
   std::printf("\n%s: %s (%s)\n", cfg.name.c_str(), toString(s.status), toString(s.termination));
   std::printf("  unknown target cells : %zu -> %zu of %zu", s.unknown_cells_initial, s.unknown_cells_final,
               s.target_cells);
-  if (s.object_interior_cells)
+  if (s.object_interior_cells && s.unknown_inside_object_final)
     std::printf(" (%zu of them among the %zu wholly inside the object)", *s.unknown_inside_object_final,
                 *s.object_interior_cells);
   std::printf("\n");

@@ -165,7 +165,11 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       row.lenient_coverage = metrics.lenient_coverage;
       row.views_5mm = metrics.views_5mm;
       row.views_10mm = metrics.views_10mm;
-      if (gt) row.unknown_inside_object = gt->unknownInside(map);
+      if (gt) {
+        t = Clock::now();
+        row.unknown_inside_object = gt->unknownInside(map);
+        stage.add("evaluate", seconds(t));
+      }
       stage.add("score", row.t_score_s);
       stage.add("optimize", row.t_optimize_s);
       if (row.plan_status) stage.add("plan", row.t_plan_s);
