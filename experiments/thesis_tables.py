@@ -53,15 +53,28 @@ def ms(values, digits=0):
     return f"{m:.{digits}f} ± {s:.{digits}f}"
 
 
+def num(x):
+    """A figure of summary.json or iterations.csv, or None where the run has none (an open target
+    mesh, or a run recorded by a version without that figure)."""
+    return None if x is None or x == "" else float(x)
+
+
+def mean_sd(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return "", ""
+    return st.mean(values), st.stdev(values) if len(values) > 1 else 0
+
+
 def per_step(exp):
     """step -> list over seeds of the step's row, with `inside_before`: the unknown cells inside
     the object before the step's view (the previous row's count after its view)."""
     steps = defaultdict(list)
     for run_id, _, _ in runs(exp):
-        inside = summary(exp, run_id)["object_interior_cells"]
+        inside = num(summary(exp, run_id).get("object_interior_cells"))
         for row in iterations(exp, run_id):
             row["inside_before"] = inside
-            inside = row["unknown_inside_object"]
+            inside = num(row.get("unknown_inside_object"))
             steps[int(row["iteration"])].append(row)
     return steps
 
@@ -82,12 +95,12 @@ for exp, title, thesis in (("validation_exhaustive", "Table 5.1 — exhaustive v
         w.writerow(["step", "seeds"] + [f"{c}_{s}" for c in cols for s in ("mean", "sd")])
         for k in sorted(steps):
             rows = steps[k]
-            vals = {c: [float(r[c]) for r in rows] for c in cols}
+            vals = {c: [num(r[c]) for r in rows] for c in cols}
             cells = [ms(vals[c], 1 if c == "max_score" else 0) for c in cols]
             t = thesis[k] if k < len(thesis) else None
             md.append(f"| {k} | {len(rows)} | " + " | ".join(cells) + " | " +
                       (", ".join(str(x) for x in t) if t else "") + " |")
-            w.writerow([k, len(rows)] + [x for c in cols for x in (st.mean(vals[c]), st.stdev(vals[c]) if len(rows) > 1 else 0)])
+            w.writerow([k, len(rows)] + [x for c in cols for x in mean_sd(vals[c])])
 
 # Fig. 6.1: exhaustive vs hill climbing per view.
 fig, axes = plt.subplots(1, 2, figsize=(11, 4))
@@ -126,7 +139,7 @@ for run_id, params, _ in runs("n_views"):
     # The thesis' Table 5.3 is its row #4: the unknown cells before the 5th view.
     if len(its) >= 5:
         by_n[n].append(float(its[4]["unknown_before"]))
-        inside_n[n].append(float(its[3]["unknown_inside_object"]))
+        inside_n[n].append(num(its[3].get("unknown_inside_object")))
     for r in its:
         curves[n][int(r["iteration"]) + 1].append(float(r["unknown_after"]))
 md.append("\n## Table 5.3 — number of initial views n (hill climbing, unknown cells after 4 views, "

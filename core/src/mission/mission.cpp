@@ -203,7 +203,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       }
     }
     sum.unknown_cells_final = map.countUnknown(world.target.box());
-    if (gt) sum.unknown_inside_object_final = gt->unknownInside(map);
+    // The map has not changed since the last step's count.
+    if (gt)
+      sum.unknown_inside_object_final =
+          sum.iterations.empty() ? gt->unknownInside(map) : sum.iterations.back().unknown_inside_object;
     const bool interrupted = sum.termination == Termination::Interrupted || stopRequested();
     if (interrupted && sum.termination != Termination::Interrupted) {
       sum.termination = Termination::Interrupted;
