@@ -79,7 +79,10 @@ void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& view
   for (const auto& v : views) need.extend(v.position_m);
   const Box3d held = sparse_mode_ ? sparse_grid_.bounds() : grid_.bounds();
   const std::uint64_t revision = sparse_mode_ ? sparse_grid_.revision() : grid_.revision();
-  if (have_grid_ && revision == map.revision() && held.contains(need)) return;
+  if (have_grid_ && revision == map.revision() && held.contains(need)) {
+    if (!sparse_mode_ && grid_.clearanceKind() != clearance_) computeField(threads);
+    return;
+  }
   // A margin so that small moves (hill climbing) reuse the snapshot.
   Box3d region = need;
   region.extend(need.min() - Eigen::Vector3d::Constant(kSnapshotMargin_m));
@@ -103,10 +106,25 @@ void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& view
   } else {
     sparse_grid_ = SparseOccupancyGrid();
     grid_ = OccupancyGrid(map, region);
-    grid_.computeClearance(occupied_, threads);  // empty-space skipping before the target (scoreView)
+    computeField(threads);
   }
   have_grid_ = true;
   ++generation_;
+}
+
+void ViewRayCaster::computeField(int threads) {
+  // Empty-space skipping before the target (scoreView), with the field the kernel reads.
+  switch (clearance_) {
+    case Clearance::Occupied:
+      grid_.computeClearance(occupied_, threads);
+      break;
+    case Clearance::Uniform:
+      grid_.computeUniformClearance(occupied_, threads);
+      break;
+    case Clearance::None:
+      grid_.dropClearance();
+      break;
+  }
 }
 
 const OccupancyGrid& ViewRayCaster::snapshot(const WorldModel& map, const std::vector<View>& views, int threads) {

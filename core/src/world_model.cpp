@@ -269,6 +269,31 @@ void OccupancyGrid::computeClearance(float occupied, int threads) {
   for (std::size_t i = 0; i < p_.size(); ++i) clearance_[i] = p_[i] > occupied ? 0.0f : kNoObstacle;
   squaredDistanceTransform(clearance_, nx_, ny_, nz_, threads);
   for (auto& c : clearance_) c = std::sqrt(c);
+  clearance_kind_ = Clearance::Occupied;
+}
+
+void OccupancyGrid::computeUniformClearance(float occupied, int threads) {
+  // Seeds: the cells above the threshold and those with a face neighbour of another probability.
+  // The nearest cell X whose P differs from a cell C's is a seed: X's neighbour one step towards
+  // C (along the axis of the largest offset) is nearer C, so it holds C's P, which is not X's.
+  // So the distance to the nearest seed bounds the distance to any cell unlike C from below.
+  clearance_.resize(p_.size());
+  const std::ptrdiff_t sx = 1, sy = nx_, sz = std::ptrdiff_t(nx_) * ny_;
+  parallelFor(std::size_t(nz_), threads, [&](std::size_t z0, std::size_t z1) {
+    for (int z = int(z0); z < int(z1); ++z)
+      for (int y = 0; y < ny_; ++y)
+        for (int x = 0; x < nx_; ++x) {
+          const std::size_t i = index(x, y, z);
+          const float v = p_[i];
+          const bool seed = v > occupied || (x > 0 && p_[i - sx] != v) || (x + 1 < nx_ && p_[i + sx] != v) ||
+                            (y > 0 && p_[i - sy] != v) || (y + 1 < ny_ && p_[i + sy] != v) ||
+                            (z > 0 && p_[i - sz] != v) || (z + 1 < nz_ && p_[i + sz] != v);
+          clearance_[i] = seed ? 0.0f : kNoObstacle;
+        }
+  });
+  squaredDistanceTransform(clearance_, nx_, ny_, nz_, threads);
+  for (auto& c : clearance_) c = std::sqrt(c);
+  clearance_kind_ = Clearance::Uniform;
 }
 
 namespace {

@@ -209,6 +209,28 @@ BenchEvalResult benchEval(const BenchEvalOptions& opt) {
   r.ratio = r.reference_s_per_view / r.fast_s_per_view;
   r.max_rel_diff = maxRelDiff(subset_fast, subset_ref);
 
+  // (d) The visibility-weighted gains walked every cell from the camera until they too could leap
+  // (Clearance::Uniform): both timed with their snapshot, as a mission's first batch is.
+  {
+    const VisibilityKernel<VisibleEntropyGain> vis{{}, false};
+    ViewRayCaster walk, leap;
+    walk.configure(camera, 10, 0.8, target.box());
+    leap.configure(camera, 10, 0.8, target.box());
+    walk.setClearance(Clearance::None);
+    leap.setClearance(clearanceFor<decltype(vis)>());
+    std::vector<double> a(sweep.size()), b(sweep.size());
+    t = Clock::now();
+    walk.scoreBatch(map, sweep, a, r.threads, vis);
+    r.visibility_walk_s = since(t);
+    t = Clock::now();
+    leap.scoreBatch(map, sweep, b, r.threads, vis);
+    r.visibility_leap_s = since(t);
+    r.visibility_ratio = r.visibility_walk_s / r.visibility_leap_s;
+    r.visibility_max_rel_diff = maxRelDiff(a, b);
+    r.visibility_walk_steps = double(walk.stats().voxel_steps);
+    r.visibility_leap_steps = double(leap.stats().voxel_steps);
+  }
+
   // OpenVDB's DDA on its own fixed subset (it is fast enough for more views than the reference).
   const auto vdb = makeVdbPeer(map);
   r.vdb_build_s = vdb->buildSeconds();
@@ -440,6 +462,13 @@ std::string toJson(const BenchEvalResult& r) {
         {"max_rel_diff", r.vdb_max_rel_diff},
         {"build_s", r.vdb_build_s},
         {"grid_mib", r.vdb_mib}}},
+      {"visibility",
+       {{"walk_s", r.visibility_walk_s},
+        {"leap_s", r.visibility_leap_s},
+        {"ratio", r.visibility_ratio},
+        {"max_rel_diff", r.visibility_max_rel_diff},
+        {"walk_voxel_steps", r.visibility_walk_steps},
+        {"leap_voxel_steps", r.visibility_leap_steps}}},
       {"map_update",
        {{"points", r.cloud_points},
         {"octomap_s", r.map_update_octomap_s},
@@ -459,12 +488,16 @@ std::string toText(const BenchEvalResult& r) {
                 "  largest score difference fast vs reference: %.2e (relative)\n"
                 "  OpenVDB DDA   : %zu views, %.4f ms a view -> fast %.1fx; largest difference %.2e; grid %.1f MiB, "
                 "built in %.3f s\n"
+                "  (d) visibility: occlusion_aware's kernel on the sweep, walking every cell %.2f s, leaping %.2f s "
+                "-> %.1fx; voxel steps %.0f M -> %.0f M; largest difference %.2e\n"
                 "  map update    : %zu points, OctoMap insertPointCloud %.3f s, Vantage %.3f s (%.1fx), same map: %s\n",
                 r.threads, 1e3 * r.one_view_reference_s, 1e3 * r.one_view_fast_s, r.one_view_ratio, r.sweep_views,
                 r.sweep_s, r.reference_sweep_s, r.ratio, 1e3 * r.reference_s_per_view, 1e3 * r.fast_s_per_view,
                 r.rays_per_s / 1e6, r.voxel_steps_per_s / 1e6, r.max_rel_diff, r.vdb_views, 1e3 * r.vdb_s_per_view,
-                r.vdb_ratio, r.vdb_max_rel_diff, r.vdb_mib, r.vdb_build_s, r.cloud_points, r.map_update_octomap_s,
-                r.map_update_s, r.map_update_octomap_s / r.map_update_s, r.map_update_same ? "yes" : "NO");
+                r.vdb_ratio, r.vdb_max_rel_diff, r.vdb_mib, r.vdb_build_s, r.visibility_walk_s, r.visibility_leap_s,
+                r.visibility_ratio, r.visibility_walk_steps / 1e6, r.visibility_leap_steps / 1e6,
+                r.visibility_max_rel_diff, r.cloud_points, r.map_update_octomap_s, r.map_update_s,
+                r.map_update_octomap_s / r.map_update_s, r.map_update_same ? "yes" : "NO");
   return buf;
 }
 

@@ -135,3 +135,51 @@ TEST(DistanceTransform, IsTheBruteForceSquaredDistanceAtAnyThreadCount) {
     EXPECT_GT(at_cap, capped.size() / 4) << cap;
   }
 }
+
+// The uniform clearance bounds, from below and to within one cell, every cell's distance to the
+// nearest cell of another probability or above the threshold (brute force), at any thread count.
+TEST(OccupancyGrid, UniformClearanceBoundsTheDistanceToAnyUnlikeCell) {
+  WorldModel map;
+  const double r = map.resolution();
+  const auto at = [&](int x, int y, int z) { return Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5) * r; };
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> cell(-10, 9);
+  // A free slab, a block of one-hit cells, occupied specks; unknown (0.5) elsewhere.
+  for (int x = -10; x < 10; ++x)
+    for (int y = -10; y < 10; ++y)
+      for (int z = -10; z < -3; ++z) map.setCell(at(x, y, z), 0.12);
+  for (int x = 0; x < 5; ++x)
+    for (int y = 0; y < 5; ++y)
+      for (int z = 2; z < 6; ++z) map.setCell(at(x, y, z), 0.7);
+  for (int i = 0; i < 6; ++i) {
+    const int x = cell(rng), y = cell(rng), z = cell(rng);
+    map.setCell(at(x, y, z), 0.95);
+  }
+  map.finishEdits();
+  const Box3d region(Eigen::Vector3d::Constant(-10 * r), Eigen::Vector3d::Constant(10 * r));
+  OccupancyGrid one(map, region), two(map, region);
+  one.computeUniformClearance(0.8f, 1);
+  two.computeUniformClearance(0.8f, 3);
+  ASSERT_EQ(one.clearanceKind(), Clearance::Uniform);
+  ASSERT_EQ(one.clearance(), two.clearance());
+  const int nx = one.nx(), ny = one.ny(), nz = one.nz();
+  std::size_t far = 0;
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const float v = one.at(x, y, z);
+        double best = v > 0.8f ? 0.0 : 1e9;
+        for (int k = 0; k < nz && best > 0; ++k)
+          for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+              const float w = one.at(i, j, k);
+              if (w != v || w > 0.8f)
+                best = std::min(best, std::sqrt(double((x - i) * (x - i) + (y - j) * (y - j) + (z - k) * (z - k))));
+            }
+        const float c = one.clearance()[one.index(x, y, z)];
+        ASSERT_LE(c, best + 1e-6) << x << " " << y << " " << z;        // never leaps into an unlike cell
+        ASSERT_GE(c, best - 1.0 - 1e-6) << x << " " << y << " " << z;  // and not much shorter
+        far += c >= 4.0f;
+      }
+  EXPECT_GT(far, std::size_t(nx) * ny * nz / 10);  // room to leap in the free and unknown regions
+}

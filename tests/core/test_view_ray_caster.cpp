@@ -8,9 +8,12 @@
 #include <random>
 
 #include "test_support.hpp"
+#include "vantage/capture.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/information.hpp"
 #include "vantage/roles/scorer.hpp"
+#include "vantage/sim/depth_camera.hpp"
+#include "vantage/sim/scene.hpp"
 #include "vantage/sparse_occupancy_grid.hpp"
 #include "vantage/view_ray_caster.hpp"
 
@@ -165,6 +168,62 @@ TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
   // The culling pays: far fewer rays cast than the 3072 per view.
   EXPECT_LT(caster.stats().rays_cast, 3072u * views.size() / 3);
   EXPECT_EQ(caster.stats().views, views.size());
+}
+
+// The visibility gains leap through the free and the unknown space in front of the target
+// (Clearance::Uniform) and give the scores of walking every cell, in far fewer steps.
+TEST(ViewRayCaster, VisibilityGainsLeapThroughUniformSpaceWithTheWalksScores) {
+  const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
+  const CameraModel camera = CameraModel::primesense();
+  MapOptions mo;
+  mo.max_range_m = camera.far_m;
+  WorldModel map(mo);
+  const Eigen::Vector3d target(0, 0, 1.0);
+  const auto look = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d to = target - p;
+    return View(p, std::atan2(to.y(), to.x()), std::atan2(-to.z(), to.head<2>().norm()));
+  };
+  // One full-resolution capture carves free space towards the target.
+  const View first = look({0.9, 0.0, 1.5});
+  std::mt19937_64 noise(1);
+  map.insertCloud(
+      toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(first.T_world_camera(), noise), first.T_world_camera()),
+      first.position_m, 2);
+  // Views in the carved space and in the unknown space around it.
+  std::vector<View> views;
+  for (int i = 0; i < 24; ++i)
+    for (const double radius : {0.7, 1.1, 1.5}) {
+      const double a = 2 * kPi * i / 24;
+      views.push_back(look({radius * std::cos(a), radius * std::sin(a), 1.2 + 0.1 * (i % 4)}));
+    }
+  const TargetVolume volume({target, 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);
+  for (const bool legacy : {false, true}) {
+    const VisibilityKernel<VisibleEntropyGain> kernel{{}, legacy};
+    ViewRayCaster walk, leap;
+    walk.configure(camera, 10, 0.8, volume.box());
+    leap.configure(camera, 10, 0.8, volume.box());
+    walk.setClearance(Clearance::None);
+    leap.setClearance(clearanceFor<decltype(kernel)>());
+    ASSERT_EQ(leap.clearance(), Clearance::Uniform);
+    std::vector<double> a(views.size()), b(views.size());
+    walk.scoreBatch(map, views, a, 2, kernel);
+    leap.scoreBatch(map, views, b, 2, kernel);
+    double worst = 0.0;
+    int scored = 0;
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(1e-300, std::max(std::abs(a[i]), std::abs(b[i]))));
+      scored += a[i] > 0.0;
+    }
+    const double steps = double(leap.stats().voxel_steps) / double(walk.stats().voxel_steps);
+    std::cout << "[ measured ] visibility " << (legacy ? "legacy" : "paper") << ": largest relative difference "
+              << worst << ", voxel steps leaping / walking " << steps << ", " << scored << " of " << views.size()
+              << " views score above 0\n";
+    EXPECT_LT(worst, 1e-12);  // pow against the product of equal factors
+    EXPECT_LT(steps, 0.6);    // measured 0.50
+    // Through unknown space the visibility halves per cell: most scores are tiny, few are zero.
+    EXPECT_GT(scored, int(views.size()) / 2);
+    EXPECT_EQ(walk.stats().rays_cast, leap.stats().rays_cast);
+  }
 }
 
 // The sparse snapshot holds the dense one's cells, in blocks only where the map knows something.

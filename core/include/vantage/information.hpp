@@ -30,19 +30,35 @@ inline bool isUnknown(float p) { return p == 0.5f; }
 /// `legacy`: P itself, as a widely used reference implementation multiplies.
 inline double visibilityFactor(float p, bool legacy) { return legacy ? double(p) : 1.0 - double(p); }
 
-/// Thesis Eq. 4.4: g(p) = k / sqrt(2 pi sigma^2) exp(-(p - mu)^2 / (2 sigma^2)) summed over the
-/// counted cells, memoised: a map holds few distinct probabilities (0.5 for every unknown cell,
-/// and the log-odds sums a few hits and misses reach), so a small cache keyed by p's bits saves
-/// almost every exp() (a one-entry memo still spent 7 % of the sweep in exp); exact.
-struct GaussianKernel {
-  static constexpr bool kCountedOnly = true;
-  double mu = 0.5, a = 3.989422804014327, b = 50.0;  // defaults: mu 0.5, sigma 0.1, k 1
+/// f(p) remembered per probability: a map holds few distinct probabilities (0.5 for every unknown
+/// cell, and the log-odds sums a few hits and misses reach), so a small cache keyed by p's bits
+/// saves almost every exp() or log() (a one-entry memo still spent 7 % of the sweep in exp); exact.
+struct ProbabilityMemo {
   static constexpr int kSlots = 16;
   // NaN's bits never equal a probability's: every slot starts empty.
   std::uint32_t key[kSlots] = {0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u,
                                0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u,
                                0x7fc00000u, 0x7fc00000u, 0x7fc00000u, 0x7fc00000u};
   double value[kSlots] = {};
+  template <class F>
+  double operator()(float p, F&& f) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &p, sizeof bits);
+    const std::uint32_t slot = (bits * 0x9E3779B1u) >> 28;  // Fibonacci hashing: the low mantissa bits vary most
+    if (key[slot] != bits) {
+      key[slot] = bits;
+      value[slot] = f(p);
+    }
+    return value[slot];
+  }
+};
+
+/// Thesis Eq. 4.4: g(p) = k / sqrt(2 pi sigma^2) exp(-(p - mu)^2 / (2 sigma^2)) summed over the
+/// counted cells, memoised.
+struct GaussianKernel {
+  static constexpr bool kCountedOnly = true;
+  double mu = 0.5, a = 3.989422804014327, b = 50.0;  // defaults: mu 0.5, sigma 0.1, k 1
+  ProbabilityMemo memo;
   static GaussianKernel make(double mu, double sigma, double k) {
     GaussianKernel g;
     g.mu = mu, g.a = k / std::sqrt(2.0 * kPi * sigma * sigma), g.b = 1.0 / (2.0 * sigma * sigma);
@@ -51,27 +67,34 @@ struct GaussianKernel {
   void beginRay() {}
   double cell(std::size_t, float p, bool counted) {
     if (!counted) return 0.0;
-    std::uint32_t bits;
-    std::memcpy(&bits, &p, sizeof bits);
-    const std::uint32_t slot = (bits * 0x9E3779B1u) >> 28;  // Fibonacci hashing: the low mantissa bits vary most
-    if (key[slot] != bits) {
-      const double d = double(p) - mu;
-      key[slot] = bits;
-      value[slot] = a * std::exp(-d * d * b);
-    }
-    return value[slot];
+    return memo(p, [this](float q) {
+      const double d = double(q) - mu;
+      return a * std::exp(-d * d * b);
+    });
   }
   double endRay(bool) { return 0.0; }
   double finishView(double sum) { return sum; }
 };
+
+/// A gain declaring `static constexpr bool kSilentBeforeCounted = true` adds nothing for the
+/// cells before a ray's first counted one, and nothing it adds later depends on them except
+/// through the visibility.
+template <class G, class = void>
+struct SilentBeforeCounted : std::false_type {};
+template <class G>
+struct SilentBeforeCounted<G, std::void_t<decltype(G::kSilentBeforeCounted)>>
+    : std::bool_constant<G::kSilentBeforeCounted> {};
 
 /// The visibility-weighted gains of Isler et al. (ICRA 2016) and Delmerico et al. (2018): along a
 /// ray the visibility of a cell is the product of visibilityFactor() over the cells before it;
 /// `Gain` says what a cell adds given that visibility:
 ///   double operator()(std::size_t idx, float p, bool counted, double visibility);
 ///   void beginRay();   // per-ray state of the gain, if any
+/// A gain silent before the counted cells (above) lets the engine leap through free or unknown
+/// space in front of the target: there only the visibility changes, by factor^n.
 template <class Gain>
 struct VisibilityKernel {
+  static constexpr bool kPassesUncounted = SilentBeforeCounted<Gain>::value;
   Gain gain;
   bool legacy = false;
   double visibility = 1.0;
@@ -84,8 +107,21 @@ struct VisibilityKernel {
     visibility *= visibilityFactor(p, legacy);
     return g;
   }
+  // pow against the walk's product of n equal factors: a relative difference of about n ulps.
+  void pass(float p, int n) { visibility *= std::pow(visibilityFactor(p, legacy), n); }
   double endRay(bool) { return 0.0; }
   double finishView(double s) { return s; }
+};
+
+/// Isler et al.'s occlusion-aware gain: the entropy of each counted cell times its visibility
+/// (the `occlusion_aware` scorer; the benchmark's visibility-weighted kernel).
+struct VisibleEntropyGain {
+  static constexpr bool kSilentBeforeCounted = true;
+  ProbabilityMemo entropy;
+  void beginRay() {}
+  double operator()(std::size_t, float p, bool counted, double vis) {
+    return counted ? vis * entropy(p, occupancyEntropy) : 0.0;
+  }
 };
 
 /// Base of ray-casting scorers (CRTP): binds the shared ray rules, configures the caster and
@@ -119,6 +155,7 @@ class RayCastingScorer : public Scorer {
     ctx_ = &ctx;
     caster_.configure(ctx.camera(), ray_step_px_, occupied_threshold_, ctx.target().box(), engine_);
     caster_.setMemoryBudget(ctx.budget().memory_mb);
+    caster_.setClearance(clearanceFor<decltype(self().kernel())>());
     self().configureKernel(ctx);
   }
 

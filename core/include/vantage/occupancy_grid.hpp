@@ -18,6 +18,13 @@ class WorldModel;
 /// The cell index kernels get for a cell outside the snapshot (or from a sparse one).
 constexpr std::size_t kNoCell = ~std::size_t(0);
 
+/// What a snapshot's clearance field holds, for empty-space skipping in front of the target.
+enum class Clearance {
+  None,      ///< no field: every ray walks every cell
+  Occupied,  ///< distance to the nearest cell above the occupancy threshold (kernels that ignore uncounted cells)
+  Uniform,   ///< distance to the nearest cell of another probability or above the threshold (the visibility gains)
+};
+
 class OccupancyGrid {
  public:
   OccupancyGrid() = default;
@@ -35,18 +42,27 @@ class OccupancyGrid {
   Box3d bounds() const { return Box3d(origin_, origin_ + res_ * Eigen::Vector3d(nx_, ny_, nz_)); }
   std::uint64_t revision() const { return revision_; }
 
-  /// Per cell, the distance in cells (centre to centre) to the nearest cell with P > `occupied`,
-  /// for empty-space skipping; computed by computeClearance(), empty before.
+  /// Per cell, a distance in cells (centre to centre) for empty-space skipping; what it measures
+  /// is clearanceKind(). computeClearance(): to the nearest cell with P > `occupied`.
+  /// computeUniformClearance(): at most the distance to the nearest cell whose P differs from this
+  /// one's or exceeds `occupied`, so every cell nearer holds this cell's P. Empty before either.
   const std::vector<float>& clearance() const { return clearance_; }
+  Clearance clearanceKind() const { return clearance_kind_; }
   void computeClearance(float occupied, int threads = 1);
-  /// Index of the cell containing `p`, clamped into the grid.
-  std::size_t cellIndexAt(const Eigen::Vector3d& p) const {
-    int c[3];
+  void computeUniformClearance(float occupied, int threads = 1);
+  void dropClearance() { clearance_ = {}, clearance_kind_ = Clearance::None; }
+  /// The cell containing `p`, clamped into the grid, as coordinates.
+  void cellAt(const Eigen::Vector3d& p, int c[3]) const {
     const int n[3] = {nx_, ny_, nz_};
     for (int a = 0; a < 3; ++a) {
       c[a] = static_cast<int>(std::floor((p[a] - origin_[a]) / res_));
       c[a] = c[a] < 0 ? 0 : (c[a] >= n[a] ? n[a] - 1 : c[a]);
     }
+  }
+  /// Index of the cell containing `p`, clamped into the grid.
+  std::size_t cellIndexAt(const Eigen::Vector3d& p) const {
+    int c[3];
+    cellAt(p, c);
     return index(c[0], c[1], c[2]);
   }
 
@@ -69,6 +85,7 @@ class OccupancyGrid {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> p_;
   std::vector<float> clearance_;
+  Clearance clearance_kind_ = Clearance::None;
   std::uint64_t revision_ = 0;
 };
 

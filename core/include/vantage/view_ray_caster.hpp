@@ -46,6 +46,24 @@ struct CountedOnly : std::false_type {};
 template <class K>
 struct CountedOnly<K, std::void_t<decltype(K::kCountedOnly)>> : std::bool_constant<K::kCountedOnly> {};
 
+/// A kernel declaring `static constexpr bool kPassesUncounted = true` adds nothing for the cells a
+/// ray crosses before its first counted one and keeps from them only a factor on what follows
+/// (the visibility gains), which `void pass(float p, int n)` applies for n such cells of
+/// probability p: the engine may then leap through space of one probability in front of the
+/// target (a free or an unknown region) and hand the kernel the count of cells it crossed.
+template <class K, class = void>
+struct PassesUncounted : std::false_type {};
+template <class K>
+struct PassesUncounted<K, std::void_t<decltype(K::kPassesUncounted)>> : std::bool_constant<K::kPassesUncounted> {};
+
+/// The clearance field a kernel's empty-space skipping reads; None: it walks every cell.
+template <class K>
+constexpr Clearance clearanceFor() {
+  if constexpr (CountedOnly<K>::value) return Clearance::Occupied;
+  if constexpr (PassesUncounted<K>::value) return Clearance::Uniform;
+  return Clearance::None;
+}
+
 /// Adapts a per-voxel lambda `double(float p)` (called for counted cells only) to the kernel protocol.
 template <class F>
 struct VoxelKernel {
@@ -92,6 +110,12 @@ class ViewRayCaster {
   void setDenseLimit(double mib) { dense_limit_mib_ = mib; }
   double denseLimit() const { return dense_limit_mib_; }
 
+  /// The clearance field dense snapshots get (default Occupied, what `gaussian` and `entropy`
+  /// skip with): set to clearanceFor<Kernel>() by the ray-casting scorers. Skipping happens only
+  /// where the field is the one the kernel needs, so None turns it off (to measure it).
+  void setClearance(Clearance c) { clearance_ = c; }
+  Clearance clearance() const { return clearance_; }
+
   /// Builds the snapshot for `views` on `map` unless the one held still covers them for this
   /// revision of the map.
   void prepare(const WorldModel& map, const std::vector<View>& views, int threads = 1);
@@ -113,6 +137,7 @@ class ViewRayCaster {
 
  private:
   void snapTarget(double resolution);
+  void computeField(int threads);
   /// Ray-grid rectangle [c0, c1] x [r0, r1] that can see the target box from `T`; false when
   /// nothing can (box behind or outside the image). Conservative: the slab test decides per ray.
   bool visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const;
@@ -128,6 +153,7 @@ class ViewRayCaster {
   OccupancyGrid grid_;
   SparseOccupancyGrid sparse_grid_;
   bool have_grid_ = false, sparse_mode_ = false;
+  Clearance clearance_ = Clearance::Occupied;
   double memory_budget_mb_ = 8192, dense_limit_mib_ = 1024;
   std::uint64_t generation_ = 0;
   mutable std::atomic<std::uint64_t> n_views_{0}, n_rays_{0}, n_steps_{0};
@@ -168,10 +194,16 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
   const float occ = occupied_;
   double total = 0.0;
   std::uint64_t rays = 0, steps = 0;
+  constexpr bool kDense = std::is_same_v<Grid, OccupancyGrid>;
+  constexpr Clearance kField = clearanceFor<Kernel>();
   // Every ray's empty-space skipping (below) starts in the camera's cell: its clearance, once.
+  // Only where the snapshot holds the field this kernel needs (setClearance()).
+  bool skip = false;
   double camera_clear = 0.0;
-  if constexpr (CountedOnly<Kernel>::value && std::is_same_v<Grid, OccupancyGrid>)
-    camera_clear = grid.clearance()[grid.cellIndexAt(o)] - 1.75;
+  if constexpr (kDense && kField != Clearance::None) {
+    skip = grid.clearanceKind() == kField;
+    if (skip) camera_clear = grid.clearance()[grid.cellIndexAt(o)] - 1.75;
+  }
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c) {
       // The ray's z is 1 in the camera frame, so its parameter is the depth: [near, far] bounds it.
@@ -183,41 +215,67 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
       kernel.beginRay();
       bool stopped = false;
       double t_start = 0.0;
-      if constexpr (CountedOnly<Kernel>::value && std::is_same_v<Grid, OccupancyGrid>) {
-        // Empty-space skipping up to where counting starts (t0): from a point in a cell whose
-        // centre is d cells from the nearest occupied centre, a move of (d - sqrt 3) cells cannot
-        // touch an occupied cell. Close to one, the exact traversal takes over.
-        const double cells_per_t = dir.norm() / grid.resolution();
-        const float* clear = grid.clearance().data();
-        bool blocked = false;
-        double t = 0.0;
-        if (camera_clear >= 2.0 && t < t0) {
-          t = camera_clear / cells_per_t;
+      if constexpr (kDense && kField == Clearance::Occupied) {
+        if (skip) {
+          // Empty-space skipping up to where counting starts (t0): from a point in a cell whose
+          // centre is d cells from the nearest occupied centre, a move of (d - sqrt 3) cells
+          // cannot touch an occupied cell. Close to one, the exact traversal takes over.
+          const double cells_per_t = dir.norm() / grid.resolution();
+          const float* clear = grid.clearance().data();
+          bool blocked = false;
+          double t = 0.0;
+          if (camera_clear >= 2.0 && t < t0) {
+            t = camera_clear / cells_per_t;
+            ++steps;
+            while (t < t0) {
+              const std::size_t idx = grid.cellIndexAt(o + dir * t);
+              const double d = clear[idx] - 1.75;
+              if (d < 2.0) break;
+              t += d / cells_per_t;
+              ++steps;
+            }
+          }
+          if (t < t0) {
+            // The cell where counting starts belongs to the counting pass below, also when it
+            // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
+            const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
+            grid.traverse(o, dir, inv, t, t0, [&](std::size_t idx, float p, double, double) {
+              if (idx == first_counted) return false;
+              ++steps;
+              if (p > occ) blocked = true;
+              return !blocked;
+            });
+          }
+          if (blocked) {
+            total += kernel.endRay(true);
+            continue;
+          }
+          t_start = t0;
+        }
+      }
+      if constexpr (kDense && kField == Clearance::Uniform) {
+        if (skip && camera_clear >= 2.0) {
+          // Leaps as above, through cells of the camera cell's probability (none above the
+          // threshold), and never past t0: the kernel counts nothing there, it only scales.
+          const double cells_per_t = dir.norm() / grid.resolution();
+          const float* clear = grid.clearance().data();
+          double t = std::min(camera_clear / cells_per_t, t0);
           ++steps;
           while (t < t0) {
-            const std::size_t idx = grid.cellIndexAt(o + dir * t);
-            const double d = clear[idx] - 1.75;
+            const double d = clear[grid.cellIndexAt(o + dir * t)] - 1.75;
             if (d < 2.0) break;
-            t += d / cells_per_t;
+            t = std::min(t + d / cells_per_t, t0);
             ++steps;
           }
+          // The walk steps one axis at a time, so from the cell it starts in to the one it resumes
+          // in (both found as traverse() finds a start cell) it crosses their axis distance in cells.
+          int a[3], b[3];
+          grid.cellAt(o + dir * std::min(1e-9, 0.5 * t1), a);
+          grid.cellAt(o + dir * (t + std::min(1e-9, 0.5 * (t1 - t))), b);
+          const int n = std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
+          if (n > 0) kernel.pass(grid.at(a[0], a[1], a[2]), n);
+          t_start = t;
         }
-        if (t < t0) {
-          // The cell where counting starts belongs to the counting pass below, also when it
-          // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
-          const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
-          grid.traverse(o, dir, inv, t, t0, [&](std::size_t idx, float p, double, double) {
-            if (idx == first_counted) return false;
-            ++steps;
-            if (p > occ) blocked = true;
-            return !blocked;
-          });
-        }
-        if (blocked) {
-          total += kernel.endRay(true);
-          continue;
-        }
-        t_start = t0;
       }
       grid.traverse(o, dir, inv, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
         ++steps;

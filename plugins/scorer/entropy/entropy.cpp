@@ -7,7 +7,7 @@ class Entropy : public RayCastingScorer<Entropy> {
  public:
   static void declareParameters(ParamBinder<Entropy>& p) { declareRayParameters(p); }
   auto kernel() const {
-    return voxelKernel([](float p) { return occupancyEntropy(p); });
+    return voxelKernel([memo = ProbabilityMemo{}](float p) mutable { return memo(p, occupancyEntropy); });
   }
 };
 

@@ -9,13 +9,7 @@ class OcclusionAware : public VisibilityScorer<OcclusionAware> {
     declareVisibility(p);
     declareRayParameters(p);
   }
-  struct Gain {
-    void beginRay() {}
-    double operator()(std::size_t, float p, bool counted, double vis) const {
-      return counted ? vis * occupancyEntropy(p) : 0.0;
-    }
-  };
-  Gain gain() const { return {}; }
+  VisibleEntropyGain gain() const { return {}; }
 };
 
 }  // namespace vantage::scorer

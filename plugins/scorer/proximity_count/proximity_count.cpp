@@ -17,6 +17,7 @@ class ProximityCount : public VisibilityScorer<ProximityCount> {
   }
   void prepare(const OccupancyGrid& grid) { dist_ = distanceToOccupied(grid, surface_); }
   struct Gain {
+    static constexpr bool kSilentBeforeCounted = true;
     float d_max;
     const float* dist;
     void beginRay() {}

@@ -12,6 +12,7 @@ class RearSideEntropy : public VisibilityScorer<RearSideEntropy> {
     declareRayParameters(p);
   }
   struct Gain {
+    static constexpr bool kSilentBeforeCounted = true;
     float surface;
     double run = 0.0;  // entropy of the current run of unknown counted cells
     void beginRay() { run = 0.0; }

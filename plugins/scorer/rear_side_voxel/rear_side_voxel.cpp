@@ -12,6 +12,7 @@ class RearSideVoxel : public VisibilityScorer<RearSideVoxel> {
     declareRayParameters(p);
   }
   struct Gain {
+    static constexpr bool kSilentBeforeCounted = true;
     float surface;
     double prev_vis = 0.0;
     bool prev_unknown = false;  // the previous cell was unknown and counted

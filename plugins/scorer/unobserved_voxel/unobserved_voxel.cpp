@@ -10,6 +10,7 @@ class UnobservedVoxel : public VisibilityScorer<UnobservedVoxel> {
     declareRayParameters(p);
   }
   struct Gain {
+    static constexpr bool kSilentBeforeCounted = true;
     void beginRay() {}
     double operator()(std::size_t, float p, bool counted, double vis) const {
       return counted && isUnknown(p) ? vis : 0.0;

@@ -35,6 +35,10 @@ struct BenchEvalResult {
   std::size_t vdb_views = 0;
   double vdb_s_per_view = 0, vdb_ratio = 0;  ///< ratio: OpenVDB's time per view over the fast engine's
   double vdb_max_rel_diff = 0, vdb_build_s = 0, vdb_mib = 0;
+  // (d) a visibility-weighted gain (occlusion_aware's kernel) over the whole sweep, same threads:
+  // leaping through space of one probability in front of the target against walking every cell.
+  double visibility_walk_s = 0, visibility_leap_s = 0, visibility_ratio = 0, visibility_max_rel_diff = 0;
+  double visibility_walk_steps = 0, visibility_leap_steps = 0;  ///< voxel steps (leaps count as steps)
   std::size_t cloud_points = 0;
   double map_update_octomap_s = 0, map_update_s = 0;
   bool map_update_same = false;
