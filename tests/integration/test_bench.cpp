@@ -38,6 +38,11 @@ TEST(Bench, EvalReportsTheSweepWithEqualScores) {
   EXPECT_LT(j["openvdb"]["max_rel_diff"].get<double>(), 1e-9);
   EXPECT_GT(j["openvdb"]["ratio"].get<double>(), 0);
   EXPECT_GT(j["openvdb"]["grid_mib"].get<double>(), 0);
+  // (d) the visibility-weighted kernel leaping through space of one probability scores as it does
+  // walking every cell, in fewer steps (measured 311 M against 677 M).
+  EXPECT_LT(j["visibility"]["max_rel_diff"].get<double>(), 1e-12);
+  EXPECT_LT(j["visibility"]["leap_voxel_steps"].get<double>(), 0.6 * j["visibility"]["walk_voxel_steps"].get<double>());
+  EXPECT_GT(j["visibility"]["ratio"].get<double>(), 0);
 }
 
 // A short mission (one view) twice: every stage is reported, the medians add up to the total,
