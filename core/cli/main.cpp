@@ -424,8 +424,9 @@ int main(int argc, char** argv) {
       std::cout << (bench_json ? toJson(r) + "\n" : toText(r));
       return 0;
     }
-    // A broken library costs only its own plugins: name it, keep the others working.
-    for (const auto& p : registry.problems()) spdlog::warn("skipped plugin library '{}': {}", p.library, p.error);
+    // A broken library costs only its own plugins: name it, keep the others working. Only what
+    // is known without loading every library (a library is loaded when first used).
+    for (const auto& p : registry.problemsSoFar()) spdlog::warn("skipped plugin library '{}': {}", p.library, p.error);
     if (*sweep) {
       if (!shard_text.empty()) parseShard(shard_text, sweep_opt);
       const SweepPlan plan = loadSweep(sweep_file, registry);

@@ -28,7 +28,7 @@ PluginRegistry::PluginRegistry(const std::vector<std::string>& directories) {
     for (const auto& e : fs::directory_iterator(canon, ec))
       if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());  // deterministic order and messages
-    for (const auto& f : files) scanLibrary(f);
+    for (const auto& f : files) indexLibrary(f);
   }
 }
 
@@ -57,7 +57,22 @@ std::vector<std::string> PluginRegistry::defaultSearchPath() {
   return dirs;
 }
 
-void PluginRegistry::scanLibrary(const std::string& file) {
+namespace {
+// The plugin a section symbol names (VANTAGE_DETAIL_EXPORT_PLUGIN: vantage_<role>_<name>).
+bool parseSymbol(const std::string& sym, Role& role, std::string& name) {
+  for (int r = 0; r < kRoleCount; ++r) {
+    const std::string prefix = std::string("vantage_") + toString(static_cast<Role>(r)) + "_";
+    if (sym.size() > prefix.size() && sym.compare(0, prefix.size(), prefix) == 0) {
+      role = static_cast<Role>(r);
+      name = sym.substr(prefix.size());
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
+void PluginRegistry::indexLibrary(const std::string& file) {
   auto problem = [&](const std::string& what) { problems_.push_back({file, what}); };
   std::vector<std::string> symbols;
   try {
@@ -71,6 +86,40 @@ void PluginRegistry::scanLibrary(const std::string& file) {
         std::string("exports no Vantage plugin (no symbols in section '") +
         BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION) +
                            "'); was it built with a VANTAGE_EXPORT_* macro? Remove it from the plugin path.");
+  bool named = true;
+  for (const auto& sym : symbols) {
+    Role role;
+    std::string name;
+    if (!parseSymbol(sym, role, name)) {
+      named = false;  // not from our macro: only loading it tells what it holds
+      continue;
+    }
+    const auto key = std::make_pair(role, name);
+    auto it = where_.find(key);
+    if (it == where_.end()) {
+      where_[key] = file;
+    } else if (it->second != file) {
+      const std::string both = "defined in '" + it->second + "' and in '" + file + "'";
+      if (!ambiguous_.count(key)) ambiguous_[key] = both;
+      problem(std::string("duplicate ") + toString(role) + " '" + name + "': " + both +
+              "; remove one from the plugin path");
+    }
+  }
+  pending_.push_back(file);
+  if (!named) loadLibrary(file);
+}
+
+void PluginRegistry::loadLibrary(std::string file) const {  // a copy: it may name an entry of pending_
+  const auto at = std::find(pending_.begin(), pending_.end(), file);
+  if (at == pending_.end()) return;  // loaded already, or never indexed
+  pending_.erase(at);
+  auto problem = [&](const std::string& what) { problems_.push_back({file, what}); };
+  std::vector<std::string> symbols;
+  try {
+    symbols = boost::dll::library_info(file).symbols(BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION));
+  } catch (const std::exception& e) {
+    return problem(std::string("cannot read plugin library: ") + e.what());
+  }
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
@@ -92,16 +141,17 @@ void PluginRegistry::scanLibrary(const std::string& file) {
       return;  // nothing else of the library can be trusted
     }
     const auto key = std::make_pair(d->role, std::string(d->name));
-    const PluginInfo* other = nullptr;
-    for (const auto& p : plugins_)
-      if (p.role == d->role && p.name == d->name) other = &p;
-    if (other) {
-      const std::string both = "defined in '" + other->library + "' and in '" + file + "'";
+    if (ambiguous_.count(key)) continue;  // reported when indexed
+    const auto w = where_.find(key);
+    if (w != where_.end() && w->second != file) {
+      // A symbol the index could not name (not from our macro) defines a name another has.
+      const std::string both = "defined in '" + w->second + "' and in '" + file + "'";
       ambiguous_[key] = both;
       problem(std::string("duplicate ") + toString(d->role) + " '" + d->name + "': " + both +
               "; remove one from the plugin path");
       continue;
     }
+    where_[key] = file;
     PluginInfo info;
     info.handle = lib;
     info.role = d->role;
@@ -119,7 +169,28 @@ void PluginRegistry::scanLibrary(const std::string& file) {
   }
 }
 
+void PluginRegistry::loadAll() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  while (!pending_.empty()) loadLibrary(pending_.front());
+}
+
+const std::deque<PluginInfo>& PluginRegistry::plugins() const {
+  loadAll();
+  return plugins_;
+}
+
+const std::vector<LibraryProblem>& PluginRegistry::problems() const {
+  loadAll();
+  return problems_;
+}
+
+std::vector<LibraryProblem> PluginRegistry::problemsSoFar() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return problems_;
+}
+
 std::vector<const PluginInfo*> PluginRegistry::plugins(Role role) const {
+  loadAll();
   std::vector<const PluginInfo*> out;
   for (const auto& p : plugins_)
     if (p.role == role && !ambiguous_.count({role, p.name})) out.push_back(&p);
@@ -128,6 +199,9 @@ std::vector<const PluginInfo*> PluginRegistry::plugins(Role role) const {
 }
 
 const PluginInfo* PluginRegistry::tryFind(Role role, const std::string& name) const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  const auto w = where_.find({role, name});
+  if (w != where_.end()) loadLibrary(w->second);  // (a library the index could not name is loaded already)
   if (ambiguous_.count({role, name})) return nullptr;
   for (const auto& p : plugins_)
     if (p.role == role && p.name == name) return &p;
@@ -135,6 +209,7 @@ const PluginInfo* PluginRegistry::tryFind(Role role, const std::string& name) co
 }
 
 std::string PluginRegistry::whyMissing(Role role, const std::string& name) const {
+  loadAll();
   auto it = ambiguous_.find({role, name});
   if (it != ambiguous_.end()) return std::string("duplicate ") + toString(role) + " '" + name + "': " + it->second;
   // A skipped library named after the plugin (vantage_<role>_<name>.so) most likely held it.
@@ -157,6 +232,7 @@ const PluginInfo& PluginRegistry::find(Role role, const std::string& name) const
 }
 
 std::vector<const PluginInfo*> PluginRegistry::findAnyRole(const std::string& name) const {
+  loadAll();
   std::vector<const PluginInfo*> out;
   for (const auto& p : plugins_)
     if (p.name == name && !ambiguous_.count({p.role, p.name})) out.push_back(&p);

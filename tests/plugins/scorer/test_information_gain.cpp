@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "test_support.hpp"
+#include "vantage/information.hpp"
 #include "vantage/roles/executor.hpp"
 #include "vantage/roles/scorer.hpp"
 
@@ -51,6 +52,36 @@ TEST(InformationGain, OcclusionAwareWithBothVisibilities) {
   EXPECT_NEAR(w.score("occlusion_aware"), 0.7002219857, 1e-5);
   // Legacy: 0.0016 H(c1) + 0.00032 + 0.00016 H(c3)
   EXPECT_NEAR(w.score("occlusion_aware", "{visibility: legacy}"), 0.0015501242, 1e-7);
+}
+
+// The same ray from 0.5 m farther back: 20 more cells, never observed (P 0.5), which the
+// visibility gains leap through (uniform space, Clearance::Uniform); each halves the visibility
+// (legacy: P = 0.5 too), so every visibility-weighted score is the one above times 2^-20.
+TEST(InformationGain, VisibilityGainsLeapingThroughUnknownSpaceScaleByTheirFactors) {
+  OneRay near, far;
+  const View back(near.view.position_m - Eigen::Vector3d(0.5, 0, 0), 0.0, 0.0);
+  const auto scoreFrom = [](OneRay& w, const View& v, const std::string& name, const std::string& yaml) {
+    const PlanningContext ctx = w.spec.make(w.map);
+    return test::makeScorer(ctx, name, yaml)->score(v);
+  };
+  for (const char* name : {"occlusion_aware", "unobserved_voxel", "rear_side_voxel", "rear_side_entropy"})
+    for (const char* yaml : {"{}", "{visibility: legacy}"}) {
+      const double a = scoreFrom(near, near.view, name, yaml), b = scoreFrom(far, back, name, yaml);
+      ASSERT_GT(a, 0.0) << name << " " << yaml;
+      EXPECT_DOUBLE_EQ(b, a * std::ldexp(1.0, -20)) << name << " " << yaml;
+    }
+  // Entropy counts no visibility: the same from either place.
+  EXPECT_DOUBLE_EQ(scoreFrom(far, back, "entropy", "{}"), scoreFrom(near, near.view, "entropy", "{}"));
+}
+
+// The memo returns each probability's own entropy, whatever came before it.
+TEST(InformationGain, TheEntropyMemoReturnsEachProbabilitysOwnValue) {
+  ProbabilityMemo memo;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = 4096; i >= 0; i -= 7) {
+      const float p = float(i) / 4096.0f;
+      ASSERT_EQ(memo(p, occupancyEntropy), occupancyEntropy(p)) << p;
+    }
 }
 
 TEST(InformationGain, UnobservedVoxel) {
