@@ -141,7 +141,10 @@ TEST(DistanceTransform, IsTheBruteForceSquaredDistanceAtAnyThreadCount) {
 TEST(OccupancyGrid, UniformClearanceBoundsTheDistanceToAnyUnlikeCell) {
   WorldModel map;
   const double r = map.resolution();
-  const auto at = [&](int x, int y, int z) { return Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5) * r; };
+  // The return type is spelled out: `auto` would return an Eigen expression over a dead temporary.
+  const auto at = [&](int x, int y, int z) -> Eigen::Vector3d {
+    return Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5) * r;
+  };
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> cell(-10, 9);
   // A free slab, a block of one-hit cells, occupied specks; unknown (0.5) elsewhere.
