@@ -105,21 +105,18 @@ void PluginRegistry::indexLibrary(const std::string& file) {
               "; remove one from the plugin path");
     }
   }
-  pending_.push_back(file);
+  pending_.push_back({file, std::move(symbols)});
   if (!named) loadLibrary(file);
 }
 
-void PluginRegistry::loadLibrary(std::string file) const {  // a copy: it may name an entry of pending_
-  const auto at = std::find(pending_.begin(), pending_.end(), file);
+void PluginRegistry::loadLibrary(const std::string& name) const {
+  const auto at = std::find_if(pending_.begin(), pending_.end(), [&](const auto& p) { return p.first == name; });
   if (at == pending_.end()) return;  // loaded already, or never indexed
+  // Moved out first: `name` may be the entry's own file name.
+  const std::string file = std::move(at->first);
+  const std::vector<std::string> symbols = std::move(at->second);
   pending_.erase(at);
   auto problem = [&](const std::string& what) { problems_.push_back({file, what}); };
-  std::vector<std::string> symbols;
-  try {
-    symbols = boost::dll::library_info(file).symbols(BOOST_PP_STRINGIZE(VANTAGE_PLUGIN_SECTION));
-  } catch (const std::exception& e) {
-    return problem(std::string("cannot read plugin library: ") + e.what());
-  }
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
@@ -171,7 +168,7 @@ void PluginRegistry::loadLibrary(std::string file) const {  // a copy: it may na
 
 void PluginRegistry::loadAll() const {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  while (!pending_.empty()) loadLibrary(pending_.front());
+  while (!pending_.empty()) loadLibrary(pending_.front().first);
 }
 
 const std::deque<PluginInfo>& PluginRegistry::plugins() const {

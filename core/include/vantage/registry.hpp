@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vantage/errors.hpp"
@@ -83,7 +84,7 @@ class PluginRegistry {
 
  private:
   void indexLibrary(const std::string& file);
-  void loadLibrary(std::string file) const;  // under mutex_
+  void loadLibrary(const std::string& file) const;  // under mutex_
   void loadAll() const;
   std::vector<std::string> directories_;
   // Filled as libraries are indexed and load (a deque: the PluginInfo pointers handed out stay
@@ -91,7 +92,8 @@ class PluginRegistry {
   mutable std::recursive_mutex mutex_;
   mutable std::map<std::pair<Role, std::string>, std::string> where_;      // plugin -> its library
   mutable std::map<std::pair<Role, std::string>, std::string> ambiguous_;  // -> "defined in A and in B"
-  mutable std::vector<std::string> pending_;                               // indexed, not loaded yet (scan order)
+  // Indexed, not loaded yet (scan order), with the section symbols the index read.
+  mutable std::vector<std::pair<std::string, std::vector<std::string>>> pending_;
   mutable std::deque<PluginInfo> plugins_;
   mutable std::vector<LibraryProblem> problems_;
 };

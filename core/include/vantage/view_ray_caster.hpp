@@ -183,6 +183,29 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
   });
 }
 
+namespace detail {
+// Empty-space skipping along a ray from the camera o up to t0, where counting starts. A cell's
+// clearance is the distance in cells from its centre to the nearest centre the field marks (an
+// occupied cell; for the uniform field also one beside a cell of another probability): from any
+// point in the cell a move of that less sqrt 3 (1.75, with a margin) reaches none. `camera_clear` is the
+// camera cell's, less 1.75. Returns where the leaps stopped (at most t0), a step per leap.
+template <class Grid>
+double leap(const Grid& grid, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double t0, double camera_clear,
+            std::uint64_t& steps) {
+  const double cells_per_t = dir.norm() / grid.resolution();
+  const float* clear = grid.clearance().data();
+  double t = std::min(camera_clear / cells_per_t, t0);
+  ++steps;
+  while (t < t0) {
+    const double d = clear[grid.cellIndexAt(o + dir * t)] - 1.75;
+    if (d < 2.0) break;
+    t = std::min(t + d / cells_per_t, t0);
+    ++steps;
+  }
+  return t;
+}
+}  // namespace detail
+
 template <class Kernel, class Grid>
 double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats) const {
   const Pose T = view.T_world_camera();
@@ -217,24 +240,10 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
       double t_start = 0.0;
       if constexpr (kDense && kField == Clearance::Occupied) {
         if (skip) {
-          // Empty-space skipping up to where counting starts (t0): from a point in a cell whose
-          // centre is d cells from the nearest occupied centre, a move of (d - sqrt 3) cells
-          // cannot touch an occupied cell. Close to one, the exact traversal takes over.
-          const double cells_per_t = dir.norm() / grid.resolution();
-          const float* clear = grid.clearance().data();
+          // Empty-space skipping up to where counting starts (t0); near an occupied cell the exact
+          // traversal takes over.
           bool blocked = false;
-          double t = 0.0;
-          if (camera_clear >= 2.0 && t < t0) {
-            t = camera_clear / cells_per_t;
-            ++steps;
-            while (t < t0) {
-              const std::size_t idx = grid.cellIndexAt(o + dir * t);
-              const double d = clear[idx] - 1.75;
-              if (d < 2.0) break;
-              t += d / cells_per_t;
-              ++steps;
-            }
-          }
+          const double t = camera_clear >= 2.0 && t0 > 0.0 ? detail::leap(grid, o, dir, t0, camera_clear, steps) : 0.0;
           if (t < t0) {
             // The cell where counting starts belongs to the counting pass below, also when it
             // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
@@ -254,19 +263,10 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
         }
       }
       if constexpr (kDense && kField == Clearance::Uniform) {
-        if (skip && camera_clear >= 2.0) {
+        if (skip && camera_clear >= 2.0 && t0 > 0.0) {
           // Leaps as above, through cells of the camera cell's probability (none above the
-          // threshold), and never past t0: the kernel counts nothing there, it only scales.
-          const double cells_per_t = dir.norm() / grid.resolution();
-          const float* clear = grid.clearance().data();
-          double t = std::min(camera_clear / cells_per_t, t0);
-          ++steps;
-          while (t < t0) {
-            const double d = clear[grid.cellIndexAt(o + dir * t)] - 1.75;
-            if (d < 2.0) break;
-            t = std::min(t + d / cells_per_t, t0);
-            ++steps;
-          }
+          // threshold), up to t0: the kernel counts nothing there, it only scales.
+          const double t = detail::leap(grid, o, dir, t0, camera_clear, steps);
           // The walk steps one axis at a time, so from the cell it starts in to the one it resumes
           // in (both found as traverse() finds a start cell) it crosses their axis distance in cells.
           int a[3], b[3];

@@ -3,7 +3,6 @@
 // GICP against the model built so far), fuse, voxel-filter, remove outliers, mesh.
 #include <ceres/ceres.h>
 #include <pcl/common/centroid.h>
-#include <pcl/filters/crop_box.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -33,15 +32,14 @@ namespace vantage::modeler {
 namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-Cloud::Ptr toPcl(const std::vector<Eigen::Vector3f>& pts, const Eigen::Matrix4f& T) {
-  Cloud::Ptr c(new Cloud);
-  c->reserve(pts.size());
-  for (const auto& p : pts) {
-    const Eigen::Vector4f q = T * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
-    c->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+// A box as pcl::CropBox tests it: in float, a point on a face inside.
+struct FloatBox {
+  explicit FloatBox(const Box3d& b) : lo(b.min().cast<float>()), hi(b.max().cast<float>()) {}
+  bool contains(const pcl::PointXYZ& p) const {
+    return !(p.x < lo.x() || p.y < lo.y() || p.z < lo.z() || p.x > hi.x() || p.y > hi.y() || p.z > hi.z());
   }
-  return c;
-}
+  Eigen::Vector3f lo, hi;
+};
 
 Cloud::Ptr voxel(const Cloud::Ptr& in, float leaf) {
   Cloud::Ptr out(new Cloud);
@@ -53,12 +51,10 @@ Cloud::Ptr voxel(const Cloud::Ptr& in, float leaf) {
 }
 
 Cloud::Ptr crop(const Cloud::Ptr& in, const Box3d& box) {
+  const FloatBox keep(box);
   Cloud::Ptr out(new Cloud);
-  pcl::CropBox<pcl::PointXYZ> cb;
-  cb.setInputCloud(in);
-  cb.setMin(Eigen::Vector4f(float(box.min().x()), float(box.min().y()), float(box.min().z()), 1.f));
-  cb.setMax(Eigen::Vector4f(float(box.max().x()), float(box.max().y()), float(box.max().z()), 1.f));
-  cb.filter(*out);
+  for (const auto& p : *in)
+    if (keep.contains(p)) out->push_back(p);
   return out;
 }
 
@@ -608,13 +604,24 @@ class PoseIcp : public Modeler {
     std::vector<Cloud::Ptr> clouds, anchors;
     const bool joint = registration_ == "joint" && method_ != "none";
     const bool anchored = joint && anchor_ && ctx_->environment();
+    const FloatBox keep(region), near_environment(anchorRegion());
+    const ObjectBounds object = objectBounds();
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
       if (c.kind == CaptureKind::Help && !use_help_) continue;
       used.push_back(&c);
-      const Cloud::Ptr placed = toPcl(c.points_camera, c.T_world_camera_estimated.matrix().cast<float>());
-      clouds.push_back(crop(placed, region));
-      if (anchored) anchors.push_back(beyondObject(crop(placed, anchorRegion())));
+      // Placed by the prior and cropped in one pass: the whole placed cloud was a copy of every
+      // point of every capture.
+      const Eigen::Matrix4f T = c.T_world_camera_estimated.matrix().cast<float>();
+      Cloud::Ptr cloud(new Cloud), anchor(new Cloud);
+      for (const auto& p : c.points_camera) {
+        const Eigen::Vector4f q = T * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
+        const pcl::PointXYZ w(q.x(), q.y(), q.z());
+        if (keep.contains(w)) cloud->push_back(w);
+        if (anchored && near_environment.contains(w) && object.outside(w)) anchor->push_back(w);
+      }
+      clouds.push_back(std::move(cloud));
+      if (anchored) anchors.push_back(std::move(anchor));
       CloudRegistration reg;
       reg.index = int(i);
       reg.kind = c.kind;
@@ -1106,16 +1113,17 @@ class PoseIcp : public Modeler {
     }
   }
 
-  // The points outside the object's rough bounding cylinder (as the operator gave it) grown by
-  // two registration voxels: what the known environment may explain.
-  Cloud::Ptr beyondObject(const Cloud::Ptr& in) const {
+  // The object's rough bounding cylinder (as the operator gave it) grown by two registration
+  // voxels: the points outside are what the known environment may explain.
+  struct ObjectBounds {
+    double cx, cy, r, z0, z1;
+    bool outside(const pcl::PointXYZ& p) const { return p.z < z0 || p.z > z1 || std::hypot(p.x - cx, p.y - cy) > r; }
+  };
+  ObjectBounds objectBounds() const {
     const TargetObject& o = ctx_->target().object();
-    const double clear = 2.0 * reg_voxel_, r = o.radius_m + clear;
-    const double z0 = o.center_m.z() - o.height_m / 2 - clear, z1 = o.center_m.z() + o.height_m / 2 + clear;
-    Cloud::Ptr out(new Cloud);
-    for (const auto& p : *in)
-      if (p.z < z0 || p.z > z1 || std::hypot(p.x - o.center_m.x(), p.y - o.center_m.y()) > r) out->push_back(p);
-    return out;
+    const double clear = 2.0 * reg_voxel_;
+    return {o.center_m.x(), o.center_m.y(), o.radius_m + clear, o.center_m.z() - o.height_m / 2 - clear,
+            o.center_m.z() + o.height_m / 2 + clear};
   }
 
   // Where a cloud's points may anchor it to the known environment: the target volume grown by
