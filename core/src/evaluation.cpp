@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <nanoflann.hpp>
+#include <optional>
 #include <random>
 
 #include "vantage/parallel.hpp"
@@ -80,6 +82,72 @@ std::vector<Eigen::Vector3f> pointsNear(const std::vector<Eigen::Vector3f>& near
   }
   return kept;
 }
+
+// Which of `samples` have a point of `pts` within `radius`, as the nearest-point search says it
+// (nanoflann's float squared distance, sample minus point; covered when its root <= radius). The
+// points are bucketed on a grid of cells a little over `radius` wide spanning the samples: a
+// point within reach of a sample lies in its cell or one of the 26 around it, and each sample
+// scans those, nearest or not (any within reach answers). Building a k-d tree over every point
+// near the target for each batch was most of the evaluation's time. Empty where the samples
+// spread over too many cells for its offsets (pointsNear() and a tree then).
+std::optional<std::vector<char>> withinByGrid(const std::vector<Eigen::Vector3f>& samples,
+                                              const std::vector<Eigen::Vector3f>& pts, double radius, int threads) {
+  if (samples.empty() || !(radius > 0)) return std::nullopt;
+  Eigen::Vector3f lo = samples[0], hi = samples[0];
+  for (const auto& p : samples) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double cell = radius * 1.01;
+  std::size_t n[3];
+  for (int a = 0; a < 3; ++a) n[a] = std::size_t(std::floor((double(hi[a]) - lo[a]) / cell)) + 3;  // one to spare
+  if (double(n[0]) * double(n[1]) * double(n[2]) > 16e6) return std::nullopt;                      // 64 MB of offsets
+  // The cell of p, with a cell to spare on each side of the samples' (so their neighbours exist).
+  const auto index = [&](const Eigen::Vector3f& p, std::size_t& out) {
+    std::size_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double f = std::floor((double(p[a]) - lo[a]) / cell) + 1;
+      if (!(f >= 0 && f < double(n[a]))) return false;
+      c[a] = std::size_t(f);
+    }
+    out = (c[2] * n[1] + c[1]) * n[0] + c[0];
+    return true;
+  };
+  // The points in cell order (a counting sort): cell k holds bucket[first[k], first[k + 1]).
+  std::vector<std::uint32_t> first(n[0] * n[1] * n[2] + 1, 0);
+  std::vector<std::size_t> cell_of(pts.size(), SIZE_MAX);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (index(pts[i], cell_of[i])) ++first[cell_of[i] + 1];
+  for (std::size_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
+  std::vector<Eigen::Vector3f> bucket(first.back());
+  {
+    std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (cell_of[i] != SIZE_MAX) bucket[next[cell_of[i]]++] = pts[i];
+  }
+  std::vector<char> within(samples.size(), 0);
+  parallelFor(samples.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3f& q = samples[i];
+      std::size_t k = 0;
+      index(q, k);  // inside: the grid spans the samples
+      for (long dz = -1; dz <= 1 && !within[i]; ++dz)
+        for (long dy = -1; dy <= 1 && !within[i]; ++dy) {
+          // The three cells x - 1 .. x + 1 of a row are consecutive.
+          const std::size_t row = std::size_t(long(k) + (dz * long(n[1]) + dy) * long(n[0]));
+          for (std::uint32_t j = first[row - 1]; j < first[row + 2]; ++j) {
+            float d2 = 0;
+            for (int a = 0; a < 3; ++a) {
+              const float diff = q[a] - bucket[j][a];
+              d2 += diff * diff;
+            }
+            if (std::sqrt(double(d2)) <= radius) {
+              within[i] = 1;
+              break;
+            }
+          }
+        }
+    }
+  });
+  return within;
+}
 }  // namespace
 
 bool isClosedSurface(const sim::Mesh& mesh) {
@@ -142,9 +210,14 @@ std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vecto
   std::vector<std::size_t> open_index;
   for (std::size_t i = 0; i < gt.size(); ++i)
     if (!covered[i]) open.push_back(gt[i]), open_index.push_back(i);
-  const auto d = nearestDistances(open, pointsNear(open, pts, radius), threads);
-  for (std::size_t k = 0; k < d.size(); ++k)
-    if (d[k] <= radius) covered[open_index[k]] = 1;
+  if (const auto within = withinByGrid(open, pts, radius, threads)) {
+    for (std::size_t k = 0; k < open.size(); ++k)
+      if ((*within)[k]) covered[open_index[k]] = 1;
+  } else {
+    const auto d = nearestDistances(open, pointsNear(open, pts, radius), threads);
+    for (std::size_t k = 0; k < d.size(); ++k)
+      if (d[k] <= radius) covered[open_index[k]] = 1;
+  }
   return std::size_t(std::count(covered.begin(), covered.end(), char(1)));
 }
 

@@ -78,7 +78,10 @@ void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, 
            "1\n"
         << "WIDTH " << pts.size() << "\nHEIGHT 1\nVIEWPOINT " << t.x() << " " << t.y() << " " << t.z() << " " << q.w()
         << " " << q.x() << " " << q.y() << " " << q.z() << "\nPOINTS " << pts.size() << "\nDATA binary\n";
-    for (const auto& p : pts) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
+    // One write: per point, the stream's bookkeeping cost more than the bytes (a demo writes 40
+    // clouds of 300,000 points).
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are packed x, y, z floats");
+    out.write(reinterpret_cast<const char*>(pts.data()), std::streamsize(pts.size() * sizeof(Eigen::Vector3f)));
   });
 }
 

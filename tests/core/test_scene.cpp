@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <random>
 
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
@@ -190,6 +191,63 @@ TEST(Evaluation, CoverageAndChamferOfKnownSets) {
   EXPECT_NEAR(m.accuracy_m, 0.01, 1e-3);
   EXPECT_NEAR(m.completeness_m, 0.01, 1e-3);
   EXPECT_NEAR(m.coverage, 1.0, 1e-9);
+}
+
+// markCovered's answer is "a point within the radius", by the nearest-point search's float
+// distance: checked against brute force where it buckets points on a grid (samples within a
+// 0.3 m cube), where the samples spread too far for that grid (a 3 m cube: a k-d tree over the
+// points near them) and farther still (100 m: a tree over every point), with points placed
+// exactly at the radius from a sample and one float beyond, and in two batches.
+TEST(Evaluation, MarkCoveredIsTheBruteForceAnswerOnEverySearchPath) {
+  // A power of two and samples on a 1/1024 m lattice: a point at the radius lies there exactly.
+  const double radius = 1.0 / 128;
+  const auto within = [&](const Eigen::Vector3f& q, const Eigen::Vector3f& p) {
+    float d2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const float diff = q[a] - p[a];
+      d2 += diff * diff;
+    }
+    return std::sqrt(double(d2)) <= radius;
+  };
+  for (const float spread : {0.3f, 3.f, 100.f}) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.f, 0.3f);
+    std::vector<Eigen::Vector3f> samples, batch1, batch2;
+    for (int i = 0; i < 2000; ++i) {
+      Eigen::Vector3f q(u(rng), u(rng), u(rng));
+      if (i % 2) q += Eigen::Vector3f::Constant(spread - 0.3f);  // two clusters, a diagonal `spread` apart
+      q = (q * 1024.f).array().round().matrix() / 1024.f;
+      samples.push_back(q);
+    }
+    for (int i = 0; i < 3000; ++i) {
+      Eigen::Vector3f p = samples[std::size_t(i) % samples.size()] +
+                          Eigen::Vector3f(u(rng) - 0.15f, u(rng) - 0.15f, u(rng) - 0.15f) * 0.1f;
+      (i % 2 ? batch1 : batch2).push_back(p);
+    }
+    for (std::size_t k = 0; k < 200; ++k) {  // at the radius along an axis, and one float beyond
+      const Eigen::Vector3f& q = samples[5 * k];
+      const int axis = int(k % 3);
+      Eigen::Vector3f at = q, beyond = q;
+      at[axis] += float(radius);
+      beyond[axis] = std::nextafter(at[axis], 1e9f);
+      (k % 2 ? batch1 : batch2).push_back(k % 4 < 2 ? at : beyond);
+    }
+    std::vector<char> covered;
+    std::size_t expected_first = 0, expected = 0;
+    for (const auto& q : samples) {
+      const bool one = std::any_of(batch1.begin(), batch1.end(), [&](const auto& p) { return within(q, p); });
+      const bool two = std::any_of(batch2.begin(), batch2.end(), [&](const auto& p) { return within(q, p); });
+      expected_first += one;
+      expected += one || two;
+    }
+    ASSERT_GT(expected_first, 50u) << spread;             // the test sees covered samples
+    ASSERT_LT(expected, samples.size() - 100) << spread;  // and uncovered ones
+    EXPECT_EQ(markCovered(samples, batch1, radius, covered, 2), expected_first) << spread;
+    EXPECT_EQ(markCovered(samples, batch2, radius, covered, 2), expected) << spread;
+    std::vector<Eigen::Vector3f> both = batch1;
+    both.insert(both.end(), batch2.begin(), batch2.end());
+    EXPECT_DOUBLE_EQ(surfaceCoverage(samples, both, radius), double(expected) / double(samples.size())) << spread;
+  }
 }
 
 namespace {
