@@ -96,9 +96,10 @@ std::optional<std::vector<char>> withinByGrid(const std::vector<Eigen::Vector3f>
   Eigen::Vector3f lo = samples[0], hi = samples[0];
   for (const auto& p : samples) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double cell = radius * 1.01;
-  std::size_t n[3];
-  for (int a = 0; a < 3; ++a) n[a] = std::size_t(std::floor((double(hi[a]) - lo[a]) / cell)) + 3;  // one to spare
-  if (double(n[0]) * double(n[1]) * double(n[2]) > 16e6) return std::nullopt;                      // 64 MB of offsets
+  double extent[3];
+  for (int a = 0; a < 3; ++a) extent[a] = std::floor((double(hi[a]) - lo[a]) / cell) + 3;  // a cell to spare each side
+  if (!(extent[0] * extent[1] * extent[2] <= 16e6)) return std::nullopt;                   // 64 MB of offsets
+  const std::size_t n[3] = {std::size_t(extent[0]), std::size_t(extent[1]), std::size_t(extent[2])};
   // The cell of p, with a cell to spare on each side of the samples' (so their neighbours exist).
   const auto index = [&](const Eigen::Vector3f& p, std::size_t& out) {
     std::size_t c[3];
@@ -127,7 +128,7 @@ std::optional<std::vector<char>> withinByGrid(const std::vector<Eigen::Vector3f>
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3f& q = samples[i];
       std::size_t k = 0;
-      index(q, k);  // inside: the grid spans the samples
+      if (!index(q, k)) continue;  // only a sample that is not a number: the grid spans the others
       for (long dz = -1; dz <= 1 && !within[i]; ++dz)
         for (long dy = -1; dy <= 1 && !within[i]; ++dy) {
           // The three cells x - 1 .. x + 1 of a row are consecutive.
