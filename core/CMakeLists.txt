@@ -1,8 +1,3 @@
-execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE VANTAGE_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT VANTAGE_GIT_DESCRIBE)
-  set(VANTAGE_GIT_DESCRIBE "unknown")
-endif()
 set(VANTAGE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_PREFIX}/${VANTAGE_PLUGIN_SUBDIR})
 configure_file(include/vantage/version.hpp.in ${PROJECT_BINARY_DIR}/generated/vantage/version.hpp @ONLY)
 
@@ -32,6 +27,16 @@ add_library(vantage_core SHARED
   src/sim/depth_camera.cpp
   src/sim/mesh.cpp
   src/sim/scene.cpp)
+# The git describe every run records, found at every build: taken when CMake configured, an
+# incremental build after a pull or an edit recorded a stale one.
+set(VANTAGE_BUILD_INFO ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+set(VANTAGE_BUILD_INFO_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp.in
+  -DOUT=${VANTAGE_BUILD_INFO} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${VANTAGE_BUILD_INFO_ARGS})  # so that it exists before the first build
+add_custom_target(vantage_build_info COMMAND ${CMAKE_COMMAND} ${VANTAGE_BUILD_INFO_ARGS}
+  BYPRODUCTS ${VANTAGE_BUILD_INFO} VERBATIM)
+target_sources(vantage_core PRIVATE ${VANTAGE_BUILD_INFO})
+add_dependencies(vantage_core vantage_build_info)
 add_library(vantage::core ALIAS vantage_core)
 set_target_properties(vantage_core PROPERTIES OUTPUT_NAME vantage_core EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

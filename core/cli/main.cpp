@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "vantage/build_info.hpp"
 #include "vantage/config.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/experiments/bench.hpp"
@@ -210,7 +211,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.add_option("--plugin-path", plugin_dirs, "extra plugin folder (searched first; also VANTAGE_PLUGIN_PATH)");
-  app.set_version_flag("--version", std::string(VANTAGE_VERSION_STRING " (" VANTAGE_GIT_DESCRIBE ")"));
+  app.set_version_flag("--version", std::string(VANTAGE_VERSION_STRING " (") + vantage::gitDescribe() + ")");
 
   std::string config_path, out_dir, seed;
   std::vector<std::string> sets;

@@ -15,6 +15,7 @@
 #include <future>
 #include <memory>
 
+#include "vantage/build_info.hpp"
 #include "vantage/config.hpp"
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
@@ -367,7 +368,7 @@ std::string resolvedYaml(const MissionConfig& c) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Vantage's compiled core (use the vantage package)";
   m.attr("__version__") = VANTAGE_VERSION_STRING;
-  m.attr("git_describe") = VANTAGE_GIT_DESCRIBE;
+  m.attr("git_describe") = vantage::gitDescribe();
 
   // Base first: pybind11 tries the translators of later registrations first.
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stages.hpp"
+#include "vantage/build_info.hpp"
 #include "vantage/capture_log.hpp"
 #include "vantage/io.hpp"
 #include "vantage/version.hpp"
@@ -44,7 +45,7 @@ const std::vector<OutputField<MissionSummary>>& summaryFields() {
       {"version", FieldType::Text, "Vantage version", false, false,
        [](const S&) { return FieldValue(std::string(VANTAGE_VERSION_STRING)); }},
       {"git", FieldType::Text, "git describe of the build", false, false,
-       [](const S&) { return FieldValue(std::string(VANTAGE_GIT_DESCRIBE)); }},
+       [](const S&) { return FieldValue(std::string(gitDescribe())); }},
       {"target_cells", FieldType::Int, "map cells in the target volume", false, false,
        [](const S& s) { return count(s.target_cells); }},
       {"unknown_cells_initial", FieldType::Int, "never-observed target cells before the first view", false, false,
@@ -286,8 +287,7 @@ void writeResolvedConfig(const std::string& dir, const MissionConfig& cfg) {
   writeFileAtomically(dir + "/config.resolved.yaml", [&](std::ostream& o) {
     YAML::Emitter e;
     e << cfg.resolved();
-    o << "# resolved by vantage " << VANTAGE_VERSION_STRING << " (" << VANTAGE_GIT_DESCRIBE << ")\n"
-      << e.c_str() << "\n";
+    o << "# resolved by vantage " << VANTAGE_VERSION_STRING << " (" << gitDescribe() << ")\n" << e.c_str() << "\n";
   });
 }
 
