@@ -168,6 +168,41 @@ TEST(WorldModel, ParallelInsertionEqualsOctoMap) {
   EXPECT_GT(compared, 500000u);  // 1,302,160 leaves each way when written
 }
 
+// docs/reproduction.md's factor "3 frames a view": a cloud updates each cell once, with one sign,
+// so inserting every cloud three times builds the map of one insertion with three times the
+// log-odds of a hit and a miss, P = p^3 / (p^3 + (1 - p)^3), clamping included. Two views of the
+// validation scene whose clouds meet the same cells, the second pushing hit cells to the clamp.
+TEST(WorldModel, EachCloudInsertedThriceIsTheMapOfThriceTheLogOdds) {
+  const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
+  const View views[] = {View({0.54, 0, 1.31}, kPi, deg2rad(30.5)), View({0, 0.54, 1.31}, -kPi / 2, deg2rad(30.5))};
+  MapOptions o;
+  o.max_range_m = 3.0;
+  WorldModel thrice(o);
+  o.prob_hit = 0.343 / (0.343 + 0.027);   // 0.927027
+  o.prob_miss = 0.064 / (0.064 + 0.216);  // 0.228571
+  WorldModel once(o);
+  std::mt19937_64 rng(5);
+  for (const View& v : views) {
+    const auto cloud = toWorld(
+        sim::DepthCamera(scene, CameraModel::primesense(), {}, 4).capture(v.T_world_camera(), rng), v.T_world_camera());
+    ASSERT_GT(cloud.size(), 5000u);
+    for (int k = 0; k < 3; ++k) thrice.insertCloud(cloud, v.position_m, 2);
+    once.insertCloud(cloud, v.position_m, 2);
+  }
+  std::size_t leaves = 0, clamped = 0;
+  for (auto it = thrice.octree().begin_leafs(), end = thrice.octree().end_leafs(); it != end; ++it, ++leaves) {
+    const octomap::OcTreeNode* n = once.octree().search(it.getCoordinate());
+    ASSERT_NE(n, nullptr);
+    ASSERT_NEAR(n->getLogOdds(), it->getLogOdds(), 1e-5);
+    if (it->getLogOdds() >= thrice.octree().getClampingThresMaxLog()) ++clamped;
+  }
+  std::size_t once_leaves = 0;
+  for (auto it = once.octree().begin_leafs(), end = once.octree().end_leafs(); it != end; ++it) ++once_leaves;
+  EXPECT_EQ(leaves, once_leaves);
+  EXPECT_GT(leaves, 10000u);
+  EXPECT_GT(clamped, 100u);  // seen by both views: 6 x 0.847 = 5.1 is past logit(0.971) = 3.5
+}
+
 // insertCloud's walk lists the keys computeRayKeys lists, in its order, and refuses what it
 // refuses: random rays in a 4 m cube, rays along the axes and the diagonals from cell centres
 // and corners (where crossings tie), rays within one cell, and ends beyond the tree's keys.
