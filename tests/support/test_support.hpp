@@ -5,11 +5,13 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "vantage/config.hpp"
 #include "vantage/context.hpp"
 #include "vantage/plugin_factory.hpp"
 #include "vantage/registry.hpp"
+#include "vantage/roles/optimizer.hpp"
 #include "vantage/world_model.hpp"
 
 namespace vantage::test {
@@ -28,6 +30,13 @@ inline constexpr bool kSanitized = false;
 #else
 inline constexpr bool kSanitized = false;
 #endif
+
+/// Fails the test where an evaluated view's optical axis does not point at `p` (to 1e-12).
+inline void expectEveryViewFaces(const std::vector<EvaluatedView>& views, const Eigen::Vector3d& p) {
+  for (const auto& e : views)
+    EXPECT_NEAR(e.view.forward().dot((p - e.view.position_m).normalized()), 1.0, 1e-12)
+        << "view at " << e.view.position_m.transpose();
+}
 
 /// The registry over the build's plugin folder (the plugins a user gets).
 const PluginRegistry& registry();

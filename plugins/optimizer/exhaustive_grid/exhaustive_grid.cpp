@@ -2,6 +2,7 @@
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/progress.hpp"
+#include "vantage/roles/look_at.hpp"
 #include "vantage/roles/optimizer.hpp"
 
 namespace vantage::optimizer {
@@ -11,11 +12,14 @@ class ExhaustiveGrid : public Optimizer {
   static void declareParameters(ParamBinder<ExhaustiveGrid>& p) {
     p.add("n", &ExhaustiveGrid::n_, "grid points per axis around each initial view (thesis: 14)").range(1, 200);
     p.add("step_m", &ExhaustiveGrid::step_, "grid spacing (thesis: 0.1)").range(1e-3, 10).withUnit("m");
+    p.choice("orientation", &ExhaustiveGrid::aim_, {{"seed", false}, {"target", true}},
+             "a grid view's yaw and tilt: its initial view's (thesis) or turned to the target's centre");
     p.add("batch", &ExhaustiveGrid::batch_, "views per scorer call (bounds memory; any size gives the same scores)")
         .range(1, 1000000);
   }
 
   void configure(const PlanningContext& ctx, Scorer& scorer, const CollisionChecker& collision) override {
+    centre_ = ctx.target().box().center();
     scorer_ = &scorer;
     collision_ = &collision;
     const double views = double(ctx.initialViews().size()) * n_ * n_ * n_;
@@ -40,6 +44,7 @@ class ExhaustiveGrid : public Optimizer {
           for (int ix = 0; ix < n_; ++ix) {
             View v = initial[k];
             v.position_m += step_ * Eigen::Vector3d(ix - c, iy - c, iz - c);
+            if (aim_) v = lookAt(v.position_m, centre_);
             const bool ok = collision_->isFree(v.position_m);
             grid.push_back({v, 0.0, ok ? ViewKind::Grid : ViewKind::Rejected, int(k)});
           }
@@ -89,6 +94,8 @@ class ExhaustiveGrid : public Optimizer {
   int n_ = 14;
   double step_ = 0.1;
   std::size_t batch_ = 4096;
+  bool aim_ = false;
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vantage::optimizer

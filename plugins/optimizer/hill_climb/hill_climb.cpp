@@ -5,6 +5,7 @@
 
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
+#include "vantage/roles/look_at.hpp"
 #include "vantage/roles/optimizer.hpp"
 
 namespace vantage::optimizer {
@@ -18,9 +19,12 @@ class HillClimb : public Optimizer {
     p.add("max_steps", &HillClimb::max_steps_, "upper bound on moves (a safety net; the climb ends at a local maximum)")
         .range(1, 100000);
     p.add("cache", &HillClimb::cache_, "remember every evaluated position and never score it twice (§4.4.1)");
+    p.choice("orientation", &HillClimb::aim_, {{"seed", false}, {"target", true}},
+             "a neighbour's yaw and tilt: the initial view's it climbs from (thesis) or turned to the target's centre");
   }
 
-  void configure(const PlanningContext&, Scorer& scorer, const CollisionChecker& collision) override {
+  void configure(const PlanningContext& ctx, Scorer& scorer, const CollisionChecker& collision) override {
+    centre_ = ctx.target().box().center();
     scorer_ = &scorer;
     collision_ = &collision;
   }
@@ -36,10 +40,12 @@ class HillClimb : public Optimizer {
     Key cur{0, 0, 0};
     double cur_score = scores[seed];
     known[cur] = cur_score;
+    // The start keeps the initial view's orientation either way: its score is the initial one's.
     auto viewAt = [&](const Key& k) {
+      if (k == Key{0, 0, 0}) return origin;
       View v = origin;
       v.position_m += step_ * Eigen::Vector3d(std::get<0>(k), std::get<1>(k), std::get<2>(k));
-      return v;
+      return aim_ ? lookAt(v.position_m, centre_) : v;
     };
     static const std::array<Key, 6> kMoves = {Key{1, 0, 0},  Key{-1, 0, 0}, Key{0, 1, 0},
                                               Key{0, -1, 0}, Key{0, 0, 1},  Key{0, 0, -1}};
@@ -93,6 +99,8 @@ class HillClimb : public Optimizer {
   double step_ = 0.1;
   int max_steps_ = 200;
   bool cache_ = true;
+  bool aim_ = false;
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vantage::optimizer

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "test_support.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/optimizer.hpp"
@@ -61,4 +63,24 @@ TEST(ExhaustiveGrid, RejectedViewsAreNotScored) {
   EXPECT_EQ(rejected, 9u);
   EXPECT_EQ(peak.calls, 18u);
   EXPECT_EQ(r.evaluations, 18u);
+}
+
+// orientation: target turns every grid view to the target box's centre, (0, 0, 1) here.
+TEST(ExhaustiveGrid, TargetOrientationTurnsEveryGridViewToTheTargetCentre) {
+  WorldModel map;
+  const PlanningContext ctx = test::makeContext(map);
+  Peak peak;
+  HalfSpace below;
+  auto opt = test::makeOptimizer(ctx, "exhaustive_grid", peak, below, "{n: 2, step_m: 0.1, orientation: target}");
+  const auto r = opt->optimize({View({1, 0, 1}, 0.5, 0.1)}, {0});
+  ASSERT_EQ(r.evaluated.size(), 8u);  // offsets {-0.1, 0} per axis
+  test::expectEveryViewFaces(r.evaluated, Eigen::Vector3d(0, 0, 1));
+  // By hand at (0.9, -0.1, 0.9): the centre lies at (-0.9, 0.1, 0.1) from it, so yaw = pi - atan(1/9)
+  // and the camera looks up by atan(0.1 / sqrt(0.82)).
+  const auto at = std::find_if(r.evaluated.begin(), r.evaluated.end(), [](const EvaluatedView& e) {
+    return e.view.position_m.isApprox(Eigen::Vector3d(0.9, -0.1, 0.9), 1e-12);
+  });
+  ASSERT_NE(at, r.evaluated.end());
+  EXPECT_NEAR(at->view.yaw_rad, 3.0309354324, 1e-9);
+  EXPECT_NEAR(at->view.tilt_rad, -0.1099858738, 1e-9);
 }

@@ -92,3 +92,25 @@ TEST(HillClimb, SkipsCollidingNeighbours) {
   EXPECT_TRUE(rejected);
   for (const auto& [pos, n] : field.calls) EXPECT_NE(std::get<0>(pos), 20) << "a blocked view was scored";
 }
+
+// orientation: target turns every neighbour to the target box's centre, (0, 0, 1); the start
+// keeps its initial view's orientation (its score is the initial view's).
+TEST(HillClimb, TargetOrientationTurnsEveryNeighbourToTheTargetCentre) {
+  WorldModel map;
+  const PlanningContext ctx = test::makeContext(map);
+  FieldScorer field;
+  BoxObstacle free;
+  auto opt = test::makeOptimizer(ctx, "hill_climb", field, free, "{orientation: target}");
+  const std::vector<View> initial = {View({0.6, 0.5, 1.0}, 1.0, 0.2)};
+  std::vector<double> scores = {0};
+  field.scoreBatch(initial, scores);
+  const OptimizerResult r = opt->optimize(initial, scores);
+  // The field does not depend on the orientation: the same climb to (0.3, -0.2, 1.4).
+  EXPECT_TRUE(r.best.position_m.isApprox(Eigen::Vector3d(0.3, -0.2, 1.4), 1e-9));
+  ASSERT_GT(r.evaluated.size(), 6u);
+  test::expectEveryViewFaces(r.evaluated, Eigen::Vector3d(0, 0, 1));
+  // By hand: from (0.3, -0.2, 1.4) the centre lies at (-0.3, 0.2, -0.4), so the camera looks down by
+  // atan(0.4 / sqrt(0.13)).
+  EXPECT_NEAR(r.best.yaw_rad, std::atan2(0.2, -0.3), 1e-12);
+  EXPECT_NEAR(r.best.tilt_rad, 0.8372150032, 1e-9);
+}
