@@ -222,6 +222,14 @@ int main(int argc, char** argv) {
   run->add_flag("--overwrite", overwrite, "clear the run directory first when it holds a previous run");
   run->add_option("--set", sets, "override a config value, e.g. --set scorer.sigma=0.2 (repeatable)");
   run->add_option("--seed", seed, "override the config's seed");
+  std::vector<std::string> variant_dirs, variant_sets;
+  std::vector<std::vector<std::string>> variants;  // per --variant, its --variant-set overrides
+  auto* variant_opt = run->add_option("--variant", variant_dirs,
+                                      "one more run into DIR on the same flight, modelled with the --variant-set "
+                                      "overrides that follow it (repeatable; with no --out, only the variants)");
+  auto* variant_set_opt = run->add_option("--variant-set", variant_sets,
+                                          "a modeler override of the --variant before it, e.g. --variant-set "
+                                          "modeler.environment_anchor=false (repeatable)");
   ServeOptions serve_opt;
   bool run_view = false;
   auto* run_view_flag = run->add_flag(
@@ -355,6 +363,20 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    // Each --variant-set belongs to the --variant before it (CLI11 keeps the order it parsed).
+    std::size_t next_set = 0;
+    for (const CLI::Option* o : run->parse_order()) {
+      if (o == variant_opt) variants.emplace_back();
+      if (o != variant_set_opt) continue;
+      const std::string& text = variant_sets.at(next_set++);
+      if (variants.empty()) throw CLI::ValidationError("--variant-set", "'" + text + "' comes before any --variant");
+      const std::string key = text.substr(0, text.find('='));
+      if (key != "modeler" && key.rfind("modeler.", 0) != 0)
+        throw CLI::ValidationError("--variant-set", "'" + text +
+                                                        "': a variant shares the flight, so it may change only the "
+                                                        "modeller (modeler or modeler.<key>)");
+      variants.back().push_back(text);
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -546,25 +568,34 @@ int main(int argc, char** argv) {
       std::cout << config_path << ": valid (" << cfg.name << ", seed " << cfg.seed << ")\n";
       return 0;
     }
-    if (out_dir.empty()) out_dir = "results/" + cfg.name;
+    if (out_dir.empty() && variants.empty()) out_dir = "results/" + cfg.name;
+    std::vector<MissionConfig> configs;
+    std::vector<std::string> dirs;
+    if (!out_dir.empty()) configs.push_back(cfg), dirs.push_back(out_dir);
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      std::vector<Override> overrides = overridesOf(sets, seed);
+      for (const auto& v : variants[k]) overrides.push_back(parseOverride(v));
+      configs.push_back(loadConfig(config_path, registry, overrides));
+      dirs.push_back(variant_dirs[k]);
+    }
     RunOptions opt;
-    opt.out_dir = out_dir;
     opt.overwrite = overwrite;
     opt.stop = &g_stop;
     std::unique_ptr<PageServer> server;
     std::unique_ptr<LiveRunData> live;
     if (run_view) {
       server = std::make_unique<PageServer>(serve_opt);
-      live = std::make_unique<LiveRunData>(cfg);
+      live = std::make_unique<LiveRunData>(configs.front());
       opt.on_progress = [&](const MissionProgress& p) { server->publish(live->update(p), p.done); };
       std::cout << "live view at " << server->url() << " (open it in a browser)" << std::endl;
     }
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
-    const MissionSummary s = runMission(cfg, registry, opt);
-    const int rc = printMission(cfg, s, out_dir);
+    const std::vector<MissionSummary> runs = runMissions(configs, dirs, registry, opt);
+    int rc = 0;
+    for (std::size_t k = 0; k < runs.size(); ++k) rc = std::max(rc, printMission(configs[k], runs[k], dirs[k]));
     if (server && rc == 0) {
-      std::cout << "  page                 : " << writeView(out_dir, registry) << "\nthe live page stays at "
+      std::cout << "  page                 : " << writeView(dirs.front(), registry) << "\nthe live page stays at "
                 << server->url() << " until Ctrl-C" << std::endl;
       waitForStop();
     }

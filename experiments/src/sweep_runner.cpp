@@ -100,6 +100,9 @@ pid_t spawnChild(const std::string& exe, std::vector<std::string> args, const st
   return pid;
 }
 
+// The keys a run's modeller alone reads: runs that differ only in these share a flight.
+bool isModelerKey(const std::string& key) { return key == "modeler" || key.rfind("modeler.", 0) == 0; }
+
 bool interruptedExit(int status) {
   return WIFSIGNALED(status) || (WIFEXITED(status) && (WEXITSTATUS(status) == 130 || WEXITSTATUS(status) == 143));
 }
@@ -146,14 +149,36 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
                       "): the sweep file, its base config or Vantage changed since. Use a new --out, or add "
                       "--rerun-changed to run them again");
   }
+  // Runs that differ only in their modeller (modeler.* keys) fly once: one child flies for the
+  // group and models the flight with each run's modeller (`vantage run --variant`), the same
+  // numbers as a child each.
+  struct Group {
+    std::vector<const SweepRun*> runs;
+    std::vector<Override> flight;  // the overrides they share: all but the modeller's
+  };
+  std::vector<Group> groups;
+  {
+    std::map<std::string, std::size_t> by_flight;
+    for (const SweepRun* run : todo) {
+      Group g;
+      std::string key;
+      for (const Override& o : run->overrides)
+        if (!isModelerKey(o.key)) g.flight.push_back(o), key += o.key + "=" + o.value + "\n";
+      const auto [it, fresh] = by_flight.emplace(key, groups.size());
+      if (fresh) groups.push_back(std::move(g));
+      groups[it->second].runs.push_back(run);
+    }
+  }
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
   const std::string exe = opt.program.empty() ? boost::dll::program_location().string() : opt.program;
   struct Running {
-    const SweepRun* run;
+    const Group* group;
+    std::string output;  // the child's stdout and stderr
     std::chrono::steady_clock::time_point start;
   };
   std::map<pid_t, Running> running;
+  std::size_t running_runs = 0;
   std::size_t next = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -168,7 +193,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
     const std::size_t left = todo.size() - finished;
     const double eta = finished ? elapsed() / double(finished) * double(left) : 0.0;
     std::fprintf(stderr, "\r[sweep %s] %zu/%zu done, %zu failed, %zu left (%zu running), %s elapsed, ~%s left%s",
-                 plan.name.c_str(), finished + out.skipped, out.total, out.failed, left, running.size(),
+                 plan.name.c_str(), finished + out.skipped, out.total, out.failed, left, running_runs,
                  clock(elapsed()).c_str(), clock(eta).c_str(), final ? "\n" : "   ");
     std::fflush(stderr);
   };
@@ -182,44 +207,68 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   auto finish = [&](pid_t pid, int status) {
     auto it = running.find(pid);
     if (it == running.end()) return;
-    const SweepRun& run = *it->second.run;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
+    const Running child = it->second;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - child.start).count();
     running.erase(it);
-    const std::string dir = opt.out_dir + "/runs/" + run.id;
+    running_runs -= child.group->runs.size();
     // Interrupted (by us, or by a signal to the child): not a result; the next sweep reruns it.
     if (interruptedExit(status)) return;
-    std::string summary_text, error;
-    {
-      std::ifstream js(dir + "/summary.json");
-      std::stringstream ss;
-      if (js) ss << js.rdbuf();
-      summary_text = ss.str();
+    const bool shared = child.group->runs.size() > 1;
+    for (const SweepRun* r : child.group->runs) {
+      const SweepRun& run = *r;
+      const std::string dir = opt.out_dir + "/runs/" + run.id;
+      std::string summary_text, error;
+      {
+        std::ifstream js(dir + "/summary.json");
+        std::stringstream ss;
+        if (js) ss << js.rdbuf();
+        summary_text = ss.str();
+      }
+      bool process_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      // A child of several runs fails when one of them does; each run's summary says which.
+      if (shared && WIFEXITED(status) && !summary_text.empty()) process_ok = true;
+      if (!process_ok) error = lastLine(child.output);
+      const bool ok = db.record(plan, run, summary_text, process_ok, error, wall, &error) == "success";
+      ok ? ++out.succeeded : ++out.failed;
+      if (!tty && !opt.quiet)
+        std::fprintf(stderr, "[sweep %s] %s %s in %.1f s%s (%zu/%zu, %s elapsed)%s%s\n", plan.name.c_str(),
+                     run.id.c_str(), ok ? "done" : "FAILED", wall,
+                     shared ? (", one flight for " + std::to_string(child.group->runs.size()) + " runs").c_str() : "",
+                     out.succeeded + out.failed + out.skipped, out.total, clock(elapsed()).c_str(), ok ? "" : ": ",
+                     ok ? "" : error.c_str());
     }
-    const bool process_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!process_ok) error = lastLine(dir + ".out");
-    const bool ok = db.record(plan, run, summary_text, process_ok, error, wall, &error) == "success";
-    ok ? ++out.succeeded : ++out.failed;
-    if (!tty && !opt.quiet)
-      std::fprintf(stderr, "[sweep %s] %s %s in %.1f s (%zu/%zu, %s elapsed)%s%s\n", plan.name.c_str(), run.id.c_str(),
-                   ok ? "done" : "FAILED", wall, out.succeeded + out.failed + out.skipped, out.total,
-                   clock(elapsed()).c_str(), ok ? "" : ": ", ok ? "" : error.c_str());
     progress(false);
   };
-  while ((next < todo.size() && !g_stop) || !running.empty()) {
-    while (!g_stop && next < todo.size() && int(running.size()) < jobs) {
-      // The last runs to start get the cores the others no longer need: a sweep of five runs on
-      // two cores gives its fifth both (a run's results do not depend on its thread count).
-      const int threads = std::max(threads_per_run, hardwareThreads() / int(todo.size() - next));
-      const SweepRun& run = *todo[next++];
-      // The run folder belongs to the sweep: a previous attempt's files go before a new one.
-      const std::string dir = opt.out_dir + "/runs/" + run.id;
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      if (ec) throw IoError("cannot clear '" + dir + "': " + ec.message());
+  while ((next < groups.size() && !g_stop) || !running.empty()) {
+    while (!g_stop && next < groups.size() && int(running.size()) < jobs) {
+      // The last children to start get the cores the others no longer need: a sweep of five runs
+      // on two cores gives its fifth both (a run's results do not depend on its thread count).
+      const int threads = std::max(threads_per_run, hardwareThreads() / int(groups.size() - next));
+      const Group& group = groups[next++];
+      // The run folders belong to the sweep: a previous attempt's files go before a new one.
+      for (const SweepRun* run : group.runs) {
+        const std::string dir = opt.out_dir + "/runs/" + run->id;
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        if (ec) throw IoError("cannot clear '" + dir + "': " + ec.message());
+      }
+      const std::string first = opt.out_dir + "/runs/" + group.runs.front()->id;
       std::vector<std::string> args = {
-          exe, "--log-level", "warn", "run", plan.base, "--out", dir, "--set", "threads=" + std::to_string(threads)};
-      for (const auto& o : run.overrides) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
-      running[spawnChild(exe, args, dir + ".out")] = {&run, std::chrono::steady_clock::now()};
+          exe, "--log-level", "warn", "run", plan.base, "--set", "threads=" + std::to_string(threads)};
+      if (group.runs.size() == 1) {
+        args.insert(args.begin() + 5, {"--out", first});
+        for (const auto& o : group.runs.front()->overrides)
+          args.push_back("--set"), args.push_back(o.key + "=" + o.value);
+      } else {
+        for (const auto& o : group.flight) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
+        for (const SweepRun* run : group.runs) {
+          args.push_back("--variant"), args.push_back(opt.out_dir + "/runs/" + run->id);
+          for (const auto& o : run->overrides)
+            if (isModelerKey(o.key)) args.push_back("--variant-set"), args.push_back(o.key + "=" + o.value);
+        }
+      }
+      running[spawnChild(exe, args, first + ".out")] = {&group, first + ".out", std::chrono::steady_clock::now()};
+      running_runs += group.runs.size();
     }
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);

@@ -223,3 +223,26 @@ TEST(Cli, ReusingARunFolderIsRefusedOrClearedNeverMixed) {
   EXPECT_NE(refused.out.find("clears only a Vantage run folder"), std::string::npos) << refused.out;
   EXPECT_TRUE(std::filesystem::exists(other + "/thesis.tex"));
 }
+
+// --variant DIR adds a run on the same flight; its --variant-set may change only the modeller.
+TEST(Cli, VariantsChangeOnlyTheModeller) {
+  const std::string config = vantage::test::sourcePath("configs/thesis.yaml");
+  const std::string dir = vantage::test::tempDir("cli_variants");
+  const Result early = cli("run " + config + " --variant-set modeler.method=none --variant " + dir + "/a");
+  EXPECT_EQ(early.code, 64) << early.out;
+  EXPECT_NE(early.out.find("'modeler.method=none' comes before any --variant"), std::string::npos) << early.out;
+  const Result other = cli("run " + config + " --variant " + dir + "/a --variant-set scorer.sigma=0.2");
+  EXPECT_EQ(other.code, 64) << other.out;
+  EXPECT_NE(other.out.find("may change only the modeller"), std::string::npos) << other.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/a")) << "refused before anything is written";
+  const Result bad = cli("run " + config + " --variant " + dir + "/a --variant-set modeler.method=nope");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("modeler.method"), std::string::npos) << bad.out;
+  const Result ok =
+      cli("--log-level warn run " + config + " --set termination.max_views=1 --set output.save_clouds=false" +
+          " --set modeler.mesh=none --variant " + dir + "/gicp --variant " + dir +
+          "/none --variant-set modeler.method=none");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("results in           : " + dir + "/gicp"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("results in           : " + dir + "/none"), std::string::npos) << ok.out;
+}

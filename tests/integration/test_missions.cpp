@@ -361,3 +361,71 @@ TEST(Missions, SameNumbersAtAnyThreadCountAndInTwoProcesses) {
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(numbers(two), numbers(proc));
 }
+
+namespace {
+std::string bytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+// Runs that differ only in their modeller share one flight (a modeller ablation flies once), and
+// each folder holds the run a mission of its own writes: the same numbers, the same model file.
+TEST(Missions, RunsThatDifferOnlyInTheModellerShareOneFlightWithTheSameNumbers) {
+  const std::vector<Override> flight = {
+      {"termination.max_views", "2"}, {"output.save_clouds", "false"}, {"modeler.use_help_clouds", "false"}};
+  const std::vector<std::vector<Override>> modellers = {
+      {}, {{"modeler.method", "none"}, {"modeler.mesh", "none"}}, {{"modeler.registration", "sequential"}}};
+  std::vector<MissionConfig> configs;
+  std::vector<std::string> alone, shared;
+  for (std::size_t k = 0; k < modellers.size(); ++k) {
+    auto o = flight;
+    o.insert(o.end(), modellers[k].begin(), modellers[k].end());
+    configs.push_back(loadConfig(test::sourcePath("configs/thesis.yaml"), test::registry(), o));
+    alone.push_back(test::tempDir("variant_alone_" + std::to_string(k)));
+    shared.push_back(test::tempDir("variant_shared_" + std::to_string(k)));
+    RunOptions opt;
+    opt.out_dir = alone.back();
+    runMission(configs.back(), test::registry(), opt);
+  }
+  const std::vector<MissionSummary> s = runMissions(configs, shared, test::registry(), RunOptions{});
+  ASSERT_EQ(s.size(), 3u);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    EXPECT_EQ(numbers(alone[k]), numbers(shared[k])) << "run " << k;
+    EXPECT_EQ(bytes(alone[k] + "/model.ply"), bytes(shared[k] + "/model.ply")) << "run " << k;
+    EXPECT_EQ(bytes(alone[k] + "/config.resolved.yaml"), bytes(shared[k] + "/config.resolved.yaml")) << "run " << k;
+    ASSERT_TRUE(s[k].model_chamfer_m && s[k].refined_error_m && s[k].prior_error_m);
+  }
+  // Three different models of one flight: method none keeps every prior, and only the first
+  // builds a mesh.
+  EXPECT_EQ(*s[1].refined_error_m, *s[1].prior_error_m);
+  EXPECT_NE(*s[0].refined_error_m, *s[0].prior_error_m);
+  EXPECT_NE(*s[0].model_chamfer_m, *s[2].model_chamfer_m);
+  EXPECT_TRUE(fs::exists(shared[0] + "/model_mesh.ply"));
+  EXPECT_FALSE(fs::exists(shared[1] + "/model_mesh.ply"));
+  // Each folder's log is its own run's: the flight's lines, then only its own modeller's.
+  const std::string log0 = bytes(shared[0] + "/log.txt"), log1 = bytes(shared[1] + "/log.txt");
+  EXPECT_NE(log0.find("view 1:"), std::string::npos);
+  EXPECT_NE(log1.find("view 1:"), std::string::npos);
+  EXPECT_NE(log0.find("pose_icp: marching cubes"), std::string::npos);
+  EXPECT_EQ(log1.find("pose_icp: marching cubes"), std::string::npos) << "run 1 builds no mesh";
+}
+
+TEST(Missions, RunsThatShareAFlightMustDifferOnlyInTheModeller) {
+  const std::vector<Override> o = {{"termination.max_views", "1"}};
+  auto other = o;
+  other.push_back({"scorer.sigma", "0.2"});
+  const std::vector<MissionConfig> configs = {
+      loadConfig(test::sourcePath("configs/thesis.yaml"), test::registry(), o),
+      loadConfig(test::sourcePath("configs/thesis.yaml"), test::registry(), other)};
+  const std::string a = test::tempDir("variant_bad_a"), b = test::tempDir("variant_bad_b");
+  try {
+    runMissions(configs, {a, b}, test::registry(), RunOptions{});
+    FAIL() << "configs with different scorers shared a flight";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("differs in 'scorer'"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(a + "/summary.json")) << "refused before anything is written";
+  EXPECT_THROW(runMissions({configs[0], configs[0]}, {a, a}, test::registry(), RunOptions{}), ConfigError)
+      << "two runs into one folder";
+}

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
@@ -362,4 +363,45 @@ TEST(Report, ADatabaseOfAnotherVersionIsRefusedNotReadAsZeros) {
   EXPECT_NE(out.find("not a sweep database of this Vantage version"), std::string::npos) << out;
   EXPECT_NE(out.find("views_fscore_5mm"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/report/summary.md"));
+}
+
+// A modeller ablation flies once per seed: the two runs of a seed share one child and one
+// flight, and each records the numbers its config gives when run alone.
+TEST(Sweep, RunsThatDifferOnlyInTheModellerFlyOnce) {
+  const std::string dir = test::tempDir("sweep_modellers");
+  std::string out;
+  ASSERT_EQ(cli("sweep " + data("modeller_sweep.yaml") + " --out " + dir + " --jobs 2", &out), 0) << out;
+  std::size_t shared = 0;
+  for (std::size_t at = 0; (at = out.find("one flight for 2 runs", at)) != std::string::npos; ++at) ++shared;
+  EXPECT_EQ(shared, 4u) << out;
+  std::size_t children = 0;
+  for (const auto& f : fs::directory_iterator(dir + "/runs")) children += f.path().extension() == ".out";
+  EXPECT_EQ(children, 2u) << "one child per flight";
+  const auto rows =
+      query(dir + "/results.sqlite", "SELECT run_id, status, ax_modeler_method FROM runs ORDER BY run_id");
+  ASSERT_EQ(rows.size(), 4u);
+  const auto summary = [](const std::string& run) {
+    std::ifstream js(run + "/summary.json");
+    return nlohmann::json::parse(js);
+  };
+  for (const auto& r : rows) {
+    EXPECT_EQ(r[1], "success") << r[0];
+    const auto j = summary(dir + "/runs/" + r[0]);
+    if (r[2] == "none") {
+      EXPECT_EQ(j["pose_error"]["refined_m"], j["pose_error"]["prior_m"]) << "none keeps the prior";
+    }
+    // The run alone, from the config its folder records: the same numbers.
+    const std::string alone = dir + "/alone_" + r[0];
+    ASSERT_EQ(cli("--log-level warn run " + dir + "/runs/" + r[0] + "/config.resolved.yaml --out " + alone, &out), 0)
+        << out;
+    const auto a = summary(alone);
+    for (const char* key : {"model", "pose_error", "registration", "views", "iterations"}) {
+      auto x = j[key], y = a[key];
+      if (x.is_array())  // the iterations' timings apart
+        for (auto* it : {&x, &y})
+          for (auto& row : *it)
+            for (const char* t : {"t_score_s", "t_optimize_s", "t_plan_s", "t_execute_s", "t_map_s"}) row.erase(t);
+      EXPECT_EQ(x, y) << r[0] << " " << key;
+    }
+  }
 }

@@ -175,4 +175,15 @@ std::unique_ptr<WorldModel> startMap(const MissionConfig& config);
 /// errors are recorded (status "failed", reason, summary.json) and then rethrown.
 MissionSummary runMission(const MissionConfig& config, const PluginRegistry& registry, const RunOptions& options);
 
+/// Runs whose configs differ only in their modeller (the `modeler` section) share one flight:
+/// configs[0]'s flight is flown once, then each config's modeller models it, and out_dirs[k] gets
+/// configs[k]'s whole run, as runMission would write it — the same numbers (a modeller ablation
+/// pays for the flight once). Each run's stage times and wall time count the flight as its own.
+/// `options.out_dir` is not read; `on_progress` follows configs[0]'s run. Throws ConfigError before
+/// flying when two configs differ outside `modeler`. A run whose modeller fails records its
+/// failure and the others go on; the first such error is rethrown at the end.
+std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& configs,
+                                        const std::vector<std::string>& out_dirs, const PluginRegistry& registry,
+                                        const RunOptions& options);
+
 }  // namespace vantage

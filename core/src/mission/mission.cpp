@@ -3,7 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <exception>
 #include <iterator>
+#include <stdexcept>
 
 #include "stages.hpp"
 #include "vantage/errors.hpp"
@@ -37,28 +39,56 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
-// Every log line of the run also goes to its log.txt (debug and above); the console keeps the
-// level the user chose.
+// Every log line of the run also goes to its log.txt (debug and above), in each folder of the runs
+// that share a flight; the console keeps the level the user chose.
 class RunLog {
  public:
-  explicit RunLog(const std::string& dir) : previous_(spdlog::default_logger()) {
-    if (dir.empty()) return;
-    auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(dir + "/log.txt", /*truncate=*/true);
-    file->set_level(spdlog::level::debug);
-    // The console keeps the level the user chose; the file gets debug and above.
+  explicit RunLog(const std::vector<std::string>& dirs) : previous_(spdlog::default_logger()) {
     std::vector<spdlog::sink_ptr> sinks = previous_->sinks();
-    for (auto& s : sinks) s->set_level(previous_->level());
-    sinks.push_back(file);
+    for (const auto& dir : dirs) {
+      files_.push_back(dir.empty() ? nullptr
+                                   : std::make_shared<spdlog::sinks::basic_file_sink_mt>(dir + "/log.txt", true));
+      if (files_.back()) sinks.push_back(files_.back());
+    }
+    if (sinks.size() == previous_->sinks().size()) return;  // no folder: nothing to add
+    // The console keeps the level the user chose; the files get debug and above.
+    for (auto& s : previous_->sinks()) s->set_level(previous_->level());
+    only(-1);
     auto logger = std::make_shared<spdlog::logger>("vantage", sinks.begin(), sinks.end());
     logger->set_level(spdlog::level::debug);
     logger->flush_on(spdlog::level::info);
     spdlog::set_default_logger(logger);
   }
   ~RunLog() { spdlog::set_default_logger(previous_); }
+  /// From now on only run k's file takes the lines (its own modelling); -1: every run's again.
+  void only(int k) {
+    for (std::size_t i = 0; i < files_.size(); ++i)
+      if (files_[i]) files_[i]->set_level(k < 0 || int(i) == k ? spdlog::level::debug : spdlog::level::off);
+  }
 
  private:
   std::shared_ptr<spdlog::logger> previous_;
+  std::vector<std::shared_ptr<spdlog::sinks::basic_file_sink_mt>> files_;
 };
+
+// The resolved config without its modeler section, and the first top-level key where two differ.
+std::string flightKey(const MissionConfig& cfg, std::string* section_out = nullptr, const YAML::Node* other = nullptr) {
+  YAML::Node n = YAML::Clone(cfg.resolved());
+  n.remove("modeler");
+  if (section_out && other)
+    for (const auto& kv : n) {
+      YAML::Emitter a, b;
+      a << kv.second;
+      b << (*other)[kv.first.as<std::string>()];
+      if (std::string(a.c_str()) != b.c_str()) {
+        *section_out = kv.first.as<std::string>();
+        break;
+      }
+    }
+  YAML::Emitter e;
+  e << n;
+  return e.c_str();
+}
 
 // Wall time per stage, in the order the stages first ran.
 struct StageClock {
@@ -100,23 +130,67 @@ std::unique_ptr<WorldModel> startMap(const MissionConfig& config) {
 }
 
 MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& registry, const RunOptions& opt) {
+  return runMissions({cfg}, {opt.out_dir}, registry, opt).front();
+}
+
+std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& configs,
+                                        const std::vector<std::string>& out_dirs, const PluginRegistry& registry,
+                                        const RunOptions& opt) {
   using namespace mission;
+  if (configs.empty() || out_dirs.size() != configs.size())
+    throw std::invalid_argument("runMissions: one folder per config, at least one config");
+  const MissionConfig& cfg = configs.front();
+  const std::size_t n = configs.size();
+  {
+    const std::string flown = flightKey(cfg);
+    for (std::size_t k = 1; k < n; ++k)
+      if (flightKey(configs[k]) != flown) {
+        std::string section;
+        const YAML::Node first = cfg.resolved();
+        flightKey(configs[k], &section, &first);
+        throw ConfigError("runs that share one flight may differ only in their modeler section; run " +
+                          std::to_string(k + 1) + " (" + (out_dirs[k].empty() ? "no folder" : out_dirs[k]) +
+                          ") differs in '" + section + "'");
+      }
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t j = 0; j < k; ++j)
+        if (!out_dirs[k].empty() && out_dirs[k] == out_dirs[j])
+          throw ConfigError("two runs would write the same folder '" + out_dirs[k] + "'");
+  }
   const auto t_start = Clock::now();
-  MissionSummary sum;
+  MissionSummary sum;  // the flight's; each run's summary starts from it
   sum.seed = cfg.seed;
   sum.mission = cfg.name;
   for (int r = 0; r < kRoleCount; ++r) sum.plugins.emplace_back(toString(static_cast<Role>(r)), cfg.roles[r].type);
-  const std::string& dir = opt.out_dir;
-  if (!dir.empty()) {
-    prepareRunDirectory(dir, opt.overwrite);
-    writeResolvedConfig(dir, cfg);
-  }
-  RunLog run_log(dir);
+  for (std::size_t k = 0; k < n; ++k)
+    if (!out_dirs[k].empty()) prepareRunDirectory(out_dirs[k], opt.overwrite);
+  for (std::size_t k = 0; k < n; ++k)
+    if (!out_dirs[k].empty()) writeResolvedConfig(out_dirs[k], configs[k]);
+  RunLog run_log(out_dirs);
   StageClock stage{sum.stage_seconds};
   auto stopRequested = [&] { return opt.stop && opt.stop->load(); };
   std::vector<ViewRow> views;
   std::vector<Capture> captures;
   std::vector<std::optional<Pose>> truth;  // per capture, where the executor knew it
+  std::vector<MissionSummary> sums(n);
+  std::vector<char> recorded(n, 0);  // the run's outcome is in its summary (success or failure)
+  std::exception_ptr first_error;
+  const auto recordFailure = [&](std::size_t k, const MissionSummary& base, const std::string& what) {
+    MissionSummary& s = sums[k];
+    s = base;
+    s.plugins[static_cast<int>(Role::Modeler)].second = configs[k].role(Role::Modeler).type;
+    s.status = MissionStatus::Failed;
+    s.reason = what;
+    s.wall_time_s = seconds(t_start);
+    recorded[k] = 1;
+    if (out_dirs[k].empty()) return;
+    try {
+      writeIterations(out_dirs[k], s.iterations);
+      writeSummary(out_dirs[k], s);
+    } catch (const std::exception& e2) {
+      spdlog::error("could not record the failure: {}", e2.what());
+    }
+  };
   try {
     auto t = Clock::now();
     World world = buildWorld(cfg, buildScene(cfg));
@@ -126,10 +200,24 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
     ctx.setStopFlag(opt.stop);
     if (!world.environment.triangles.empty()) ctx.setEnvironment(&world.environment);
     Roles roles = createRoles(cfg, registry, ctx, world.scene.get());
+    // The other runs' modellers, configured before flying like every role: one that cannot be
+    // configured fails its own run only.
+    std::vector<std::shared_ptr<Modeler>> modelers{roles.modeler};
+    for (std::size_t k = 1; k < n; ++k) {
+      try {
+        modelers.push_back(createModeler(configs[k], registry, ctx));
+      } catch (const Error& e) {
+        spdlog::error("run {}: {}", k + 1, e.what());
+        recordFailure(k, sum, e.what());
+        modelers.push_back(nullptr);
+        if (!first_error) first_error = std::current_exception();
+      }
+    }
     sum.target_cells = map.countCells(world.target.box());
     stage.add("initialize", seconds(t));
-    spdlog::info("mission '{}': scene {}, {} initial views, target box {} cells, {} threads", cfg.name,
-                 world.scene ? world.scene->name : "none", ctx.initialViews().size(), sum.target_cells, ctx.threads());
+    spdlog::info("mission '{}': scene {}, {} initial views, target box {} cells, {} threads{}", cfg.name,
+                 world.scene ? world.scene->name : "none", ctx.initialViews().size(), sum.target_cells, ctx.threads(),
+                 n > 1 ? fmt::format(", one flight modelled by {} modellers", n) : std::string());
 
     std::optional<GroundTruthEvaluation> gt;
     if (!world.scene)
@@ -148,10 +236,10 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
 
     sum.unknown_cells_initial = map.countUnknown(world.target.box());
     if (gt) sum.object_interior_cells = gt->interiorCells();
-    auto progress = [&](const std::vector<Eigen::Vector3f>* model, bool done) {
-      if (opt.on_progress) opt.on_progress(MissionProgress{sum, views, captures, map, model, done});
+    auto progress = [&](const MissionSummary& s, const std::vector<Eigen::Vector3f>* model, bool done) {
+      if (opt.on_progress) opt.on_progress(MissionProgress{s, views, captures, map, model, done});
     };
-    progress(nullptr, false);
+    progress(sum, nullptr, false);
     sum.termination = Termination::MaxViews;
     for (int i = 0; i < cfg.termination.max_views; ++i) {
       if (stopRequested()) {
@@ -195,7 +283,7 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       captures.insert(captures.end(), std::make_move_iterator(ex.captures.begin()),
                       std::make_move_iterator(ex.captures.end()));
       sum.iterations.push_back(row);
-      progress(nullptr, false);
+      progress(sum, nullptr, false);
       if (step.stop != Termination::None) {
         sum.termination = step.stop;
         sum.reason = step.reason;
@@ -212,68 +300,82 @@ MissionSummary runMission(const MissionConfig& cfg, const PluginRegistry& regist
       sum.termination = Termination::Interrupted;
       sum.reason = "interrupted after view " + std::to_string(sum.iterations.size() - 1);
     }
+    const double flight_s = seconds(t_start);
 
-    // --- what was collected, then the model (skipped when interrupted) --------------------------
-    t = Clock::now();
-    if (!dir.empty()) {
-      if (cfg.output.save_map) map.saveBinary(dir + "/map_final.bt");
-      if (cfg.output.save_clouds) writeCaptures(dir, captures, truth);
-    }
-    stage.add("write", seconds(t));
-    ModelResult model;
-    if (!interrupted) {
-      t = Clock::now();
-      model = roles.modeler->build(captures, dir);
-      stage.add("model", seconds(t));
-      if (!model.mesh.triangles.empty()) {
-        sum.mesh_closed = isClosedSurface(model.mesh);
-        sum.mesh_triangles = model.mesh.triangles.size();
-      }
-      sum.registrations = registrationRecords(model, captures, truth);
-      meanPoseErrors(sum);
-    } else {
-      model.status = ModelStatus::Failed;
-      model.message = "not modelled: the mission was interrupted";
-    }
-
-    t = Clock::now();
-    if (gt) {
-      const bool built = model.status == ModelStatus::Success;
-      gt->finalMetrics(built ? &model.points_world : nullptr,
-                       built && !model.mesh.triangles.empty() ? &model.mesh : nullptr, sum);
-    }
-    stage.add("evaluate", seconds(t));
-    sum.status = interrupted ? MissionStatus::Interrupted : MissionStatus::Success;
-    if (sum.reason.empty()) sum.reason = "completed";
-    sum.wall_time_s = seconds(t_start);
-    if (!dir.empty()) {
-      writeIterations(dir, sum.iterations);
-      if (cfg.output.save_views) writeViews(dir, views);
-      writeSummary(dir, sum);
-    }
-    progress(model.status == ModelStatus::Success ? &model.points_world : nullptr, true);
-    spdlog::info(
-        "mission '{}' {}: unknown cells {} -> {}, F-score at 5 mm {}, {} main + {} help clouds, path {:.2f} m, "
-        "flight {:.0f} s, wall {:.1f} s",
-        cfg.name, toString(sum.status), sum.unknown_cells_initial, sum.unknown_cells_final,
-        sum.views_5mm ? fmt::format("{:.1f}%", 100.0 * sum.views_5mm->fscore) : std::string("n/a"), sum.main_clouds,
-        sum.help_clouds, sum.path_length_m, sum.flight_time_s, sum.wall_time_s);
-    return sum;
-  } catch (const std::exception& e) {
-    sum.status = MissionStatus::Failed;
-    sum.reason = e.what();
-    sum.wall_time_s = seconds(t_start);
-    spdlog::error("{}", e.what());
-    if (!dir.empty()) {
+    // --- per run: what was collected, then its model (skipped when interrupted) ------------------
+    // Each run's stage times and wall time count the flight as its own (what a run alone takes).
+    for (std::size_t k = 0; k < n; ++k) {
+      if (recorded[k]) continue;
+      run_log.only(int(k));
       try {
-        writeIterations(dir, sum.iterations);
-        writeSummary(dir, sum);
-      } catch (const std::exception& e2) {
-        spdlog::error("could not record the failure: {}", e2.what());
+        const auto t_run = Clock::now();
+        const std::string& dir = out_dirs[k];
+        MissionSummary& s = sums[k];
+        s = sum;
+        s.plugins[static_cast<int>(Role::Modeler)].second = configs[k].role(Role::Modeler).type;
+        StageClock run_stage{s.stage_seconds};
+        t = Clock::now();
+        if (!dir.empty()) {
+          if (cfg.output.save_map) map.saveBinary(dir + "/map_final.bt");
+          if (cfg.output.save_clouds) writeCaptures(dir, captures, truth);
+        }
+        run_stage.add("write", seconds(t));
+        ModelResult model;
+        if (!interrupted) {
+          t = Clock::now();
+          model = modelers[k]->build(captures, dir);
+          run_stage.add("model", seconds(t));
+          if (!model.mesh.triangles.empty()) {
+            s.mesh_closed = isClosedSurface(model.mesh);
+            s.mesh_triangles = model.mesh.triangles.size();
+          }
+          s.registrations = registrationRecords(model, captures, truth);
+          meanPoseErrors(s);
+        } else {
+          model.status = ModelStatus::Failed;
+          model.message = "not modelled: the mission was interrupted";
+        }
+
+        t = Clock::now();
+        if (gt) {
+          const bool built = model.status == ModelStatus::Success;
+          gt->finalMetrics(built ? &model.points_world : nullptr,
+                           built && !model.mesh.triangles.empty() ? &model.mesh : nullptr, s);
+        }
+        run_stage.add("evaluate", seconds(t));
+        s.status = interrupted ? MissionStatus::Interrupted : MissionStatus::Success;
+        if (s.reason.empty()) s.reason = "completed";
+        s.wall_time_s = flight_s + seconds(t_run);
+        if (!dir.empty()) {
+          writeIterations(dir, s.iterations);
+          if (cfg.output.save_views) writeViews(dir, views);
+          writeSummary(dir, s);
+        }
+        recorded[k] = 1;
+        if (k == 0) progress(s, model.status == ModelStatus::Success ? &model.points_world : nullptr, true);
+        spdlog::info(
+            "mission '{}' {}: unknown cells {} -> {}, F-score at 5 mm {}, {} main + {} help clouds, path {:.2f} m, "
+            "flight {:.0f} s, wall {:.1f} s",
+            cfg.name, toString(s.status), s.unknown_cells_initial, s.unknown_cells_final,
+            s.views_5mm ? fmt::format("{:.1f}%", 100.0 * s.views_5mm->fscore) : std::string("n/a"), s.main_clouds,
+            s.help_clouds, s.path_length_m, s.flight_time_s, s.wall_time_s);
+      } catch (const std::exception& e) {
+        spdlog::error("{}", e.what());
+        recordFailure(k, sum, e.what());
+        if (!first_error) first_error = std::current_exception();
       }
     }
+    run_log.only(-1);
+  } catch (const std::exception& e) {
+    // The flight failed: every run records it.
+    run_log.only(-1);
+    spdlog::error("{}", e.what());
+    for (std::size_t k = 0; k < n; ++k)
+      if (!recorded[k]) recordFailure(k, sum, e.what());
     throw;
   }
+  if (first_error) std::rethrow_exception(first_error);
+  return sums;
 }
 
 }  // namespace vantage

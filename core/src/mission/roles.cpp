@@ -20,6 +20,10 @@ std::vector<View> initialViews(Initializer& initializer) {
 }
 }  // namespace
 
+std::shared_ptr<Modeler> createModeler(const MissionConfig& cfg, const PluginRegistry& registry, PlanningContext& ctx) {
+  return PluginFactory(registry, ctx).modeler(cfg.role(Role::Modeler));
+}
+
 Roles createRoles(const MissionConfig& cfg, const PluginRegistry& registry, PlanningContext& ctx,
                   const sim::Scene* ground_truth) {
   Roles r;
@@ -49,7 +53,7 @@ Roles createRoles(const MissionConfig& cfg, const PluginRegistry& registry, Plan
         r.planner = make.pathPlanner(c, *r.collision);
         break;
       case Role::Modeler:
-        r.modeler = make.modeler(c);
+        r.modeler = createModeler(cfg, registry, ctx);
         break;
     }
   }

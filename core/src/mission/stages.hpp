@@ -45,6 +45,9 @@ struct Roles {
 };
 Roles createRoles(const MissionConfig& config, const PluginRegistry& registry, PlanningContext& context,
                   const sim::Scene* ground_truth);
+/// The config's modeller alone (createRoles makes it too): for the variants that model one flight.
+std::shared_ptr<Modeler> createModeler(const MissionConfig& config, const PluginRegistry& registry,
+                                       PlanningContext& context);
 
 /// A view evaluated in a step (a row of views.csv).
 /// What one step did.

@@ -642,6 +642,24 @@ cases:
   expect: ["vantage: error:", "loud"]
   means: an unknown log level
   fix: trace, debug, info, warn, error or off
+- name: usage_variant_set_before_variant
+  args: run {src}/configs/thesis.yaml --variant-set modeler.method=none --variant {dir}/a
+  exit: 64
+  expect: ["vantage: error:", "'modeler.method=none' comes before any --variant"]
+  means: a --variant-set overrides the --variant before it, and there is none
+  fix: --variant DIR first, then its --variant-set overrides
+- name: usage_variant_set_outside_the_modeller
+  args: run {src}/configs/thesis.yaml --variant {dir}/a --variant-set scorer.sigma=0.2
+  exit: 64
+  expect: ["vantage: error:", "may change only the modeller"]
+  means: a variant models the same flight, so only modeler keys may differ
+  fix: a separate run (or a sweep) for another scorer, planner or scene
+- name: variant_into_the_same_folder
+  args: run {src}/configs/thesis.yaml --out {dir}/a --variant {dir}/a
+  exit: 2
+  expect: ["two runs would write the same folder"]
+  means: the variant and the run (or two variants) name one folder
+  fix: a folder for each run
 - name: usage_bad_jobs
   args: sweep {dir}/s.yaml --out {dir}/o --jobs -1
   exit: 64
