@@ -614,6 +614,10 @@ class PoseIcp : public Modeler {
       // point of every capture.
       const Eigen::Matrix4f T = c.T_world_camera_estimated.matrix().cast<float>();
       Cloud::Ptr cloud(new Cloud), anchor(new Cloud);
+      // Room for every point: growing by doubling copied each cloud about twice (untouched room
+      // costs no memory pages).
+      cloud->reserve(c.points_camera.size());
+      if (anchored) anchor->reserve(c.points_camera.size());
       for (const auto& p : c.points_camera) {
         const Eigen::Vector4f q = T * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
         const pcl::PointXYZ w(q.x(), q.y(), q.z());
