@@ -141,7 +141,7 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
     throw std::invalid_argument("runMissions: one folder per config, at least one config");
   const MissionConfig& cfg = configs.front();
   const std::size_t n = configs.size();
-  {
+  if (n > 1) {
     const std::string flown = flightKey(cfg);
     for (std::size_t k = 1; k < n; ++k)
       if (flightKey(configs[k]) != flown) {
