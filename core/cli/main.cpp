@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
   sweep->add_flag("--slurm", slurm, "write a SLURM job array (one task per shard) and submit it with sbatch");
   sweep->add_flag("--slurm-dry-run", slurm_dry, "write the SLURM batch script without submitting it");
   sweep->add_flag("--slurm-wait", slurm_wait, "with --slurm: wait for the job array to finish (sbatch --wait)");
-  sweep->add_option("--slurm-shards", slurm_shards, "array tasks (default: min(runs, 64))")
+  sweep->add_option("--slurm-shards", slurm_shards, "array tasks (default: min(flights, 64); docs/ablation.md)")
       ->check(CLI::Range(1, 100000));
 
   std::string report_dir;
@@ -453,13 +453,19 @@ int main(int argc, char** argv) {
     if (*sweep) {
       if (!shard_text.empty()) parseShard(shard_text, sweep_opt);
       const SweepPlan plan = loadSweep(sweep_file, registry);
+      std::vector<const SweepRun*> runs;
+      for (const auto& r : plan.runs) runs.push_back(&r);
+      const std::size_t flights = flightsOf(runs).size();
       if (list_runs) {
         for (const auto& r : plan.runs) std::cout << r.id << "\n";
-        std::cout << plan.runs.size() << " runs, all valid\n";
+        std::cout << plan.runs.size() << " runs, all valid";
+        if (flights < runs.size())
+          std::cout << "; " << flights << " flights (runs that differ only in their modeller share one)";
+        std::cout << "\n";
         return 0;
       }
       if (slurm || slurm_dry) {
-        const int shards = slurm_shards > 0 ? slurm_shards : int(std::min<std::size_t>(plan.runs.size(), 64));
+        const int shards = slurm_shards > 0 ? slurm_shards : int(std::min<std::size_t>(flights, 64));
         const std::string script = writeSlurmScript(plan, sweep_opt.out_dir, shards, std::max(1, sweep_opt.jobs));
         std::cout << "SLURM batch script: " << script << " (" << plan.runs.size() << " runs, " << shards << " tasks)\n";
         if (slurm_dry) return 0;

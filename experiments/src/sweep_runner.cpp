@@ -109,6 +109,21 @@ bool interruptedExit(int status) {
 
 }  // namespace
 
+std::vector<SweepFlight> flightsOf(const std::vector<const SweepRun*>& runs) {
+  std::vector<SweepFlight> flights;
+  std::map<std::string, std::size_t> by_flight;
+  for (const SweepRun* run : runs) {
+    SweepFlight f;
+    std::string key;
+    for (const Override& o : run->overrides)
+      if (!isModelerKey(o.key)) f.flight.push_back(o), key += o.key + "=" + o.value + "\n";
+    const auto [it, fresh] = by_flight.emplace(key, flights.size());
+    if (fresh) flights.push_back(std::move(f));
+    flights[it->second].runs.push_back(run);
+  }
+  return flights;
+}
+
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   SweepOutcome out;
   ensureDirectory(opt.out_dir);
@@ -123,10 +138,21 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   const SweepLock lock(db_path);
   SweepDatabase db(db_path, plan);
   const std::map<std::string, std::string> done = db.finishedRuns(opt.retry_failed);
+  // A shard takes whole flights (every shards-th), so that the runs of one still share it; where
+  // every run is its own flight, every shards-th run.
+  std::vector<char> mine(plan.runs.size(), 0);
+  {
+    std::vector<const SweepRun*> all;
+    for (const SweepRun& run : plan.runs) all.push_back(&run);
+    const std::vector<SweepFlight> flights = flightsOf(all);
+    for (std::size_t f = 0; f < flights.size(); ++f)
+      if (int(f % std::size_t(opt.shards)) == opt.shard)
+        for (const SweepRun* run : flights[f].runs) mine[std::size_t(run - plan.runs.data())] = 1;
+  }
   std::vector<const SweepRun*> todo;
   std::vector<std::string> changed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    if (int(i % std::size_t(opt.shards)) != opt.shard) continue;
+    if (!mine[i]) continue;
     const SweepRun& run = plan.runs[i];
     ++out.total;
     auto it = done.find(run.id);
@@ -149,26 +175,10 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
                       "): the sweep file, its base config or Vantage changed since. Use a new --out, or add "
                       "--rerun-changed to run them again");
   }
-  // Runs that differ only in their modeller (modeler.* keys) fly once: one child flies for the
-  // group and models the flight with each run's modeller (`vantage run --variant`), the same
-  // numbers as a child each.
-  struct Group {
-    std::vector<const SweepRun*> runs;
-    std::vector<Override> flight;  // the overrides they share: all but the modeller's
-  };
-  std::vector<Group> groups;
-  {
-    std::map<std::string, std::size_t> by_flight;
-    for (const SweepRun* run : todo) {
-      Group g;
-      std::string key;
-      for (const Override& o : run->overrides)
-        if (!isModelerKey(o.key)) g.flight.push_back(o), key += o.key + "=" + o.value + "\n";
-      const auto [it, fresh] = by_flight.emplace(key, groups.size());
-      if (fresh) groups.push_back(std::move(g));
-      groups[it->second].runs.push_back(run);
-    }
-  }
+  // One child per flight: it flies once and models the flight with each of its runs' modellers
+  // (`vantage run --variant`), the same numbers as a child each.
+  using Group = SweepFlight;
+  const std::vector<Group> groups = flightsOf(todo);
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
   const std::string exe = opt.program.empty() ? boost::dll::program_location().string() : opt.program;

@@ -370,6 +370,8 @@ TEST(Report, ADatabaseOfAnotherVersionIsRefusedNotReadAsZeros) {
 TEST(Sweep, RunsThatDifferOnlyInTheModellerFlyOnce) {
   const std::string dir = test::tempDir("sweep_modellers");
   std::string out;
+  ASSERT_EQ(cli("sweep " + data("modeller_sweep.yaml") + " --out " + dir + " --validate", &out), 0) << out;
+  EXPECT_NE(out.find("4 runs, all valid; 2 flights"), std::string::npos) << out;
   ASSERT_EQ(cli("sweep " + data("modeller_sweep.yaml") + " --out " + dir + " --jobs 2", &out), 0) << out;
   std::size_t shared = 0;
   for (std::size_t at = 0; (at = out.find("one flight for 2 runs", at)) != std::string::npos; ++at) ++shared;
@@ -377,6 +379,13 @@ TEST(Sweep, RunsThatDifferOnlyInTheModellerFlyOnce) {
   std::size_t children = 0;
   for (const auto& f : fs::directory_iterator(dir + "/runs")) children += f.path().extension() == ".out";
   EXPECT_EQ(children, 2u) << "one child per flight";
+  // A shard takes whole flights: shard 0 of 3 holds both runs of seed 1 (every third run would be
+  // seed 1 gicp and seed 2 none).
+  const std::string half = test::tempDir("sweep_modellers_shard");
+  ASSERT_EQ(cli("sweep " + data("modeller_sweep.yaml") + " --out " + half + " --shard 0/3 --quiet", &out), 0) << out;
+  EXPECT_EQ(query(half + "/shards/shard-0-of-3.sqlite", "SELECT run_id FROM runs").size(), 2u);
+  EXPECT_EQ(query(half + "/shards/shard-0-of-3.sqlite", "SELECT DISTINCT seed FROM runs").size(), 1u)
+      << "the two runs of one flight";
   const auto rows =
       query(dir + "/results.sqlite", "SELECT run_id, status, ax_modeler_method FROM runs ORDER BY run_id");
   ASSERT_EQ(rows.size(), 4u);

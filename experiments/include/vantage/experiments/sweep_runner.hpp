@@ -1,6 +1,7 @@
 #pragma once
 // Runs a plan's missions as child `vantage run` processes, `jobs` at a time, into a database.
 #include <string>
+#include <vector>
 
 #include "vantage/experiments/sweep_plan.hpp"
 
@@ -9,7 +10,7 @@ namespace vantage::experiments {
 struct SweepOptions {
   std::string out_dir;
   int jobs = 0;               ///< concurrent missions; 0 = the cores
-  int shard = 0, shards = 1;  ///< run only runs with index % shards == shard
+  int shard = 0, shards = 1;  ///< run only the flights (flightsOf) with index % shards == shard
   bool retry_failed = false;
   bool rerun_changed = false;  ///< runs recorded with another config or version: run again (else refuse)
   bool quiet = false;          ///< no progress line
@@ -23,6 +24,15 @@ struct SweepOutcome {
   bool interrupted = false;
   std::string database;
 };
+
+/// Runs that differ only in their modeller (`modeler` or `modeler.*` overrides) fly one flight:
+/// `flight` holds the overrides they share (all but the modeller's), in the runs' order.
+struct SweepFlight {
+  std::vector<const SweepRun*> runs;
+  std::vector<Override> flight;
+};
+/// The runs' flights, in the order of each flight's first run.
+std::vector<SweepFlight> flightsOf(const std::vector<const SweepRun*>& runs);
 
 /// Runs the plan's runs that the database does not hold yet, each as a child `vantage run` in
 /// out_dir/runs/<id>/, and records each finished run in one transaction. SIGINT/SIGTERM stop it
