@@ -177,13 +177,12 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   }
   // One child per flight: it flies once and models the flight with each of its runs' modellers
   // (`vantage run --variant`), the same numbers as a child each.
-  using Group = SweepFlight;
-  const std::vector<Group> groups = flightsOf(todo);
+  const std::vector<SweepFlight> groups = flightsOf(todo);
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
   const std::string exe = opt.program.empty() ? boost::dll::program_location().string() : opt.program;
   struct Running {
-    const Group* group;
+    const SweepFlight* group;
     std::string output;  // the child's stdout and stderr
     std::chrono::steady_clock::time_point start;
   };
@@ -254,7 +253,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       // The last children to start get the cores the others no longer need: a sweep of five runs
       // on two cores gives its fifth both (a run's results do not depend on its thread count).
       const int threads = std::max(threads_per_run, hardwareThreads() / int(groups.size() - next));
-      const Group& group = groups[next++];
+      const SweepFlight& group = groups[next++];
       // The run folders belong to the sweep: a previous attempt's files go before a new one.
       for (const SweepRun* run : group.runs) {
         const std::string dir = opt.out_dir + "/runs/" + run->id;

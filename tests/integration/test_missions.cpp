@@ -429,3 +429,39 @@ TEST(Missions, RunsThatShareAFlightMustDifferOnlyInTheModeller) {
   EXPECT_THROW(runMissions({configs[0], configs[0]}, {a, a}, test::registry(), RunOptions{}), ConfigError)
       << "two runs into one folder";
 }
+
+// A modeller that throws fails its own run only: the flight's other runs are written whole, and
+// the error comes back once they are.
+TEST(Missions, AModellerThatThrowsFailsItsOwnRunOnly) {
+  const PluginRegistry reg({VANTAGE_TEST_PLUGIN_DIR, std::string(VANTAGE_TEST_PLUGIN_ROOT) + "/throws"});
+  const std::vector<Override> flight = {{"termination.max_views", "1"}, {"output.save_clouds", "false"}};
+  auto throwing = flight, quick = flight;
+  throwing.push_back({"modeler", "{type: test_modeler_throws}"});
+  quick.push_back({"modeler.use_help_clouds", "false"});
+  quick.push_back({"modeler.mesh", "none"});
+  const std::vector<MissionConfig> configs = {loadConfig(test::sourcePath("configs/thesis.yaml"), reg, throwing),
+                                              loadConfig(test::sourcePath("configs/thesis.yaml"), reg, quick)};
+  const std::string bad = test::tempDir("variant_throws"), good = test::tempDir("variant_good");
+  try {
+    runMissions(configs, {bad, good}, reg, RunOptions{});
+    FAIL() << "the throwing modeller's error was not rethrown";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the disk is full");
+  }
+  const auto summary = [](const std::string& dir) {
+    std::ifstream in(dir + "/summary.json");
+    return nlohmann::json::parse(in);
+  };
+  EXPECT_EQ(summary(bad)["status"], "failed");
+  EXPECT_EQ(summary(bad)["reason"], "the disk is full");
+  EXPECT_FALSE(fs::exists(bad + "/model.ply"));
+  EXPECT_EQ(summary(good)["status"], "success");
+  EXPECT_TRUE(fs::exists(good + "/model.ply"));
+  EXPECT_EQ(numbers(good), [&] {
+    const std::string alone = test::tempDir("variant_good_alone");
+    RunOptions opt;
+    opt.out_dir = alone;
+    runMission(configs[1], reg, opt);
+    return numbers(alone);
+  }()) << "the run after the failed one is the run alone";
+}

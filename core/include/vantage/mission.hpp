@@ -180,8 +180,9 @@ MissionSummary runMission(const MissionConfig& config, const PluginRegistry& reg
 /// configs[k]'s whole run, as runMission would write it — the same numbers (a modeller ablation
 /// pays for the flight once). Each run's stage times and wall time count the flight as its own.
 /// `options.out_dir` is not read; `on_progress` follows configs[0]'s run. Throws ConfigError before
-/// flying when two configs differ outside `modeler`. A run whose modeller fails records its
-/// failure and the others go on; the first such error is rethrown at the end.
+/// flying when two configs differ outside `modeler`. A run whose modeller throws (configs[1..]'s
+/// also when configured; configs[0]'s is configured with the other roles) records its failure and
+/// the others go on; the first such error is rethrown at the end.
 std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& configs,
                                         const std::vector<std::string>& out_dirs, const PluginRegistry& registry,
                                         const RunOptions& options);
