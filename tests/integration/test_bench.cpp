@@ -48,8 +48,7 @@ TEST(Bench, EvalReportsTheSweepWithEqualScores) {
 // A short mission (one view) twice: every stage is reported, the medians add up to the total,
 // and the two runs in one process give the same figures.
 TEST(Bench, MissionReportsEveryStageAndTheSameNumbersEachRun) {
-  std::ifstream in(vantage::test::sourcePath("configs/thesis.yaml"));
-  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string yaml = vantage::test::readFile(vantage::test::sourcePath("configs/thesis.yaml"));
   const std::string five = "  max_views: 5\n";
   ASSERT_NE(yaml.find(five), std::string::npos);
   yaml.replace(yaml.find(five), five.size(), "  max_views: 1\n");

@@ -144,9 +144,7 @@ pid_t start(const std::vector<std::string>& args, const std::string& log) {
 }
 
 bool fileContains(const std::string& file, const std::string& text) {
-  std::ifstream in(file);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return s.find(text) != std::string::npos;
+  return vantage::test::readFile(file).find(text) != std::string::npos;
 }
 
 // Waits for a file to contain `text`, up to `seconds`.

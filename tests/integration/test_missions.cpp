@@ -147,10 +147,7 @@ TEST(Missions, TheSparseSnapshotFliesTheSameMission) {
   const std::string dense_dir = test::tempDir("sparse_dense"), sparse_dir = test::tempDir("sparse_sparse");
   const MissionSummary a = run("configs/thesis.yaml", dense_dir, base);
   const MissionSummary b = run("configs/thesis.yaml", sparse_dir, sparse);
-  auto logged = [](const std::string& dir) {
-    std::ifstream in(dir + "/log.txt");
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  auto logged = [](const std::string& dir) { return test::readFile(dir + "/log.txt"); };
   EXPECT_EQ(logged(dense_dir).find("scorer snapshot: sparse"), std::string::npos);
   EXPECT_NE(logged(sparse_dir).find("scorer snapshot: sparse"), std::string::npos);
   ASSERT_EQ(a.status, MissionStatus::Success) << a.reason;
@@ -362,13 +359,6 @@ TEST(Missions, SameNumbersAtAnyThreadCountAndInTwoProcesses) {
   EXPECT_EQ(numbers(two), numbers(proc));
 }
 
-namespace {
-std::string bytes(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-}  // namespace
-
 // Runs that differ only in their modeller share one flight (a modeller ablation flies once), and
 // each folder holds the run a mission of its own writes: the same numbers, the same model file.
 TEST(Missions, RunsThatDifferOnlyInTheModellerShareOneFlightWithTheSameNumbers) {
@@ -392,8 +382,9 @@ TEST(Missions, RunsThatDifferOnlyInTheModellerShareOneFlightWithTheSameNumbers) 
   ASSERT_EQ(s.size(), 3u);
   for (std::size_t k = 0; k < s.size(); ++k) {
     EXPECT_EQ(numbers(alone[k]), numbers(shared[k])) << "run " << k;
-    EXPECT_EQ(bytes(alone[k] + "/model.ply"), bytes(shared[k] + "/model.ply")) << "run " << k;
-    EXPECT_EQ(bytes(alone[k] + "/config.resolved.yaml"), bytes(shared[k] + "/config.resolved.yaml")) << "run " << k;
+    EXPECT_EQ(test::readFile(alone[k] + "/model.ply"), test::readFile(shared[k] + "/model.ply")) << "run " << k;
+    EXPECT_EQ(test::readFile(alone[k] + "/config.resolved.yaml"), test::readFile(shared[k] + "/config.resolved.yaml"))
+        << "run " << k;
     ASSERT_TRUE(s[k].model_chamfer_m && s[k].refined_error_m && s[k].prior_error_m);
   }
   // Three different models of one flight: method none keeps every prior, and only the first
@@ -404,7 +395,7 @@ TEST(Missions, RunsThatDifferOnlyInTheModellerShareOneFlightWithTheSameNumbers) 
   EXPECT_TRUE(fs::exists(shared[0] + "/model_mesh.ply"));
   EXPECT_FALSE(fs::exists(shared[1] + "/model_mesh.ply"));
   // Each folder's log is its own run's: the flight's lines, then only its own modeller's.
-  const std::string log0 = bytes(shared[0] + "/log.txt"), log1 = bytes(shared[1] + "/log.txt");
+  const std::string log0 = test::readFile(shared[0] + "/log.txt"), log1 = test::readFile(shared[1] + "/log.txt");
   EXPECT_NE(log0.find("view 1:"), std::string::npos);
   EXPECT_NE(log1.find("view 1:"), std::string::npos);
   EXPECT_NE(log0.find("pose_icp: marching cubes"), std::string::npos);

@@ -159,8 +159,7 @@ std::vector<pid_t> processesMentioning(const std::string& text) {
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(e.path() / "cmdline", std::ios::binary);
-    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string cmd = test::readFile((e.path() / "cmdline").string());
     const pid_t pid = std::stoi(name);
     if (pid != ::getpid() && cmd.find(text) != std::string::npos) out.push_back(pid);
   }
@@ -239,8 +238,7 @@ TEST(Sweep, AChangedSweepIsRefusedOrRerunNeverMixed) {
   ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + " --jobs 2 --quiet"), 0);
   const std::string hash_before = query(dir + "/results.sqlite", "SELECT config_hash FROM runs LIMIT 1")[0][0];
   // The same sweep with another view budget.
-  std::ifstream in(data("tiny_sweep.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = test::readFile(data("tiny_sweep.yaml"));
   text.replace(text.find("termination.max_views: 1"), 24, "termination.max_views: 2");
   const std::string changed = test::tempDir("sweep_changed_file") + "/tiny.yaml";
   text.replace(text.find("base: ../../../configs/thesis.yaml"), 34, "base: " + test::sourcePath("configs/thesis.yaml"));

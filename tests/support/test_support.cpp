@@ -1,6 +1,8 @@
 #include "test_support.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "vantage/errors.hpp"
 
@@ -84,6 +86,11 @@ std::string withRequired(Role role, const std::string& type, const std::string& 
 }
 
 std::string sourcePath(const std::string& relative) { return std::string(VANTAGE_SOURCE_DIR) + "/" + relative; }
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::string tempDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -96,5 +96,7 @@ std::string withRequired(Role role, const std::string& type, const std::string& 
 std::string sourcePath(const std::string& relative);
 /// A fresh, empty temporary directory for one test.
 std::string tempDir(const std::string& name);
+/// A file's bytes ("" when it cannot be read).
+std::string readFile(const std::string& path);
 
 }  // namespace vantage::test
