@@ -78,10 +78,13 @@ class SweepLock {
 
 // A child `vantage run` that dies with the sweep: PR_SET_PDEATHSIG kills it when the sweep
 // process ends (kill -9 included), so a resumed sweep never shares a run folder with an orphan.
-pid_t spawnChild(const std::string& exe, std::vector<std::string> args, const std::string& output) {
-  std::vector<char*> argv;
+pid_t spawnChild(const std::string& exe, std::vector<std::string> args, std::vector<std::string> env,
+                 const std::string& output) {
+  std::vector<char*> argv, envp;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw Error("cannot start '" + exe + "': " + std::strerror(errno));
@@ -94,7 +97,7 @@ pid_t spawnChild(const std::string& exe, std::vector<std::string> args, const st
       ::dup2(fd, 1);
       ::dup2(fd, 2);
     }
-    ::execv(exe.c_str(), argv.data());
+    ::execve(exe.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
   return pid;
@@ -108,6 +111,28 @@ bool interruptedExit(int status) {
 }
 
 }  // namespace
+
+std::vector<std::string> childEnvironment(const char* const* env) {
+  // A mission allocates and frees its large buffers (the snapshot, the clouds, the octree's
+  // nodes) step after step: on 4 KiB pages the kernel faults each one in anew, and the octree's
+  // and the k-d trees' pointers miss the TLB. On huge pages the reproduction's runs spent 10 %
+  // fewer user and 39 % fewer system seconds.
+  constexpr const char* kKey = "GLIBC_TUNABLES=";
+  constexpr const char* kHugePages = "glibc.malloc.hugetlb=1";
+  std::vector<std::string> out;
+  bool have = false;
+  for (; env && *env; ++env) {
+    std::string e = *env;
+    if (e.rfind(kKey, 0) == 0) {
+      have = true;
+      if (e.find("glibc.malloc.hugetlb=") == std::string::npos)
+        e += (e.size() > std::strlen(kKey) ? ":" : "") + std::string(kHugePages);
+    }
+    out.push_back(std::move(e));
+  }
+  if (!have) out.push_back(kKey + std::string(kHugePages));
+  return out;
+}
 
 std::vector<SweepFlight> flightsOf(const std::vector<const SweepRun*>& runs) {
   std::vector<SweepFlight> flights;
@@ -181,6 +206,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
   const int threads_per_run = std::max(1, hardwareThreads() / jobs);
   const std::string exe = opt.program.empty() ? boost::dll::program_location().string() : opt.program;
+  const std::vector<std::string> env = childEnvironment(environ);
   struct Running {
     const SweepFlight* group;
     std::string output;  // the child's stdout and stderr
@@ -276,7 +302,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
             if (isModelerKey(o.key)) args.push_back("--variant-set"), args.push_back(o.key + "=" + o.value);
         }
       }
-      running[spawnChild(exe, args, first + ".out")] = {&group, first + ".out", std::chrono::steady_clock::now()};
+      running[spawnChild(exe, args, env, first + ".out")] = {&group, first + ".out", std::chrono::steady_clock::now()};
       running_runs += group.runs.size();
     }
     int status = 0;

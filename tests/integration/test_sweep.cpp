@@ -19,6 +19,7 @@
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/experiments/sweep_plan.hpp"
+#include "vantage/experiments/sweep_runner.hpp"
 
 using namespace vantage;
 using namespace vantage::experiments;
@@ -411,4 +412,38 @@ TEST(Sweep, RunsThatDifferOnlyInTheModellerFlyOnce) {
       EXPECT_EQ(x, y) << r[0] << " " << key;
     }
   }
+}
+
+TEST(Sweep, EachRunStartsWithMallocOnHugePagesUnlessTheEnvironmentSaysOtherwise) {
+  using Env = std::vector<std::string>;
+  const char* plain[] = {"PATH=/usr/bin", nullptr};
+  EXPECT_EQ(childEnvironment(plain), (Env{"PATH=/usr/bin", "GLIBC_TUNABLES=glibc.malloc.hugetlb=1"}));
+  const char* other[] = {"GLIBC_TUNABLES=glibc.malloc.arena_max=2", "HOME=/h", nullptr};
+  EXPECT_EQ(childEnvironment(other),
+            (Env{"GLIBC_TUNABLES=glibc.malloc.arena_max=2:glibc.malloc.hugetlb=1", "HOME=/h"}));
+  const char* empty[] = {"GLIBC_TUNABLES=", nullptr};
+  EXPECT_EQ(childEnvironment(empty), (Env{"GLIBC_TUNABLES=glibc.malloc.hugetlb=1"}));
+  const char* off[] = {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0", nullptr};
+  EXPECT_EQ(childEnvironment(off), (Env{"GLIBC_TUNABLES=glibc.malloc.hugetlb=0"})) << "the user's choice stands";
+
+  // A run's process gets it: a program that writes its environment in place of `vantage run`.
+  const std::string dir = test::tempDir("sweep_environment");
+  const std::string program = dir + "/print_env";
+  { std::ofstream(program) << "#!/bin/sh\necho \"tunables=[$GLIBC_TUNABLES]\"\nexit 1\n"; }
+  fs::permissions(program, fs::perms::owner_all);
+  SweepOptions opt;
+  opt.out_dir = dir + "/out";
+  opt.program = program;
+  opt.jobs = 1;
+  opt.quiet = true;
+  const SweepPlan plan = loadSweep(data("modeller_sweep.yaml"), test::registry());
+  const SweepOutcome outcome = runSweep(plan, opt);
+  EXPECT_EQ(outcome.failed, 4u) << "the program writes no summary";
+  std::size_t seen = 0;
+  for (const auto& f : fs::directory_iterator(opt.out_dir + "/runs"))
+    if (f.path().extension() == ".out") {
+      EXPECT_NE(test::readFile(f.path().string()).find("glibc.malloc.hugetlb=1"), std::string::npos) << f.path();
+      ++seen;
+    }
+  EXPECT_EQ(seen, 2u) << "one child per flight";
 }

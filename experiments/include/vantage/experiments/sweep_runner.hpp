@@ -34,6 +34,13 @@ struct SweepFlight {
 /// The runs' flights, in the order of each flight's first run.
 std::vector<SweepFlight> flightsOf(const std::vector<const SweepRun*>& runs);
 
+/// The environment each run's process starts with: `env` (the sweep's, as `environ` holds it),
+/// with glibc's malloc asked to back its memory with transparent huge pages
+/// (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, appended to any tunables already set) unless `env`
+/// already says how (glibc.malloc.hugetlb=0 turns it off). The same numbers in fewer seconds
+/// (the reproduction 238 -> 206 s, docs/performance.md); ignored where the kernel has no huge pages.
+std::vector<std::string> childEnvironment(const char* const* env);
+
 /// Runs the plan's runs that the database does not hold yet, each as a child `vantage run` in
 /// out_dir/runs/<id>/, and records each finished run in one transaction. SIGINT/SIGTERM stop it
 /// cleanly: runs in flight are lost, nothing is half-recorded.
