@@ -16,9 +16,7 @@ void configureNamed(const Plugin& p, Role role, Fn&& configure) {
   try {
     configure();
   } catch (const std::exception& e) {
-    std::string who = std::string(toString(role)) + " '" + p.type() + "'";
-    if (p.name() != toString(role)) who += " (" + p.name() + ")";
-    throw PluginError(who + " failed to configure: " + e.what());
+    throw PluginError(pluginLabel(p, role) + " failed to configure: " + e.what());
   }
 }
 
@@ -30,6 +28,12 @@ std::shared_ptr<R> as(std::shared_ptr<Plugin> p) {
   return r;
 }
 }  // namespace
+
+std::string pluginLabel(const Plugin& p, Role role) {
+  std::string who = std::string(toString(role)) + " '" + p.type() + "'";
+  if (p.name() != toString(role)) who += " (" + p.name() + ")";
+  return who;
+}
 
 const std::vector<Role>& roleDependencies(Role role) {
   static const std::vector<Role> kNone;

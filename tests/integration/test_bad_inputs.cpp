@@ -41,7 +41,10 @@ std::vector<Case> cases() {
 
 std::string substitute(std::string s, const std::string& dir) {
   const std::vector<std::pair<std::string, std::string>> with = {
-      {"{dir}", dir}, {"{src}", VANTAGE_SOURCE_DIR}, {"{meshes}", std::string(VANTAGE_TEST_DATA_DIR) + "/meshes"}};
+      {"{dir}", dir},
+      {"{src}", VANTAGE_SOURCE_DIR},
+      {"{meshes}", std::string(VANTAGE_TEST_DATA_DIR) + "/meshes"},
+      {"{test_plugins}", VANTAGE_TEST_PLUGIN_ROOT}};
   for (const auto& [from, to] : with)
     for (std::size_t at; (at = s.find(from)) != std::string::npos;) s.replace(at, from.size(), to);
   return s;

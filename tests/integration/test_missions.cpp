@@ -433,18 +433,20 @@ TEST(Missions, AModellerThatThrowsFailsItsOwnRunOnly) {
   const std::vector<MissionConfig> configs = {loadConfig(test::sourcePath("configs/thesis.yaml"), reg, throwing),
                                               loadConfig(test::sourcePath("configs/thesis.yaml"), reg, quick)};
   const std::string bad = test::tempDir("variant_throws"), good = test::tempDir("variant_good");
+  // The plugin's own exception, named as the plugin's (not an internal error of Vantage).
+  constexpr const char* kWhy = "modeler 'test_modeler_throws' failed while modelling the captures: the disk is full";
   try {
     runMissions(configs, {bad, good}, reg, RunOptions{});
     FAIL() << "the throwing modeller's error was not rethrown";
-  } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "the disk is full");
+  } catch (const PluginError& e) {
+    EXPECT_STREQ(e.what(), kWhy);
   }
   const auto summary = [](const std::string& dir) {
     std::ifstream in(dir + "/summary.json");
     return nlohmann::json::parse(in);
   };
   EXPECT_EQ(summary(bad)["status"], "failed");
-  EXPECT_EQ(summary(bad)["reason"], "the disk is full");
+  EXPECT_EQ(summary(bad)["reason"], kWhy);
   EXPECT_FALSE(fs::exists(bad + "/model.ply"));
   EXPECT_EQ(summary(good)["status"], "success");
   EXPECT_TRUE(fs::exists(good + "/model.ply"));

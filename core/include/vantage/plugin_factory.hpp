@@ -8,6 +8,7 @@
 
 #include "vantage/config.hpp"
 #include "vantage/context.hpp"
+#include "vantage/errors.hpp"
 #include "vantage/registry.hpp"
 #include "vantage/roles/collision_checker.hpp"
 #include "vantage/roles/executor.hpp"
@@ -30,6 +31,24 @@ const std::vector<Role>& roleDependencies(Role role);
 /// Every role once, each after the roles it needs (a topological order of roleDependencies,
 /// ties in declaration order).
 std::vector<Role> configureOrder();
+
+/// How errors name a plugin: "scorer 'gaussian'", with the instance where it is not the role's
+/// own ("scorer 'gaussian' (scorer.inner)").
+std::string pluginLabel(const Plugin& plugin, Role role);
+
+/// Runs one piece of a plugin's work. An exception of the plugin's own (anything but an Error,
+/// whose message already says what and where) comes back as a PluginError naming the plugin
+/// and what it was doing: the user reads whose failure it was, not "internal error".
+template <class F>
+decltype(auto) callPlugin(const Plugin& plugin, Role role, const char* doing, F&& work) {
+  try {
+    return work();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginError(pluginLabel(plugin, role) + " failed while " + doing + ": " + e.what());
+  }
+}
 
 class PluginFactory {
  public:

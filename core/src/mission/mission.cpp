@@ -323,7 +323,8 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
         ModelResult model;
         if (!interrupted) {
           t = Clock::now();
-          model = modelers[k]->build(captures, dir);
+          model = callPlugin(*modelers[k], Role::Modeler, "modelling the captures",
+                             [&] { return modelers[k]->build(captures, dir); });
           run_stage.add("model", seconds(t));
           if (!model.mesh.triangles.empty()) {
             s.mesh_closed = isClosedSurface(model.mesh);

@@ -10,7 +10,8 @@ namespace {
 // The initial views, checked: the roles configured after the initializer size their work on them
 // (an exhaustive grid around each view, a snapshot covering them).
 std::vector<View> initialViews(Initializer& initializer) {
-  std::vector<View> views = initializer.initialViews();
+  std::vector<View> views = callPlugin(initializer, Role::Initializer, "computing the initial views",
+                                       [&] { return initializer.initialViews(); });
   if (views.empty()) throw PluginError("initializer '" + initializer.type() + "' returned no views");
   for (std::size_t i = 0; i < views.size(); ++i)
     if (!views[i].position_m.allFinite() || !std::isfinite(views[i].yaw_rad) || !std::isfinite(views[i].tilt_rad))

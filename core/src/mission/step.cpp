@@ -12,17 +12,26 @@ namespace vantage::mission {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+bool isFree(const Roles& roles, const Eigen::Vector3d& p) {
+  return callPlugin(*roles.collision, Role::CollisionChecker, "checking a position",
+                    [&] { return roles.collision->isFree(p); });
+}
 }  // namespace
 
 PlanResult planWithFallback(Roles& roles, const PlanningContext& ctx, const OptimizerResult& res,
                             const std::vector<double>& scores, int attempts, IterationRecord& row) {
   const View here = roles.executor->currentView();
-  PlanResult plan = roles.planner->plan({here, res.best, res.seed_index});
+  const auto planTo = [&](const View& goal, int seed_index) {
+    return callPlugin(*roles.planner, Role::PathPlanner, "planning a path", [&] {
+      return roles.planner->plan({here, goal, seed_index});
+    });
+  };
+  PlanResult plan = planTo(res.best, res.seed_index);
   if (plan.status == PlanStatus::Success) return plan;
   const auto& initial = ctx.initialViews();
   std::vector<EvaluatedView> candidates;
   for (std::size_t k = 0; k < initial.size(); ++k)
-    if (scores[k] > 0 && roles.collision->isFree(initial[k].position_m))
+    if (scores[k] > 0 && isFree(roles, initial[k].position_m))
       candidates.push_back({initial[k], scores[k], ViewKind::Initial, int(k)});
   for (const auto& ev : res.evaluated)
     if (ev.kind != ViewKind::Rejected && ev.score > 0) candidates.push_back(ev);
@@ -32,7 +41,7 @@ PlanResult planWithFallback(Roles& roles, const PlanningContext& ctx, const Opti
     if ((candidates[c].view.position_m - res.best.position_m).norm() < 1e-9) continue;
     spdlog::info("view {}: no path to the best view ({}); trying the candidate scoring {:.1f}", row.iteration,
                  plan.message, candidates[c].score);
-    PlanResult alt = roles.planner->plan({here, candidates[c].view, candidates[c].seed_index});
+    PlanResult alt = planTo(candidates[c].view, candidates[c].seed_index);
     if (alt.status == PlanStatus::Success) {
       row.chosen = candidates[c].view;
       row.chosen_score = candidates[c].score;
@@ -55,10 +64,11 @@ StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, c
   auto t = Clock::now();
   const auto& initial = ctx.initialViews();
   std::vector<double> scores(initial.size(), 0.0);
-  roles.scorer->scoreBatch(initial, scores);
+  callPlugin(*roles.scorer, Role::Scorer, "scoring the initial views",
+             [&] { roles.scorer->scoreBatch(initial, scores); });
   std::vector<double> step_scores;
   for (std::size_t k = 0; k < initial.size(); ++k) {
-    const bool ok = roles.collision->isFree(initial[k].position_m);
+    const bool ok = isFree(roles, initial[k].position_m);
     if (!ok)
       scores[k] = 0.0;
     else
@@ -68,7 +78,9 @@ StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, c
   row.t_score_s = seconds(t);
 
   t = Clock::now();
-  const OptimizerResult res = roles.optimizer->optimize(initial, scores);
+  // A scorer that throws only here, inside the optimizer's search, is reported as the optimizer.
+  const OptimizerResult res = callPlugin(*roles.optimizer, Role::Optimizer, "optimizing the view",
+                                         [&] { return roles.optimizer->optimize(initial, scores); });
   row.t_optimize_s = seconds(t);
   for (const auto& ev : res.evaluated) {
     views.push_back({i, ev});
@@ -115,7 +127,8 @@ StepResult runStep(int i, Roles& roles, PlanningContext& ctx, WorldModel& map, c
   }
 
   t = Clock::now();
-  out.execution = roles.executor->execute(plan.waypoints, i);
+  out.execution = callPlugin(*roles.executor, Role::Executor, "flying the path",
+                             [&] { return roles.executor->execute(plan.waypoints, i); });
   row.t_execute_s = seconds(t);
   const ExecutionResult& ex = out.execution;
   if (!ex.true_poses.empty() && ex.true_poses.size() != ex.captures.size())

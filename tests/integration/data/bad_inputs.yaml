@@ -551,6 +551,12 @@ cases:
   expect: ["unknown scorer 'junk'", "vantage_scorer_junk.so' was skipped"]
   means: the plugin's library is broken (not a loadable library, another ABI)
   fix: rebuild the plugin against this Vantage (the warning says why it was skipped)
+- name: plugin_throws_while_working
+  args: "--plugin-path {test_plugins}/throws run {src}/configs/thesis.yaml --out {dir}/run --set termination.max_views=1 --set output.save_clouds=false --set \"modeler={type: test_modeler_throws}\""
+  exit: 2
+  expect: ["modeler 'test_modeler_throws' failed while modelling the captures: the disk is full"]
+  means: a plugin's own code threw while it worked (here a test modeller's build); the run's summary.json records it as the reason the run failed
+  fix: report it to the plugin's author with the command line; the message names the plugin and what it was doing
 # --- the command line --------------------------------------------------------------------------
 - name: set_without_equals
   args: validate {src}/configs/thesis.yaml --set scorer.sigma
