@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
+#include "vantage/capture_log.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/mission.hpp"
 
@@ -400,6 +401,38 @@ TEST(Missions, RunsThatDifferOnlyInTheModellerShareOneFlightWithTheSameNumbers) 
   EXPECT_NE(log1.find("view 1:"), std::string::npos);
   EXPECT_NE(log0.find("pose_icp: marching cubes"), std::string::npos);
   EXPECT_EQ(log1.find("pose_icp: marching cubes"), std::string::npos) << "run 1 builds no mesh";
+}
+
+// With the map and the clouds saved, the flight's files are written once: the other runs' folders
+// hold hard links to them, the same bytes as the run alone writes, and a replay reads them.
+TEST(Missions, RunsThatShareAFlightLinkTheFlightsMapAndClouds) {
+  const std::vector<Override> flight = {{"termination.max_views", "1"},
+                                        {"output.save_clouds", "true"},
+                                        {"output.save_map", "true"},
+                                        {"modeler.use_help_clouds", "false"},
+                                        {"modeler.mesh", "none"}};
+  auto none = flight;
+  none.push_back({"modeler.method", "none"});
+  const std::vector<MissionConfig> configs = {
+      loadConfig(test::sourcePath("configs/thesis.yaml"), test::registry(), flight),
+      loadConfig(test::sourcePath("configs/thesis.yaml"), test::registry(), none)};
+  const std::string a = test::tempDir("linked_a"), b = test::tempDir("linked_b"), alone = test::tempDir("linked_alone");
+  runMissions(configs, {a, b}, test::registry(), RunOptions{});
+  RunOptions opt;
+  opt.out_dir = alone;
+  runMission(configs[1], test::registry(), opt);
+  std::vector<std::string> files = {"map_final.bt"};
+  for (const auto& f : fs::directory_iterator(a + "/clouds")) files.push_back("clouds/" + f.path().filename().string());
+  ASSERT_GE(files.size(), 4u) << "the map, the capture log and the clouds";
+  std::size_t files_b = 0;
+  for (const auto& f : fs::directory_iterator(b + "/clouds")) files_b += f.is_regular_file();
+  EXPECT_EQ(files_b + 1, files.size());
+  for (const auto& f : files) {
+    EXPECT_TRUE(fs::equivalent(a + "/" + f, b + "/" + f)) << f << ": a link, not a second copy";
+    EXPECT_EQ(test::readFile(b + "/" + f), test::readFile(alone + "/" + f)) << f;
+  }
+  EXPECT_EQ(readCaptureLog(b).size(), readCaptureLog(alone).size());
+  EXPECT_EQ(numbers(b), numbers(alone));
 }
 
 TEST(Missions, RunsThatShareAFlightMustDifferOnlyInTheModeller) {

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <iterator>
 #include <stdexcept>
 
@@ -12,6 +13,8 @@
 #include "vantage/evaluation.hpp"
 #include "vantage/io.hpp"
 #include "vantage/parallel.hpp"
+
+namespace fs = std::filesystem;
 
 namespace vantage {
 
@@ -88,6 +91,23 @@ std::string flightKey(const MissionConfig& cfg, std::string* section_out = nullp
   YAML::Emitter e;
   e << n;
   return e.c_str();
+}
+
+// A run that shares a flight writes the same map and clouds as the flight's first folder: hard
+// links to those files (a copy where the folders lie on different file systems). Each file is
+// written whole by rename, so replacing one later replaces the link, not the other run's file.
+void linkFlightFiles(const std::string& from, const std::string& to, bool map, bool clouds) {
+  const auto link = [](const fs::path& src, const fs::path& dst) {
+    std::error_code ec;
+    fs::create_hard_link(src, dst, ec);
+    if (ec) writeFileAtomicallyVia(dst.string(), [&](const std::string& tmp) { fs::copy_file(src, tmp); });
+  };
+  if (map) link(fs::path(from) / "map_final.bt", fs::path(to) / "map_final.bt");
+  if (clouds) {
+    ensureDirectory(to + "/clouds");
+    for (const auto& f : fs::directory_iterator(fs::path(from) / "clouds"))
+      link(f.path(), fs::path(to) / "clouds" / f.path().filename());
+  }
 }
 
 // Wall time per stage, in the order the stages first ran.
@@ -304,6 +324,7 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
 
     // --- per run: what was collected, then its model (skipped when interrupted) ------------------
     // Each run's stage times and wall time count the flight as its own (what a run alone takes).
+    std::string written;  // the first folder that holds the flight's map and clouds
     for (std::size_t k = 0; k < n; ++k) {
       if (recorded[k]) continue;
       run_log.only(int(k));
@@ -315,9 +336,12 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
         s.plugins[static_cast<int>(Role::Modeler)].second = configs[k].role(Role::Modeler).type;
         StageClock run_stage{s.stage_seconds};
         t = Clock::now();
-        if (!dir.empty()) {
+        if (!dir.empty() && !written.empty()) {
+          linkFlightFiles(written, dir, cfg.output.save_map, cfg.output.save_clouds);
+        } else if (!dir.empty()) {
           if (cfg.output.save_map) map.saveBinary(dir + "/map_final.bt");
           if (cfg.output.save_clouds) writeCaptures(dir, captures, truth);
+          written = dir;
         }
         run_stage.add("write", seconds(t));
         ModelResult model;
