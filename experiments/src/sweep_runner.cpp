@@ -288,10 +288,10 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
         if (ec) throw IoError("cannot clear '" + dir + "': " + ec.message());
       }
       const std::string first = opt.out_dir + "/runs/" + group.runs.front()->id;
-      std::vector<std::string> args = {
-          exe, "--log-level", "warn", "run", plan.base, "--set", "threads=" + std::to_string(threads)};
+      std::vector<std::string> args = {exe, "--log-level", "warn", "run", plan.base};
+      if (group.runs.size() == 1) args.insert(args.end(), {"--out", first});
+      args.insert(args.end(), {"--set", "threads=" + std::to_string(threads)});
       if (group.runs.size() == 1) {
-        args.insert(args.begin() + 5, {"--out", first});
         for (const auto& o : group.runs.front()->overrides)
           args.push_back("--set"), args.push_back(o.key + "=" + o.value);
       } else {

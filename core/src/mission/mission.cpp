@@ -74,23 +74,25 @@ class RunLog {
   std::vector<std::shared_ptr<spdlog::sinks::basic_file_sink_mt>> files_;
 };
 
-// The resolved config without its modeler section, and the first top-level key where two differ.
-std::string flightKey(const MissionConfig& cfg, std::string* section_out = nullptr, const YAML::Node* other = nullptr) {
+// What a flight is made of: the resolved config without its modeler section.
+YAML::Node withoutModeler(const MissionConfig& cfg) {
   YAML::Node n = YAML::Clone(cfg.resolved());
   n.remove("modeler");
-  if (section_out && other)
-    for (const auto& kv : n) {
-      YAML::Emitter a, b;
-      a << kv.second;
-      b << (*other)[kv.first.as<std::string>()];
-      if (std::string(a.c_str()) != b.c_str()) {
-        *section_out = kv.first.as<std::string>();
-        break;
-      }
-    }
+  return n;
+}
+std::string emit(const YAML::Node& n) {
   YAML::Emitter e;
   e << n;
   return e.c_str();
+}
+// The first top-level section outside modeler where `b` differs from `a`; "" where none does.
+std::string flightDifference(const MissionConfig& a, const MissionConfig& b) {
+  const YAML::Node na = withoutModeler(a), nb = withoutModeler(b);
+  for (const auto& kv : nb)
+    if (emit(kv.second) != emit(na[kv.first.as<std::string>()])) return kv.first.as<std::string>();
+  for (const auto& kv : na)  // a section only `a` has
+    if (!nb[kv.first.as<std::string>()]) return kv.first.as<std::string>();
+  return "";
 }
 
 // A run that shares a flight writes the same map and clouds as the flight's first folder: hard
@@ -162,16 +164,11 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
   const MissionConfig& cfg = configs.front();
   const std::size_t n = configs.size();
   if (n > 1) {
-    const std::string flown = flightKey(cfg);
     for (std::size_t k = 1; k < n; ++k)
-      if (flightKey(configs[k]) != flown) {
-        std::string section;
-        const YAML::Node first = cfg.resolved();
-        flightKey(configs[k], &section, &first);
+      if (const std::string section = flightDifference(cfg, configs[k]); !section.empty())
         throw ConfigError("runs that share one flight may differ only in their modeler section; run " +
                           std::to_string(k + 1) + " (" + (out_dirs[k].empty() ? "no folder" : out_dirs[k]) +
                           ") differs in '" + section + "'");
-      }
     for (std::size_t k = 0; k < n; ++k)
       for (std::size_t j = 0; j < k; ++j)
         if (!out_dirs[k].empty() && out_dirs[k] == out_dirs[j])
@@ -195,9 +192,10 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
   std::vector<MissionSummary> sums(n);
   std::vector<char> recorded(n, 0);  // the run's outcome is in its summary (success or failure)
   std::exception_ptr first_error;
-  const auto recordFailure = [&](std::size_t k, const MissionSummary& base, const std::string& what) {
+  // A failed run's summary is the flight's so far, with its own modeller and the reason.
+  const auto recordFailure = [&](std::size_t k, const std::string& what) {
     MissionSummary& s = sums[k];
-    s = base;
+    s = sum;
     s.plugins[static_cast<int>(Role::Modeler)].second = configs[k].role(Role::Modeler).type;
     s.status = MissionStatus::Failed;
     s.reason = what;
@@ -228,7 +226,7 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
         modelers.push_back(createModeler(configs[k], registry, ctx));
       } catch (const Error& e) {
         spdlog::error("run {}: {}", k + 1, e.what());
-        recordFailure(k, sum, e.what());
+        recordFailure(k, e.what());
         modelers.push_back(nullptr);
         if (!first_error) first_error = std::current_exception();
       }
@@ -386,7 +384,7 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
             s.help_clouds, s.path_length_m, s.flight_time_s, s.wall_time_s);
       } catch (const std::exception& e) {
         spdlog::error("{}", e.what());
-        recordFailure(k, sum, e.what());
+        recordFailure(k, e.what());
         if (!first_error) first_error = std::current_exception();
       }
     }
@@ -396,7 +394,7 @@ std::vector<MissionSummary> runMissions(const std::vector<MissionConfig>& config
     run_log.only(-1);
     spdlog::error("{}", e.what());
     for (std::size_t k = 0; k < n; ++k)
-      if (!recorded[k]) recordFailure(k, sum, e.what());
+      if (!recorded[k]) recordFailure(k, e.what());
     throw;
   }
   if (first_error) std::rethrow_exception(first_error);
