@@ -130,9 +130,7 @@ MissionCheck::~MissionCheck() = default;
 void MissionCheck::check(const MissionConfig& cfg, const PluginRegistry& registry) {
   using namespace mission;
   // Scenes are loaded once per distinct scene section (a sweep's runs mostly share one).
-  YAML::Emitter e;
-  e << cfg.resolved()["scene"];
-  const std::string key = cfg.source + "\n" + e.c_str();
+  const std::string key = cfg.source + "\n" + emit(cfg.resolved()["scene"]);
   auto it = scenes_.find(key);
   if (it == scenes_.end()) it = scenes_.emplace(key, buildScene(cfg)).first;
   World world = buildWorld(cfg, it->second, /*with_prior=*/false);
