@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <stdexcept>
+#include <tuple>
 
 #include "vantage/errors.hpp"
 #include "vantage/yaml_file.hpp"
@@ -20,6 +21,57 @@ void configureNamed(const Plugin& p, Role role, Fn&& configure) {
   }
 }
 
+// A scorer or collision checker handed to another plugin (the optimizer's, the planner's, a
+// scorer's inner one), each call wrapped in callPlugin: what it throws is named as its own
+// failure, not as the failure of the plugin that called it.
+inline std::string forWhom(const std::string& what, const char* caller) {
+  return caller ? what + " for " + caller : what;
+}
+
+class GuardedScorer final : public Scorer {
+ public:
+  GuardedScorer(Scorer& inner, std::shared_ptr<Scorer> keep, const char* caller)
+      : inner_(inner), keep_(std::move(keep)), doing_(forWhom("scoring views", caller)) {}
+  void configure(const PlanningContext&) override {}
+  void scoreBatch(const std::vector<View>& views, std::vector<double>& scores) override {
+    callPlugin(inner_, Role::Scorer, doing_.c_str(), [&] { inner_.scoreBatch(views, scores); });
+  }
+
+ private:
+  Scorer& inner_;
+  std::shared_ptr<Scorer> keep_;  // a nested scorer: the guard owns it
+  std::string doing_;
+};
+
+class GuardedCollisionChecker final : public CollisionChecker {
+ public:
+  GuardedCollisionChecker(const CollisionChecker& inner, std::shared_ptr<CollisionChecker> keep, const char* caller)
+      : inner_(inner),
+        keep_(std::move(keep)),
+        point_(forWhom("checking a position", caller)),
+        segment_(forWhom("checking a segment", caller)) {}
+  void configure(const PlanningContext&) override {}
+  bool isFree(const Eigen::Vector3d& p) const override {
+    return callPlugin(inner_, Role::CollisionChecker, point_.c_str(), [&] { return inner_.isFree(p); });
+  }
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
+    return callPlugin(inner_, Role::CollisionChecker, segment_.c_str(), [&] { return inner_.isSegmentFree(a, b); });
+  }
+
+ private:
+  const CollisionChecker& inner_;
+  std::shared_ptr<CollisionChecker> keep_;
+  std::string point_, segment_;
+};
+
+// A plugin together with the guards it was handed: they live exactly as long as it does (the
+// plugin goes first, since it holds references to them).
+template <class R, class... Guards>
+struct WithGuards {
+  std::tuple<Guards...> guards;
+  std::shared_ptr<R> plugin;
+};
+
 template <class R>
 std::shared_ptr<R> as(std::shared_ptr<Plugin> p) {
   auto r = std::dynamic_pointer_cast<R>(p);
@@ -28,6 +80,11 @@ std::shared_ptr<R> as(std::shared_ptr<Plugin> p) {
   return r;
 }
 }  // namespace
+
+void PluginFactory::sameIdentity(Plugin& guard, const Plugin& guarded) {
+  guard.name_ = guarded.name_;
+  guard.type_ = guarded.type_;
+}
 
 std::string pluginLabel(const Plugin& p, Role role) {
   std::string who = std::string(toString(role)) + " '" + p.type() + "'";
@@ -92,12 +149,20 @@ std::shared_ptr<Plugin> PluginFactory::nested(const std::string& owner, const st
   const std::string name = owner + "." + key;
   const Role role = config.info ? config.info->role : Role::Scorer;
   switch (role) {
-    case Role::Scorer:
-      return scorer(config, name);
+    case Role::Scorer: {
+      std::shared_ptr<Scorer> inner = scorer(config, name);
+      auto guard = std::make_shared<GuardedScorer>(*inner, inner, nullptr);
+      sameIdentity(*guard, *inner);
+      return guard;
+    }
     case Role::Initializer:
       return initializer(config, name);
-    case Role::CollisionChecker:
-      return collisionChecker(config, name);
+    case Role::CollisionChecker: {
+      std::shared_ptr<CollisionChecker> inner = collisionChecker(config, name);
+      auto guard = std::make_shared<GuardedCollisionChecker>(*inner, inner, nullptr);
+      sameIdentity(*guard, *inner);
+      return guard;
+    }
     case Role::Modeler:
       return modeler(config, name);
     default:
@@ -127,16 +192,29 @@ std::shared_ptr<CollisionChecker> PluginFactory::collisionChecker(const PluginCo
 
 std::shared_ptr<Optimizer> PluginFactory::optimizer(const PluginConfig& c, Scorer& scorer,
                                                     const CollisionChecker& collision, const std::string& name) const {
-  auto p = as<Optimizer>(prepare(Role::Optimizer, c, name));
-  configureNamed(*p, Role::Optimizer, [&] { p->configure(context_, scorer, collision); });
-  return p;
+  using Owned = WithGuards<Optimizer, GuardedScorer, GuardedCollisionChecker>;
+  auto owned = std::make_shared<Owned>(Owned{
+      {GuardedScorer(scorer, nullptr, "the optimizer"), GuardedCollisionChecker(collision, nullptr, "the optimizer")},
+      as<Optimizer>(prepare(Role::Optimizer, c, name))});
+  GuardedScorer& guarded_scorer = std::get<0>(owned->guards);
+  GuardedCollisionChecker& guarded_collision = std::get<1>(owned->guards);
+  sameIdentity(guarded_scorer, scorer);
+  sameIdentity(guarded_collision, collision);
+  Optimizer& p = *owned->plugin;
+  configureNamed(p, Role::Optimizer, [&] { p.configure(context_, guarded_scorer, guarded_collision); });
+  return std::shared_ptr<Optimizer>(owned, &p);
 }
 
 std::shared_ptr<PathPlanner> PluginFactory::pathPlanner(const PluginConfig& c, const CollisionChecker& collision,
                                                         const std::string& name) const {
-  auto p = as<PathPlanner>(prepare(Role::PathPlanner, c, name));
-  configureNamed(*p, Role::PathPlanner, [&] { p->configure(context_, collision); });
-  return p;
+  using Owned = WithGuards<PathPlanner, GuardedCollisionChecker>;
+  auto owned = std::make_shared<Owned>(Owned{{GuardedCollisionChecker(collision, nullptr, "the path planner")},
+                                             as<PathPlanner>(prepare(Role::PathPlanner, c, name))});
+  GuardedCollisionChecker& guarded_collision = std::get<0>(owned->guards);
+  sameIdentity(guarded_collision, collision);
+  PathPlanner& p = *owned->plugin;
+  configureNamed(p, Role::PathPlanner, [&] { p.configure(context_, guarded_collision); });
+  return std::shared_ptr<PathPlanner>(owned, &p);
 }
 
 std::shared_ptr<Executor> PluginFactory::executor(const PluginConfig& c, const sim::Scene* ground_truth,

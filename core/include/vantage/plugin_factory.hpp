@@ -78,6 +78,8 @@ class PluginFactory {
   /// Instantiates, binds the parameters (nested plugins made first), names the instance.
   std::shared_ptr<Plugin> prepare(Role role, const PluginConfig& config, const std::string& name) const;
   std::shared_ptr<Plugin> nested(const std::string& owner, const std::string& key, const PluginConfig& config) const;
+  /// A guard answers to the guarded plugin's name and type (Plugin lets only the factory set them).
+  static void sameIdentity(Plugin& guard, const Plugin& guarded);
   const PluginRegistry& registry_;
   const PlanningContext& context_;
 };

@@ -3,8 +3,10 @@
 // evaluates to -1, below every feasible score, so every algorithm (also those without constraint
 // support) avoids it; the best feasible view seen is returned.
 #include <cmath>
+#include <exception>
 #include <map>
 #include <nlopt.hpp>
+#include <utility>
 
 #include "vantage/context.hpp"
 #include "vantage/errors.hpp"
@@ -101,6 +103,7 @@ class Nlopt : public Optimizer {
     nlopt::srand(seed_source_ + std::uint64_t(steps_++));
     double f = 0.0;
     std::string status;
+    failure_ = nullptr;
     try {
       status = statusName(opt.optimize(x, f));
     } catch (const nlopt::roundoff_limited&) {
@@ -110,24 +113,35 @@ class Nlopt : public Optimizer {
     } catch (const std::exception& e) {
       status = std::string("NLOPT_FAILURE (") + e.what() + ")";
     }
+    result_ = nullptr;
+    // NLopt's C++ wrapper turns what the objective throws into its own failure: a scorer's or
+    // a collision checker's error is theirs to report, not a search that ended early.
+    if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
     res.message =
         "nlopt " + algorithm_name_ + ": " + status + " after " + std::to_string(res.evaluations) + " evaluations";
-    result_ = nullptr;
     return res;
   }
 
  private:
   static double objective(const std::vector<double>& x, std::vector<double>&, void* data) {
     auto* self = static_cast<Nlopt*>(data);
-    OptimizerResult& res = *self->result_;
-    View v = self->seed_;
+    try {
+      return self->evaluate(x);
+    } catch (...) {
+      self->failure_ = std::current_exception();
+      throw nlopt::forced_stop();
+    }
+  }
+  double evaluate(const std::vector<double>& x) {
+    OptimizerResult& res = *result_;
+    View v = seed_;
     v.position_m += Eigen::Vector3d(x[0], x[1], x[2]);
     if (x.size() > 3) v.yaw_rad = wrapAngle(v.yaw_rad + x[3]);
-    if (!self->collision_->isFree(v.position_m)) {
+    if (!collision_->isFree(v.position_m)) {
       res.evaluated.push_back({v, 0.0, ViewKind::Rejected, res.seed_index});
       return -1.0;  // the penalty: below every feasible score
     }
-    const double s = self->scorer_->score(v);
+    const double s = scorer_->score(v);
     ++res.evaluations;
     res.evaluated.push_back({v, s, ViewKind::Sample, res.seed_index});
     if (s > res.best_score) res.best = v, res.best_score = s;
@@ -136,6 +150,7 @@ class Nlopt : public Optimizer {
 
   Scorer* scorer_ = nullptr;
   const CollisionChecker* collision_ = nullptr;
+  std::exception_ptr failure_;  // what the objective threw, rethrown once NLopt has stopped
   std::uint64_t seed_source_ = 1;
   int steps_ = 0;
   double yaw_range_deg_ = 45.0;

@@ -557,6 +557,24 @@ cases:
   expect: ["modeler 'test_modeler_throws' failed while modelling the captures: the disk is full"]
   means: a plugin's own code threw while it worked (here a test modeller's build); the run's summary.json records it as the reason the run failed
   fix: report it to the plugin's author with the command line; the message names the plugin and what it was doing
+- name: scorer_throws_inside_the_optimizer
+  args: "--plugin-path {test_plugins}/throws run {src}/configs/thesis.yaml --out {dir}/run --set termination.max_views=1 --set output.save_clouds=false --set \"scorer={type: test_scorer_throws_later}\""
+  exit: 2
+  expect: ["scorer 'test_scorer_throws_later' failed while scoring views for the optimizer: the GPU went away"]
+  means: a scorer threw while the optimizer searched with it; the scorer is named, not the optimizer that called it
+  fix: report it to the scorer's author with the command line
+- name: inner_scorer_throws
+  args: "--plugin-path {test_plugins}/throws run {src}/configs/thesis.yaml --out {dir}/run --set termination.max_views=1 --set output.save_clouds=false --set \"scorer={type: robust, inner: {type: test_scorer_throws_later}}\""
+  exit: 2
+  expect: ["scorer 'test_scorer_throws_later' (scorer.inner) failed while scoring views: the GPU went away"]
+  means: a scorer inside another (here robust's inner one) threw; the inner scorer is named by its config key
+  fix: report it to the inner scorer's author with the command line
+- name: collision_checker_throws_inside_the_planner
+  args: "--plugin-path {test_plugins}/throws run {src}/configs/thesis.yaml --out {dir}/run --set termination.max_views=1 --set output.save_clouds=false --set \"collision_checker={type: test_collision_throws}\""
+  exit: 2
+  expect: ["collision_checker 'test_collision_throws' failed while checking a segment for the path planner: the map server is down"]
+  means: a collision checker threw while the path planner checked a segment with it; the checker is named, not the planner
+  fix: report it to the checker's author with the command line
 # --- the command line --------------------------------------------------------------------------
 - name: set_without_equals
   args: validate {src}/configs/thesis.yaml --set scorer.sigma
