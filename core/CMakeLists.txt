@@ -18,6 +18,7 @@ add_library(vantage_core SHARED
   src/parameters.cpp
   src/plugin.cpp
   src/plugin_factory.cpp
+  src/process_memory.cpp
   src/progress.cpp
   src/registry.cpp
   src/status.cpp

@@ -51,7 +51,8 @@ endfunction()
 
 vantage_test(test_core_unit LABEL unit SOURCES
   core/test_parameters.cpp core/test_camera.cpp core/test_target.cpp core/test_world_model.cpp
-  core/test_occupancy_grid.cpp core/test_io.cpp core/test_scene.cpp core/test_view_ray_caster.cpp)
+  core/test_occupancy_grid.cpp core/test_io.cpp core/test_scene.cpp core/test_view_ray_caster.cpp
+  core/test_process_memory.cpp)
 vantage_test(test_config LABEL unit SOURCES core/test_config.cpp)
 vantage_test(test_registry LABEL unit SOURCES core/test_registry.cpp)
 vantage_test(test_thesis_plugins LABEL unit SOURCES

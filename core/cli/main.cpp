@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -30,6 +31,7 @@
 #include "vantage/experiments/viewer.hpp"
 #include "vantage/mission.hpp"
 #include "vantage/outputs.hpp"
+#include "vantage/process_memory.hpp"
 #include "vantage/registry.hpp"
 #include "vantage/version.hpp"
 
@@ -193,6 +195,9 @@ int execRosSim(const char* argv0, const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every vantage command is a process that ends: what a mission frees step after step is
+  // allocated again the next, so keep it rather than have the kernel zero it anew.
+  vantage::keepFreedMemory(std::getenv("GLIBC_TUNABLES"));
   CLI::App app{"Vantage " VANTAGE_VERSION_STRING
                ": next-best-view planning for object modelling with UAVs.\n"
                "Examples:\n"
