@@ -48,12 +48,12 @@ void glibcDefaults() {
   check(mallopt(M_TRIM_THRESHOLD, 128 * 1024) == 1, "mallopt(M_TRIM_THRESHOLD, 128 KiB)");
 }
 
-// ASan's allocator is its own: glibc's thresholds and counts do not describe it.
-#if defined(__SANITIZE_ADDRESS__)
-#define SKIP_UNDER_ASAN() GTEST_SKIP() << "ASan replaces glibc's allocator"
-#else
-#define SKIP_UNDER_ASAN() (void)0
-#endif
+// glibc's mallopt answers 1. An allocator in its place (ASan's answers 0) has neither its
+// thresholds nor its counts, so there is nothing to check.
+bool glibcAllocates() { return mallopt(M_MMAP_THRESHOLD, 128 * 1024) == 1; }
+#define SKIP_UNLESS_GLIBC_ALLOCATES() \
+  if (!glibcAllocates()) GTEST_SKIP() << "malloc is not glibc's here (a sanitizer's?)"
+
 void keptByDefault() {
   glibcDefaults();
   check(allocateAndFree(16 * kMiB).mapped, "by default 16 MiB has a mapping of its own");
@@ -89,12 +89,12 @@ void trimThresholdNamed() {
 }  // namespace
 
 TEST(ProcessMemory, ALargeBlockComesFromTheHeapAndStaysThereWhenFreed) {
-  SKIP_UNDER_ASAN();
+  SKIP_UNLESS_GLIBC_ALLOCATES();
   EXPECT_IN_A_FRESH_PROCESS(keptByDefault);
 }
 
 TEST(ProcessMemory, AThresholdTheEnvironmentNamesIsLeftAsTheUserSetIt) {
-  SKIP_UNDER_ASAN();
+  SKIP_UNLESS_GLIBC_ALLOCATES();
   EXPECT_IN_A_FRESH_PROCESS(mmapThresholdNamed);
   EXPECT_IN_A_FRESH_PROCESS(trimThresholdNamed);
 }
