@@ -51,8 +51,6 @@ void glibcDefaults() {
 // glibc's mallopt answers 1. An allocator in its place (ASan's answers 0) has neither its
 // thresholds nor its counts, so there is nothing to check.
 bool glibcAllocates() { return mallopt(M_MMAP_THRESHOLD, 128 * 1024) == 1; }
-#define SKIP_UNLESS_GLIBC_ALLOCATES() \
-  if (!glibcAllocates()) GTEST_SKIP() << "malloc is not glibc's here (a sanitizer's?)"
 
 void keptByDefault() {
   glibcDefaults();
@@ -89,12 +87,12 @@ void trimThresholdNamed() {
 }  // namespace
 
 TEST(ProcessMemory, ALargeBlockComesFromTheHeapAndStaysThereWhenFreed) {
-  SKIP_UNLESS_GLIBC_ALLOCATES();
+  if (!glibcAllocates()) GTEST_SKIP() << "malloc is not glibc's here (a sanitizer's?): nothing of glibc's to check";
   EXPECT_IN_A_FRESH_PROCESS(keptByDefault);
 }
 
 TEST(ProcessMemory, AThresholdTheEnvironmentNamesIsLeftAsTheUserSetIt) {
-  SKIP_UNLESS_GLIBC_ALLOCATES();
+  if (!glibcAllocates()) GTEST_SKIP() << "malloc is not glibc's here (a sanitizer's?): nothing of glibc's to check";
   EXPECT_IN_A_FRESH_PROCESS(mmapThresholdNamed);
   EXPECT_IN_A_FRESH_PROCESS(trimThresholdNamed);
 }
