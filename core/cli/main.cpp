@@ -131,6 +131,15 @@ void parseShard(const std::string& text, SweepOptions& o) {
   o.shards = int(n);
 }
 
+void printOutcome(const SweepPlan& plan, const SweepOptions& opt, const SweepOutcome& o) {
+  std::printf("%s: %zu runs: %zu succeeded, %zu failed, %zu already recorded%s; database %s", plan.name.c_str(),
+              o.total, o.succeeded, o.failed, o.skipped, o.interrupted ? " (interrupted: rerun to finish)" : "",
+              o.database.c_str());
+  if (o.reported) std::printf("; report %s/report/", opt.out_dir.c_str());
+  if (!o.report_error.empty()) std::printf("; the report failed: %s", o.report_error.c_str());
+  std::printf("\n");
+}
+
 std::vector<Override> overridesOf(const std::vector<std::string>& sets, const std::string& seed) {
   std::vector<Override> overrides;
   for (const auto& s : sets) overrides.push_back(parseOverride(s));
@@ -272,19 +281,29 @@ int main(int argc, char** argv) {
   bool markdown = false;
   describe->add_flag("--markdown", markdown, "print the parameter table in Markdown (as in the READMEs)");
 
-  std::string sweep_file, shard_text;
+  std::vector<std::string> sweep_files;
+  std::string shard_text;
   SweepOptions sweep_opt;
   bool slurm = false, slurm_dry = false, slurm_wait = false, list_runs = false;
   int slurm_shards = 0;
   auto* sweep = app.add_subcommand("sweep", "run many missions from a sweep file, in parallel and resumable");
-  sweep->add_option("file", sweep_file, "sweep file (YAML, see docs/ablation.md)")->required();
-  sweep->add_option("--out", sweep_opt.out_dir, "sweep directory (results.sqlite, runs/<id>/)")->required();
+  sweep
+      ->add_option("files", sweep_files,
+                   "sweep file (YAML, see docs/ablation.md); several share one pool of --jobs missions")
+      ->required();
+  sweep
+      ->add_option("--out", sweep_opt.out_dir,
+                   "sweep directory (results.sqlite, runs/<id>/); with several files, each sweep goes to "
+                   "DIR/<its name>")
+      ->required();
   sweep->add_option("--jobs", sweep_opt.jobs, "missions at a time (0 = the cores)")->check(CLI::Range(0, 1024));
   sweep->add_option("--shard", shard_text, "run only shard i of N (i/N), into shards/shard-i-of-N.sqlite");
   sweep->add_flag("--retry-failed", sweep_opt.retry_failed, "run again the runs recorded as failed");
   sweep->add_flag("--rerun-changed", sweep_opt.rerun_changed,
                   "run again the runs recorded with another config or Vantage version (else: refused)");
   sweep->add_flag("--quiet", sweep_opt.quiet, "no progress line");
+  sweep->add_flag("--report", sweep_opt.report,
+                  "write each sweep's report (DIR/report/, as `vantage report DIR`) once its last run is recorded");
   sweep->add_flag("--validate", list_runs, "expand and validate every run, then list them and stop");
   sweep->add_flag("--slurm", slurm, "write a SLURM job array (one task per shard) and submit it with sbatch");
   sweep->add_flag("--slurm-dry-run", slurm_dry, "write the SLURM batch script without submitting it");
@@ -455,9 +474,41 @@ int main(int argc, char** argv) {
     // A broken library costs only its own plugins: name it, keep the others working. Only what
     // is known without loading every library (a library is loaded when first used).
     for (const auto& p : registry.problemsSoFar()) spdlog::warn("skipped plugin library '{}': {}", p.library, p.error);
+    if (*sweep && sweep_files.size() > 1) {
+      if (!shard_text.empty() || slurm || slurm_dry)
+        throw ConfigError("--shard and --slurm take one sweep file (got " + std::to_string(sweep_files.size()) +
+                          "); run each sweep on its own");
+      std::vector<SweepPlan> plans;
+      std::vector<SweepOptions> options;
+      for (const std::string& file : sweep_files) {
+        plans.push_back(loadSweep(file, registry));
+        options.push_back(sweep_opt);
+        options.back().out_dir = sweep_opt.out_dir + "/" + plans.back().name;
+      }
+      if (list_runs) {
+        for (const SweepPlan& plan : plans) {
+          for (const auto& r : plan.runs) std::cout << plan.name << "/" << r.id << "\n";
+          std::cout << plan.name << ": " << plan.runs.size() << " runs, all valid, into " << sweep_opt.out_dir << "/"
+                    << plan.name << "\n";
+        }
+        return 0;
+      }
+      const std::vector<SweepOutcome> outcomes = runSweeps(plans, options);
+      bool report_failed = false;
+      for (std::size_t i = 0; i < plans.size(); ++i) {
+        printOutcome(plans[i], options[i], outcomes[i]);
+        report_failed = report_failed || !outcomes[i].report_error.empty();
+      }
+      return outcomes.front().interrupted ? 130 : report_failed ? 2 : 0;
+    }
     if (*sweep) {
       if (!shard_text.empty()) parseShard(shard_text, sweep_opt);
-      const SweepPlan plan = loadSweep(sweep_file, registry);
+      if (sweep_opt.report && (sweep_opt.shards > 1 || slurm || slurm_dry))
+        throw ConfigError(
+            "--report with --shard or --slurm: a shard's report would hold only its own runs; run "
+            "`vantage report " +
+            sweep_opt.out_dir + "` once every shard has finished");
+      const SweepPlan plan = loadSweep(sweep_files.front(), registry);
       std::vector<const SweepRun*> runs;
       for (const auto& r : plan.runs) runs.push_back(&r);
       const std::size_t flights = flightsOf(runs).size();
@@ -481,10 +532,8 @@ int main(int argc, char** argv) {
         return 0;
       }
       const SweepOutcome o = runSweep(plan, sweep_opt);
-      std::printf("%s: %zu runs: %zu succeeded, %zu failed, %zu already recorded%s; database %s\n", plan.name.c_str(),
-                  o.total, o.succeeded, o.failed, o.skipped, o.interrupted ? " (interrupted: rerun to finish)" : "",
-                  o.database.c_str());
-      return o.interrupted ? 130 : 0;
+      printOutcome(plan, sweep_opt, o);
+      return o.interrupted ? 130 : o.report_error.empty() ? 0 : 2;
     }
     if (*plugins) {
       if (json) {

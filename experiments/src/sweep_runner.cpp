@@ -14,7 +14,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "vantage/errors.hpp"
@@ -149,8 +151,26 @@ std::vector<SweepFlight> flightsOf(const std::vector<const SweepRun*>& runs) {
   return flights;
 }
 
-SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
+namespace {
+// One sweep of a pool: its database (locked for the pool's life), its outcome and the flights
+// it still has to fly.
+struct PoolSweep {
+  const SweepPlan* plan = nullptr;
+  const SweepOptions* opt = nullptr;
+  std::unique_ptr<SweepLock> lock;
+  std::unique_ptr<SweepDatabase> db;
   SweepOutcome out;
+  std::vector<const SweepRun*> todo;
+  std::vector<std::string> changed;
+  std::vector<SweepFlight> groups;
+  std::size_t flights_left = 0;  // queued or in flight
+};
+
+// Opens the sweep's database and finds what is left to run (refusing runs recorded with another
+// config unless rerun_changed).
+void preparePoolSweep(PoolSweep& s) {
+  const SweepPlan& plan = *s.plan;
+  const SweepOptions& opt = *s.opt;
   ensureDirectory(opt.out_dir);
   ensureDirectory(opt.out_dir + "/runs");
   std::string db_path = opt.out_dir + "/results.sqlite";
@@ -159,10 +179,10 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
     db_path =
         opt.out_dir + "/shards/shard-" + std::to_string(opt.shard) + "-of-" + std::to_string(opt.shards) + ".sqlite";
   }
-  out.database = db_path;
-  const SweepLock lock(db_path);
-  SweepDatabase db(db_path, plan);
-  const std::map<std::string, std::string> done = db.finishedRuns(opt.retry_failed);
+  s.out.database = db_path;
+  s.lock = std::make_unique<SweepLock>(db_path);
+  s.db = std::make_unique<SweepDatabase>(db_path, plan);
+  const std::map<std::string, std::string> done = s.db->finishedRuns(opt.retry_failed);
   // A shard takes whole flights (every shards-th), so that the runs of one still share it; where
   // every run is its own flight, every shards-th run.
   std::vector<char> mine(plan.runs.size(), 0);
@@ -174,46 +194,86 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       if (int(f % std::size_t(opt.shards)) == opt.shard)
         for (const SweepRun* run : flights[f].runs) mine[std::size_t(run - plan.runs.data())] = 1;
   }
-  std::vector<const SweepRun*> todo;
-  std::vector<std::string> changed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     if (!mine[i]) continue;
     const SweepRun& run = plan.runs[i];
-    ++out.total;
+    ++s.out.total;
     auto it = done.find(run.id);
     if (it == done.end()) {
-      todo.push_back(&run);
+      s.todo.push_back(&run);
     } else if (it->second != run.config_hash) {
-      changed.push_back(run.id);
-      todo.push_back(&run);
+      s.changed.push_back(run.id);
+      s.todo.push_back(&run);
     } else {
-      ++out.skipped;
+      ++s.out.skipped;
     }
   }
   // A run recorded from another sweep file, base config or Vantage version is not this run.
-  if (!changed.empty() && !opt.rerun_changed) {
+  if (!s.changed.empty() && !opt.rerun_changed) {
     std::string list;
-    for (std::size_t k = 0; k < changed.size() && k < 3; ++k) list += (k ? ", " : "") + changed[k];
-    throw ConfigError(std::to_string(changed.size()) + " run(s) in '" + db_path +
+    for (std::size_t k = 0; k < s.changed.size() && k < 3; ++k) list += (k ? ", " : "") + s.changed[k];
+    throw ConfigError(std::to_string(s.changed.size()) + " run(s) in '" + db_path +
                       "' were recorded with another config or Vantage version (" + list +
-                      (changed.size() > 3 ? ", ..." : "") +
+                      (s.changed.size() > 3 ? ", ..." : "") +
                       "): the sweep file, its base config or Vantage changed since. Use a new --out, or add "
                       "--rerun-changed to run them again");
   }
   // One child per flight: it flies once and models the flight with each of its runs' modellers
   // (`vantage run --variant`), the same numbers as a child each.
-  const std::vector<SweepFlight> groups = flightsOf(todo);
-  const int jobs = opt.jobs > 0 ? opt.jobs : hardwareThreads();
-  const int threads_per_run = std::max(1, hardwareThreads() / jobs);
-  const std::string exe = opt.program.empty() ? boost::dll::program_location().string() : opt.program;
-  const std::vector<std::string> env = childEnvironment(environ);
-  struct Running {
+  s.groups = flightsOf(s.todo);
+  s.flights_left = s.groups.size();
+}
+}  // namespace
+
+SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) { return runSweeps({plan}, {opt}).front(); }
+
+std::vector<SweepOutcome> runSweeps(const std::vector<SweepPlan>& plans, const std::vector<SweepOptions>& options) {
+  if (plans.size() != options.size() || plans.empty())
+    throw std::invalid_argument("runSweeps: one SweepOptions per plan, at least one plan");
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (fs::weakly_canonical(options[i].out_dir) == fs::weakly_canonical(options[j].out_dir))
+        throw ConfigError("sweeps '" + plans[j].name + "' and '" + plans[i].name + "' would both write to '" +
+                          options[i].out_dir + "': each sweep needs a folder of its own");
+  // Every database is opened (and every refusal made) before any run starts.
+  std::vector<PoolSweep> sweeps(plans.size());
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    sweeps[i].plan = &plans[i];
+    sweeps[i].opt = &options[i];
+    preparePoolSweep(sweeps[i]);
+  }
+  // One queue of flights, sweep after sweep: the cores a sweep's last runs leave idle go to the
+  // next sweep's first ones.
+  struct Queued {
+    PoolSweep* sweep;
     const SweepFlight* group;
-    std::string output;  // the child's stdout and stderr
+  };
+  std::vector<Queued> queue;
+  for (PoolSweep& s : sweeps)
+    for (const SweepFlight& g : s.groups) queue.push_back({&s, &g});
+  const SweepOptions& first_opt = options.front();
+  const int jobs = first_opt.jobs > 0 ? first_opt.jobs : hardwareThreads();
+  const bool quiet = first_opt.quiet;
+  const int threads_per_run = std::max(1, hardwareThreads() / jobs);
+  const std::string exe = first_opt.program.empty() ? boost::dll::program_location().string() : first_opt.program;
+  const std::vector<std::string> env = childEnvironment(environ);
+  const std::string label = sweeps.size() == 1 ? plans.front().name : std::to_string(sweeps.size()) + " sweeps";
+  std::size_t pool_total = 0, pool_todo = 0, pool_skipped = 0;
+  for (const PoolSweep& s : sweeps)
+    pool_total += s.out.total, pool_todo += s.todo.size(), pool_skipped += s.out.skipped;
+  struct Running {
+    const Queued* item;              // a flight's child, or
+    PoolSweep* report_of = nullptr;  // a sweep's report
+    std::string output;              // the child's stdout and stderr
     std::chrono::steady_clock::time_point start;
   };
+  // Reports start before the next flight: a sweep's results are complete the moment its last run
+  // is recorded. A sweep with nothing left to run is reported at once.
+  std::vector<PoolSweep*> reports_due;
+  for (PoolSweep& s : sweeps)
+    if (s.opt->report && s.flights_left == 0) reports_due.push_back(&s);
   std::map<pid_t, Running> running;
-  std::size_t running_runs = 0;
+  std::size_t running_runs = 0, finished = 0, failed = 0;
   std::size_t next = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -222,22 +282,23 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
   auto old_term = std::signal(SIGTERM, onSignal);
   const bool tty = ::isatty(2);
   auto progress = [&](bool final) {
-    if (opt.quiet) return;
+    if (quiet) return;
     if (!tty && !final) return;  // a log file gets one line per finished run (below), not a bar
-    const std::size_t finished = out.succeeded + out.failed;
-    const std::size_t left = todo.size() - finished;
+    const std::size_t left = pool_todo - finished;
     const double eta = finished ? elapsed() / double(finished) * double(left) : 0.0;
     std::fprintf(stderr, "\r[sweep %s] %zu/%zu done, %zu failed, %zu left (%zu running), %s elapsed, ~%s left%s",
-                 plan.name.c_str(), finished + out.skipped, out.total, out.failed, left, running_runs,
+                 label.c_str(), finished + pool_skipped, pool_total, failed, left, running_runs,
                  clock(elapsed()).c_str(), clock(eta).c_str(), final ? "\n" : "   ");
     std::fflush(stderr);
   };
-  if (!opt.quiet && out.skipped)
-    std::fprintf(stderr, "[sweep %s] %zu of %zu runs already recorded in %s: skipped\n", plan.name.c_str(), out.skipped,
-                 out.total, db_path.c_str());
-  if (!opt.quiet && !changed.empty())
-    std::fprintf(stderr, "[sweep %s] %zu run(s) recorded with another config: running them again\n", plan.name.c_str(),
-                 changed.size());
+  for (const PoolSweep& s : sweeps) {
+    if (!quiet && s.out.skipped)
+      std::fprintf(stderr, "[sweep %s] %zu of %zu runs already recorded in %s: skipped\n", s.plan->name.c_str(),
+                   s.out.skipped, s.out.total, s.out.database.c_str());
+    if (!quiet && !s.changed.empty())
+      std::fprintf(stderr, "[sweep %s] %zu run(s) recorded with another config: running them again\n",
+                   s.plan->name.c_str(), s.changed.size());
+  }
   auto last_report = std::chrono::steady_clock::now();
   auto finish = [&](pid_t pid, int status) {
     auto it = running.find(pid);
@@ -245,13 +306,26 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
     const Running child = it->second;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - child.start).count();
     running.erase(it);
-    running_runs -= child.group->runs.size();
+    if (child.report_of) {
+      SweepOutcome& o = child.report_of->out;
+      o.reported = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (!o.reported && !interruptedExit(status)) {
+        o.report_error = lastLine(child.output);
+        std::fprintf(stderr, "[sweep %s] the report failed: %s (see %s)\n", child.report_of->plan->name.c_str(),
+                     o.report_error.c_str(), child.output.c_str());
+      }
+      return;
+    }
+    PoolSweep& sweep = *child.item->sweep;
+    const SweepFlight& group = *child.item->group;
+    running_runs -= group.runs.size();
+    if (--sweep.flights_left == 0 && sweep.opt->report && !g_stop) reports_due.push_back(&sweep);
     // Interrupted (by us, or by a signal to the child): not a result; the next sweep reruns it.
     if (interruptedExit(status)) return;
-    const bool shared = child.group->runs.size() > 1;
-    for (const SweepRun* r : child.group->runs) {
+    const bool shared = group.runs.size() > 1;
+    for (const SweepRun* r : group.runs) {
       const SweepRun& run = *r;
-      const std::string dir = opt.out_dir + "/runs/" + run.id;
+      const std::string dir = sweep.opt->out_dir + "/runs/" + run.id;
       std::string summary_text, error;
       {
         std::ifstream js(dir + "/summary.json");
@@ -263,31 +337,43 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       // A child of several runs fails when one of them does; each run's summary says which.
       if (shared && WIFEXITED(status) && !summary_text.empty()) process_ok = true;
       if (!process_ok) error = lastLine(child.output);
-      const bool ok = db.record(plan, run, summary_text, process_ok, error, wall, &error) == "success";
-      ok ? ++out.succeeded : ++out.failed;
-      if (!tty && !opt.quiet)
-        std::fprintf(stderr, "[sweep %s] %s %s in %.1f s%s (%zu/%zu, %s elapsed)%s%s\n", plan.name.c_str(),
+      const bool ok = sweep.db->record(*sweep.plan, run, summary_text, process_ok, error, wall, &error) == "success";
+      ok ? ++sweep.out.succeeded : ++sweep.out.failed;
+      ++finished;
+      if (!ok) ++failed;
+      if (!tty && !quiet)
+        std::fprintf(stderr, "[sweep %s] %s %s in %.1f s%s (%zu/%zu, %s elapsed)%s%s\n", sweep.plan->name.c_str(),
                      run.id.c_str(), ok ? "done" : "FAILED", wall,
-                     shared ? (", one flight for " + std::to_string(child.group->runs.size()) + " runs").c_str() : "",
-                     out.succeeded + out.failed + out.skipped, out.total, clock(elapsed()).c_str(), ok ? "" : ": ",
-                     ok ? "" : error.c_str());
+                     shared ? (", one flight for " + std::to_string(group.runs.size()) + " runs").c_str() : "",
+                     sweep.out.succeeded + sweep.out.failed + sweep.out.skipped, sweep.out.total,
+                     clock(elapsed()).c_str(), ok ? "" : ": ", ok ? "" : error.c_str());
     }
     progress(false);
   };
-  while ((next < groups.size() && !g_stop) || !running.empty()) {
-    while (!g_stop && next < groups.size() && int(running.size()) < jobs) {
+  while (((next < queue.size() || !reports_due.empty()) && !g_stop) || !running.empty()) {
+    while (!g_stop && !reports_due.empty() && int(running.size()) < jobs) {
+      PoolSweep* s = reports_due.front();
+      reports_due.erase(reports_due.begin());
+      const std::string output = s->opt->out_dir + "/report.out";
+      Running r{nullptr, s, output, std::chrono::steady_clock::now()};
+      running[spawnChild(exe, {exe, "--log-level", "warn", "report", s->opt->out_dir}, env, output)] = r;
+    }
+    while (!g_stop && next < queue.size() && int(running.size()) < jobs) {
       // The last children to start get the cores the others no longer need: a sweep of five runs
       // on two cores gives its fifth both (a run's results do not depend on its thread count).
-      const int threads = std::max(threads_per_run, hardwareThreads() / int(groups.size() - next));
-      const SweepFlight& group = groups[next++];
+      const int threads = std::max(threads_per_run, hardwareThreads() / int(queue.size() - next));
+      const Queued& item = queue[next++];
+      const SweepFlight& group = *item.group;
+      const SweepPlan& plan = *item.sweep->plan;
+      const std::string& out_dir = item.sweep->opt->out_dir;
       // The run folders belong to the sweep: a previous attempt's files go before a new one.
       for (const SweepRun* run : group.runs) {
-        const std::string dir = opt.out_dir + "/runs/" + run->id;
+        const std::string dir = out_dir + "/runs/" + run->id;
         std::error_code ec;
         fs::remove_all(dir, ec);
         if (ec) throw IoError("cannot clear '" + dir + "': " + ec.message());
       }
-      const std::string first = opt.out_dir + "/runs/" + group.runs.front()->id;
+      const std::string first = out_dir + "/runs/" + group.runs.front()->id;
       std::vector<std::string> args = {exe, "--log-level", "warn", "run", plan.base};
       if (group.runs.size() == 1) args.insert(args.end(), {"--out", first});
       args.insert(args.end(), {"--set", "threads=" + std::to_string(threads)});
@@ -297,12 +383,13 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       } else {
         for (const auto& o : group.flight) args.push_back("--set"), args.push_back(o.key + "=" + o.value);
         for (const SweepRun* run : group.runs) {
-          args.push_back("--variant"), args.push_back(opt.out_dir + "/runs/" + run->id);
+          args.push_back("--variant"), args.push_back(out_dir + "/runs/" + run->id);
           for (const auto& o : run->overrides)
             if (isModelerKey(o.key)) args.push_back("--variant-set"), args.push_back(o.key + "=" + o.value);
         }
       }
-      running[spawnChild(exe, args, env, first + ".out")] = {&group, first + ".out", std::chrono::steady_clock::now()};
+      running[spawnChild(exe, args, env, first + ".out")] = {&item, nullptr, first + ".out",
+                                                             std::chrono::steady_clock::now()};
       running_runs += group.runs.size();
     }
     int status = 0;
@@ -335,11 +422,15 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& opt) {
       last_report = std::chrono::steady_clock::now();
     }
   }
-  out.interrupted = g_stop != 0;
   progress(true);
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
-  return out;
+  std::vector<SweepOutcome> outcomes;
+  for (PoolSweep& s : sweeps) {
+    s.out.interrupted = g_stop != 0;
+    outcomes.push_back(s.out);
+  }
+  return outcomes;
 }
 
 }  // namespace vantage::experiments

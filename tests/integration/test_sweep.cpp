@@ -414,6 +414,20 @@ TEST(Sweep, RunsThatDifferOnlyInTheModellerFlyOnce) {
   }
 }
 
+// Options for a sweep whose runs' program is `script` (a shell script written to dir/program):
+// its children and the arguments they get, without flying anything.
+SweepOptions withProgram(const std::string& dir, const std::string& script, int jobs) {
+  const std::string program = dir + "/program";
+  { std::ofstream(program) << script; }
+  fs::permissions(program, fs::perms::owner_all);
+  SweepOptions opt;
+  opt.out_dir = dir + "/out";
+  opt.program = program;
+  opt.jobs = jobs;
+  opt.quiet = true;
+  return opt;
+}
+
 TEST(Sweep, EachRunStartsWithMallocOnHugePagesUnlessTheEnvironmentSaysOtherwise) {
   using Env = std::vector<std::string>;
   const char* plain[] = {"PATH=/usr/bin", nullptr};
@@ -427,15 +441,8 @@ TEST(Sweep, EachRunStartsWithMallocOnHugePagesUnlessTheEnvironmentSaysOtherwise)
   EXPECT_EQ(childEnvironment(off), (Env{"GLIBC_TUNABLES=glibc.malloc.hugetlb=0"})) << "the user's choice stands";
 
   // A run's process gets it: a program that writes its environment in place of `vantage run`.
-  const std::string dir = test::tempDir("sweep_environment");
-  const std::string program = dir + "/print_env";
-  { std::ofstream(program) << "#!/bin/sh\necho \"tunables=[$GLIBC_TUNABLES]\"\nexit 1\n"; }
-  fs::permissions(program, fs::perms::owner_all);
-  SweepOptions opt;
-  opt.out_dir = dir + "/out";
-  opt.program = program;
-  opt.jobs = 1;
-  opt.quiet = true;
+  const SweepOptions opt =
+      withProgram(test::tempDir("sweep_environment"), "#!/bin/sh\necho \"tunables=[$GLIBC_TUNABLES]\"\nexit 1\n", 1);
   const SweepPlan plan = loadSweep(data("modeller_sweep.yaml"), test::registry());
   const SweepOutcome outcome = runSweep(plan, opt);
   EXPECT_EQ(outcome.failed, 4u) << "the program writes no summary";
@@ -446,4 +453,90 @@ TEST(Sweep, EachRunStartsWithMallocOnHugePagesUnlessTheEnvironmentSaysOtherwise)
       ++seen;
     }
   EXPECT_EQ(seen, 2u) << "one child per flight";
+}
+
+TEST(Sweep, SeveralSweepsShareOnePoolOfJobs) {
+  // Each run's program notes its start, then waits (at most 20 s) until two runs have started.
+  // With one pool of two jobs the one-run sweep's child and the next sweep's first run side by
+  // side; sweep after sweep, the first would wait alone.
+  const std::string dir = test::tempDir("sweep_pool");
+  const std::string log = dir + "/starts.log";
+  const SweepOptions wait_for_two =
+      withProgram(dir,
+                  "#!/bin/sh\necho start >> " + log + "\ni=0\nwhile [ \"$(grep -c start " + log +
+                      ")\" -lt 2 ]; do\n  i=$((i+1)); [ $i -gt 400 ] && { echo alone >> " + log +
+                      "; exit 1; }\n  sleep 0.05\ndone\necho together >> " + log + "\nexit 1\n",
+                  2);
+  { std::ofstream(dir + "/one.yaml") << "name: one\nbase: " << VANTAGE_SOURCE_DIR << "/configs/thesis.yaml\n"; }
+  const std::vector<SweepPlan> plans = {loadSweep(dir + "/one.yaml", test::registry()),
+                                        loadSweep(data("modeller_sweep.yaml"), test::registry())};
+  std::vector<SweepOptions> options(2, wait_for_two);
+  for (std::size_t i = 0; i < 2; ++i) options[i].out_dir = dir + "/out/" + plans[i].name;
+  const std::vector<SweepOutcome> outcomes = runSweeps(plans, options);
+  ASSERT_EQ(outcomes.size(), 2u);
+  EXPECT_EQ(outcomes[0].total, 1u);
+  EXPECT_EQ(outcomes[0].failed, 1u) << "the program writes no summary";
+  EXPECT_EQ(outcomes[1].failed, 4u);
+  EXPECT_EQ(outcomes[1].database, options[1].out_dir + "/results.sqlite");
+  EXPECT_EQ(query(outcomes[0].database, "SELECT run_id FROM runs").size(), 1u) << "each sweep in its own database";
+  EXPECT_EQ(query(outcomes[1].database, "SELECT run_id FROM runs").size(), 4u);
+  const std::string starts = test::readFile(log);
+  EXPECT_EQ(starts.find("alone"), std::string::npos) << starts;
+  EXPECT_NE(starts.find("together"), std::string::npos) << starts;
+
+  // Two sweeps into one folder: refused before anything runs.
+  options[1].out_dir = options[0].out_dir;
+  EXPECT_THROW(runSweeps(plans, options), ConfigError);
+}
+
+TEST(Sweep, SweepsInOnePoolRecordWhatEachRecordsAlone) {
+  const std::string dir = test::tempDir("sweep_pool_cli");
+  std::string out;
+  const std::string pool =
+      "sweep " + data("tiny_sweep.yaml") + " " + data("modeller_sweep.yaml") + " --out " + dir + "/pool --jobs 2";
+  ASSERT_EQ(cli(pool + " --validate", &out), 0) << out;
+  EXPECT_NE(out.find("tiny: 4 runs, all valid, into " + dir + "/pool/tiny"), std::string::npos) << out;
+  EXPECT_NE(out.find("modellers: 4 runs, all valid"), std::string::npos) << out;
+  ASSERT_EQ(cli(pool + " --quiet --report", &out), 0) << out;
+  EXPECT_NE(out.find("tiny: 4 runs: 4 succeeded, 0 failed"), std::string::npos) << out;
+  EXPECT_NE(out.find("modellers: 4 runs: 4 succeeded, 0 failed"), std::string::npos) << out;
+  // Each sweep's report, written by the pool: what `vantage report` writes from the database.
+  EXPECT_NE(out.find("; report " + dir + "/pool/tiny/report/"), std::string::npos) << out;
+  const std::string pooled = test::readFile(dir + "/pool/modellers/report/summary.md");
+  EXPECT_NE(pooled.find("gicp"), std::string::npos) << pooled;
+  ASSERT_EQ(cli("report " + dir + "/pool/modellers --no-plots", &out), 0) << out;
+  EXPECT_EQ(test::readFile(dir + "/pool/modellers/report/summary.md"), pooled);
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + dir + "/alone --jobs 2 --quiet", &out), 0) << out;
+  const auto ids = query(dir + "/alone/results.sqlite", "SELECT run_id FROM runs ORDER BY run_id");
+  ASSERT_EQ(ids, query(dir + "/pool/tiny/results.sqlite", "SELECT run_id FROM runs ORDER BY run_id"));
+  ASSERT_EQ(ids.size(), 4u);
+  const auto numbers = [](const std::string& run) {
+    nlohmann::json j = nlohmann::json::parse(test::readFile(run + "/summary.json"));
+    j.erase("wall_time_s");
+    for (auto& row : j["iterations"])
+      for (const char* t : {"t_score_s", "t_optimize_s", "t_plan_s", "t_execute_s", "t_map_s"}) row.erase(t);
+    return j;
+  };
+  for (const auto& id : ids)
+    EXPECT_EQ(numbers(dir + "/pool/tiny/runs/" + id[0]), numbers(dir + "/alone/runs/" + id[0])) << id[0];
+  // Resumable as one sweep is: a second call finds every run recorded.
+  ASSERT_EQ(cli(pool + " --quiet", &out), 0) << out;
+  EXPECT_NE(out.find("tiny: 4 runs: 0 succeeded, 0 failed, 4 already recorded"), std::string::npos) << out;
+  EXPECT_NE(out.find("modellers: 4 runs: 0 succeeded, 0 failed, 4 already recorded"), std::string::npos) << out;
+}
+
+TEST(Sweep, AReportThatFailsIsNamedAfterTheRunsAreRecorded) {
+  // The pool's report child is the sweep's own program: one that fails on `report` (and writes
+  // no summary for a run).
+  SweepOptions opt = withProgram(test::tempDir("sweep_report_fails"),
+                                 "#!/bin/sh\nfor a in \"$@\"; do [ \"$a\" = report ] && { echo 'no plots today' >&2; "
+                                 "exit 2; }; done\nexit 1\n",
+                                 2);
+  opt.report = true;
+  const SweepOutcome o = runSweep(loadSweep(data("modeller_sweep.yaml"), test::registry()), opt);
+  EXPECT_EQ(o.failed, 4u);
+  EXPECT_EQ(query(o.database, "SELECT run_id FROM runs").size(), 4u) << "the runs are recorded all the same";
+  EXPECT_FALSE(o.reported);
+  EXPECT_EQ(o.report_error, "no plots today");
+  EXPECT_EQ(test::readFile(opt.out_dir + "/report.out"), "no plots today\n");
 }

@@ -863,6 +863,27 @@ cases:
   expect: ["run 'bad__seed_1", "broken.ply' is broken"]
   means: a run's mesh is broken; found before any run starts
   fix: repair or replace the mesh
+- name: sweeps_share_a_name
+  files: {a.yaml: "name: same\nbase: {src}/configs/thesis.yaml\n", b.yaml: "name: same\nbase: {src}/configs/thesis.yaml\nseeds: [2]\n"}
+  args: sweep {dir}/a.yaml {dir}/b.yaml --out {dir}/o
+  exit: 2
+  expect: ["sweeps 'same' and 'same' would both write to", "each sweep needs a folder of its own"]
+  means: two sweep files of one pool have the same name, so both would go to DIR/<name>; refused before any run
+  fix: give each sweep file its own `name`
+- name: sweeps_with_a_shard
+  files: {a.yaml: "base: {src}/configs/thesis.yaml\n", b.yaml: "base: {src}/configs/thesis.yaml\n"}
+  args: sweep {dir}/a.yaml {dir}/b.yaml --out {dir}/o --shard 0/2
+  exit: 2
+  expect: ["--shard and --slurm take one sweep file (got 2)"]
+  means: shards and SLURM arrays split one sweep; a pool of several is not split
+  fix: shard or submit each sweep on its own
+- name: sweep_report_with_a_shard
+  files: {s.yaml: "base: {src}/configs/thesis.yaml\n"}
+  args: sweep {dir}/s.yaml --out {dir}/o --shard 0/2 --report
+  exit: 2
+  expect: ["--report with --shard or --slurm: a shard's report would hold only its own runs", "vantage report {dir}/o"]
+  means: a report asked of one shard, which holds only that shard's runs
+  fix: run `vantage report DIR` once every shard has finished
 - name: shard_junk
   files: {s.yaml: "base: {src}/configs/thesis.yaml\n"}
   args: sweep {dir}/s.yaml --out {dir}/o --shard 0/2junk

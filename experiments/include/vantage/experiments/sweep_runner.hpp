@@ -14,6 +14,9 @@ struct SweepOptions {
   bool retry_failed = false;
   bool rerun_changed = false;  ///< runs recorded with another config or version: run again (else refuse)
   bool quiet = false;          ///< no progress line
+  /// Once the sweep's last run is recorded, write its report (out_dir/report/, what `vantage report
+  /// out_dir` writes) as a job of the pool: a child `vantage report`, its output in out_dir/report.out.
+  bool report = false;
   /// The `vantage` executable each run starts; "" = this process's own (a host that is not
   /// the CLI, such as python3 importing the module, names it).
   std::string program;
@@ -23,6 +26,8 @@ struct SweepOutcome {
   std::size_t total = 0, skipped = 0, succeeded = 0, failed = 0;
   bool interrupted = false;
   std::string database;
+  bool reported = false;     ///< options.report: the report was written
+  std::string report_error;  ///< options.report: why it was not (the child's last line), if it failed
 };
 
 /// Runs that differ only in their modeller (`modeler` or `modeler.*` overrides) fly one flight:
@@ -45,5 +50,12 @@ std::vector<std::string> childEnvironment(const char* const* env);
 /// out_dir/runs/<id>/, and records each finished run in one transaction. SIGINT/SIGTERM stop it
 /// cleanly: runs in flight are lost, nothing is half-recorded.
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options);
+
+/// Several sweeps as one pool of `options[0].jobs` missions (each into its own options[i].out_dir
+/// and database): their flights queued sweep after sweep, so the cores one sweep's last runs leave
+/// idle start the next one's first. Every database is opened, and every refusal made, before any
+/// run starts; two sweeps into one folder are refused. The same runs and numbers as runSweep on
+/// each in turn.
+std::vector<SweepOutcome> runSweeps(const std::vector<SweepPlan>& plans, const std::vector<SweepOptions>& options);
 
 }  // namespace vantage::experiments
