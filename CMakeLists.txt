@@ -41,6 +41,32 @@ if(VANTAGE_SANITIZE)
     add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endif()
+# The instruction set every target is built for. "auto": x86-64-v2 (SSE4.2, POPCNT; every x86
+# CPU since about 2009) where the compiler takes it and the machine building runs it, else the
+# compiler's default. It makes floor() and the like single instructions: 7 % off the view sweep
+# with the same numbers, since its vectors are the baseline's 128 bits (Eigen sums in the same
+# order) and it has no FMA to contract products into (docs/performance.md, "Eleventh pass").
+# Build for a machine other than this one with e.g. -DVANTAGE_ARCH=x86-64; "" leaves -march out.
+set(VANTAGE_ARCH "auto" CACHE STRING "-march for every target: auto, a level (x86-64, x86-64-v2), or empty")
+if(VANTAGE_ARCH STREQUAL "auto")
+  set(VANTAGE_ARCH "")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v2")
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"sse4.2\") && __builtin_cpu_supports(\"popcnt\") && __builtin_cpu_supports(\"ssse3\") ? 0 : 1; }"
+                          VANTAGE_RUNS_X86_64_V2)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(VANTAGE_RUNS_X86_64_V2)
+      set(VANTAGE_ARCH "x86-64-v2")
+    endif()
+  endif()
+endif()
+if(VANTAGE_ARCH)
+  add_compile_options(-march=${VANTAGE_ARCH})
+  message(STATUS "Vantage: built for -march=${VANTAGE_ARCH} (VANTAGE_ARCH)")
+else()
+  message(STATUS "Vantage: built for the compiler's default instruction set (VANTAGE_ARCH)")
+endif()
 # libFuzzer targets (tests/fuzz), with clang: -DVANTAGE_FUZZ=ON.
 option(VANTAGE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
