@@ -1,5 +1,7 @@
 #include "vantage/sim/depth_camera.hpp"
 
+#include <algorithm>
+
 #include "vantage/parallel.hpp"
 #include "vantage/sim/scene.hpp"
 
@@ -40,8 +42,10 @@ std::vector<float> DepthCamera::depthImage(const Pose& T, std::mt19937_64* rng) 
 std::vector<Eigen::Vector3f> DepthCamera::capture(const Pose& T, std::mt19937_64& rng) const {
   const std::vector<float> depth = depthImage(T, &rng);
   const int w = camera_.width / step_;
+  // Room for the pixels that hit, not for every pixel: a capture is kept for the whole mission,
+  // and room it never fills still takes the huge pages its points touch.
   std::vector<Eigen::Vector3f> pts;
-  pts.reserve(depth.size());
+  pts.reserve(std::size_t(std::count_if(depth.begin(), depth.end(), [](float d) { return d > 0.f; })));
   for (std::size_t i = 0; i < depth.size(); ++i) {
     if (depth[i] <= 0.f) continue;
     const int r = static_cast<int>(i / w), c = static_cast<int>(i % w);

@@ -391,13 +391,16 @@ double rotationAngle(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.
 // The joint registration's unknowns: per cloud a correction of its prior by the error the
 // executor's model draws, a position offset t and a yaw about the prior camera position e:
 // C(p) = Rz(yaw) (p - e) + e + t. Roll and pitch are not estimated: the UAV's attitude sensors
-// observe them and the positioning error model draws none.
-template <class T>
-Eigen::Matrix<T, 3, 1> corrected(const T* x, const Eigen::Vector3d& eye, const Eigen::Vector3d& p) {
-  using std::cos, std::sin;
-  const T c = cos(x[3]), s = sin(x[3]);
-  const T dx = T(p.x() - eye.x()), dy = T(p.y() - eye.y());
-  return {c * dx - s * dy + eye.x() + x[0], s * dx + c * dy + eye.y() + x[1], p.z() + x[2]};
+// observe them and the positioning error model draws none. `x`'s yaw comes as its cosine and
+// sine, computed once for every point one correction moves (per point, they were 1.4 % of a
+// thesis mission).
+struct Yaw {
+  explicit Yaw(const double* x) : c(std::cos(x[3])), s(std::sin(x[3])) {}
+  double c, s;
+};
+Eigen::Vector3d corrected(const double* x, const Yaw& yaw, const Eigen::Vector3d& eye, const Eigen::Vector3d& p) {
+  const double dx = p.x() - eye.x(), dy = p.y() - eye.y();
+  return {yaw.c * dx - yaw.s * dy + eye.x() + x[0], yaw.s * dx + yaw.c * dy + eye.y() + x[1], p.z() + x[2]};
 }
 
 Eigen::Matrix4d correctionMatrix(const double* x, const Eigen::Vector3d& eye) {
@@ -606,6 +609,18 @@ class PoseIcp : public Modeler {
     const bool anchored = joint && anchor_ && ctx_->environment();
     const FloatBox keep(region), near_environment(anchorRegion());
     const ObjectBounds object = objectBounds();
+    // Each capture's kept points gather in these, then move to clouds of their exact size. Room
+    // for every point in each cloud cost more than the copy: the untouched room shares the huge
+    // pages (2 MiB) the kept points touch, and the kernel zeroes each whole (3 % of a cage
+    // mission); growing by doubling copied each cloud about twice.
+    std::vector<pcl::PointXYZ, Eigen::aligned_allocator<pcl::PointXYZ>> kept, near;
+    const auto exact = [](const std::vector<pcl::PointXYZ, Eigen::aligned_allocator<pcl::PointXYZ>>& points) {
+      Cloud::Ptr cloud(new Cloud);
+      cloud->points.assign(points.begin(), points.end());
+      cloud->width = std::uint32_t(points.size());
+      cloud->height = 1;
+      return cloud;
+    };
     for (std::size_t i = 0; i < captures.size(); ++i) {
       const Capture& c = captures[i];
       if (c.kind == CaptureKind::Help && !use_help_) continue;
@@ -613,19 +628,18 @@ class PoseIcp : public Modeler {
       // Placed by the prior and cropped in one pass: the whole placed cloud was a copy of every
       // point of every capture.
       const Eigen::Matrix4f T = c.T_world_camera_estimated.matrix().cast<float>();
-      Cloud::Ptr cloud(new Cloud), anchor(new Cloud);
-      // Room for every point: growing by doubling copied each cloud about twice (untouched room
-      // costs no memory pages).
-      cloud->reserve(c.points_camera.size());
-      if (anchored) anchor->reserve(c.points_camera.size());
+      kept.clear();
+      near.clear();
+      kept.reserve(c.points_camera.size());
+      if (anchored) near.reserve(c.points_camera.size());
       for (const auto& p : c.points_camera) {
         const Eigen::Vector4f q = T * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
         const pcl::PointXYZ w(q.x(), q.y(), q.z());
-        if (keep.contains(w)) cloud->push_back(w);
-        if (anchored && near_environment.contains(w) && object.outside(w)) anchor->push_back(w);
+        if (keep.contains(w)) kept.push_back(w);
+        if (anchored && near_environment.contains(w) && object.outside(w)) near.push_back(w);
       }
-      clouds.push_back(std::move(cloud));
-      if (anchored) anchors.push_back(std::move(anchor));
+      clouds.push_back(exact(kept));
+      if (anchored) anchors.push_back(exact(near));
       CloudRegistration reg;
       reg.index = int(i);
       reg.kind = c.kind;
@@ -954,9 +968,10 @@ class PoseIcp : public Modeler {
           const std::size_t stride = sourceStride(sa);
           const Eigen::Matrix3d Rb_inv = Eigen::AngleAxisd(-b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           const Eigen::Vector3d tb(b.x[0], b.x[1], b.x[2]);
+          const Yaw yaw_a(a.x);
           int last = -1;  // the point the previous search found: neighbouring queries find near ones
           for (std::size_t ia = 0; ia < sa.points->size(); ia += stride) {
-            const Eigen::Vector3d w = corrected(a.x, a.eye, (*sa.points)[ia].getVector3fMap().cast<double>());
+            const Eigen::Vector3d w = corrected(a.x, yaw_a, a.eye, (*sa.points)[ia].getVector3fMap().cast<double>());
             const Eigen::Vector3f in_b = (Rb_inv * (w - b.eye - tb) + b.eye).cast<float>();
             // The nearest point is no farther than the last one found: a first bound that cuts much
             // of the search (grown by 1e-5 over the rounding of the distance; any bound at or above
@@ -1045,6 +1060,7 @@ class PoseIcp : public Modeler {
           const Surface& sb = b.own;
           const Eigen::Matrix3d Ra = Eigen::AngleAxisd(a.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
           const Eigen::Matrix3d Rb = Eigen::AngleAxisd(b.x[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          const Yaw yaw_a(a.x), yaw_b(b.x);
           Eigen::Matrix<double, 11, 11> H = Eigen::Matrix<double, 11, 11>::Zero();
           for (const Match& m : matches[k]) {
             const Eigen::Vector3d p = (*sa.points)[std::size_t(m.a)].getVector3fMap().cast<double>();
@@ -1056,7 +1072,7 @@ class PoseIcp : public Modeler {
             G << correctionJacobian(p, a.eye), -correctionJacobian(q, b.eye),
                 Eigen::Vector3d(a.eye.x() - b.eye.x(), a.eye.y() - b.eye.y(), p.z() - q.z());
             // Huber's weight at the current corrections (iteratively reweighted least squares).
-            const Eigen::Vector3d d = corrected(a.x, a.eye, p) - corrected(b.x, b.eye, q);
+            const Eigen::Vector3d d = corrected(a.x, yaw_a, a.eye, p) - corrected(b.x, yaw_b, b.eye, q);
             const double r = std::sqrt(d.dot(info * d));
             const double w = r <= kHuberSigmas ? 1.0 : kHuberSigmas / r;
             // 11 x 3 times 3 x 11 coefficient by coefficient: Eigen's general product kernel (its
