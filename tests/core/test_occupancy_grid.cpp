@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <random>
 #include <set>
@@ -133,6 +134,54 @@ TEST(DistanceTransform, IsTheBruteForceSquaredDistanceAtAnyThreadCount) {
       at_cap += capped[i] == cap;
     }
     EXPECT_GT(at_cap, capped.size() / 4) << cap;
+  }
+}
+
+// The transform that reads only the rows the caller names, over changing obstacles as the
+// collision checker keeps its field: each time the capped brute-force distance in every cell, the
+// rows it hands back are exactly those with a cell below the cap, and setting those back to the
+// cap leaves an empty grid for the next set. A floor (a whole plane of obstacles) is one of them.
+TEST(DistanceTransform, ReadsOnlyTheNamedRowsAndNamesTheRowsItLeavesBelowTheCap) {
+  const int nx = 29, ny = 19, nz = 13;
+  const float cap = 10.0f;
+  std::mt19937 rng(11);
+  for (const int threads : {1, 3}) {
+    std::vector<float> grid(std::size_t(nx) * ny * nz, cap);
+    std::vector<char> rows(std::size_t(ny) * nz, 0);
+    for (int round = 0; round < 4; ++round) {
+      std::vector<std::array<int, 3>> obstacles;
+      for (int i = 0; i < 6; ++i) obstacles.push_back({int(rng() % nx), int(rng() % ny), int(rng() % nz)});
+      if (round == 2)
+        for (int x = 0; x < nx; ++x)
+          for (int y = 0; y < ny; ++y) obstacles.push_back({x, y, 4});
+      for (const auto& o : obstacles) {
+        grid[(std::size_t(o[2]) * ny + o[1]) * nx + o[0]] = 0.f;
+        rows[std::size_t(o[2]) * ny + o[1]] = 1;
+      }
+      squaredDistanceTransform(grid, nx, ny, nz, threads, cap, rows);
+      std::size_t near_rows = 0;
+      for (int z = 0; z < nz; ++z)
+        for (int y = 0; y < ny; ++y) {
+          bool near = false;
+          for (int x = 0; x < nx; ++x) {
+            int best = 1 << 30;
+            for (const auto& o : obstacles)
+              best = std::min(best, (x - o[0]) * (x - o[0]) + (y - o[1]) * (y - o[1]) + (z - o[2]) * (z - o[2]));
+            const float expected = std::min(float(best), cap);
+            ASSERT_EQ(grid[(std::size_t(z) * ny + y) * nx + x], expected)
+                << x << " " << y << " " << z << " round " << round << " threads " << threads;
+            near = near || expected < cap;
+          }
+          ASSERT_EQ(rows[std::size_t(z) * ny + y] != 0, near) << "row " << y << " " << z << " round " << round;
+          near_rows += near;
+        }
+      EXPECT_GT(near_rows, 0u);
+      EXPECT_LT(near_rows, rows.size());
+      for (std::size_t r = 0; r < rows.size(); ++r)
+        if (rows[r]) std::fill_n(grid.begin() + std::ptrdiff_t(r * nx), nx, cap);
+      std::fill(rows.begin(), rows.end(), char(0));
+      ASSERT_EQ(std::count(grid.begin(), grid.end(), cap), std::ptrdiff_t(grid.size())) << round;
+    }
   }
 }
 

@@ -18,6 +18,14 @@ constexpr float kNoObstacle = 1e12f;
 /// every obstacle whole lines then hold the cap and are left alone, so the cost follows the
 /// cells near obstacles rather than the grid.
 void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads, float cap);
+
+/// The capped transform of a grid that is empty (min(cap, kNoObstacle)) outside the rows along x
+/// that `rows` (ny * nz flags, [y + z * ny]) marks, reading only those. Afterwards `rows` marks
+/// the rows that hold a cell below the cap: setting those back to empty gives an empty grid
+/// again, so a caller that transforms a changing set of obstacles touches only the cells near
+/// them, never the whole grid.
+void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads, float cap,
+                              std::vector<char>& rows);
 void squaredDistanceTransform(std::vector<float>& grid, int nx, int ny, int nz, int threads = 1);
 
 }  // namespace vantage

@@ -5,8 +5,10 @@
 // cost one lookup per view.
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <vector>
@@ -33,6 +35,8 @@ class OctomapClearance : public CollisionChecker {
   }
   void configure(const PlanningContext& ctx) override {
     ctx_ = &ctx;
+    dist2_.clear();
+    built_.store(0);
     clearance_ = clearance_param_ < 0 ? ctx.uav().radius_m : clearance_param_;
     step_ = step_param_ > 0 ? step_param_ : 0.5 * ctx.map().resolution();
     // The distance field covers the workspace (and the clearance around it) at the map's cells.
@@ -86,11 +90,20 @@ class OctomapClearance : public CollisionChecker {
       n_[a] = int(std::ceil(region.max()[a] / res_) - lo[a]);
       origin_[a] = lo[a] * res_;
     }
-    const float inf = kNoObstacle;
+    // isFree asks only whether the nearest obstacle is beyond the clearance: squared distances
+    // from the first free one (`cap`, the least integer isFree calls free) on read as the cap.
+    float cap = std::floor(float(clearance_ * clearance_ / (res_ * res_)));
+    while (cap > 0 && beyondClearance(cap - 1)) cap -= 1;
+    while (!beyondClearance(cap)) cap += 1;
+    const float empty = std::min(cap, kNoObstacle);
     const std::size_t total = std::size_t(n_[0]) * n_[1] * n_[2];
-    dist2_.assign(total, unknown_blocks_ ? 0.0f : inf);
-    const octomap::OcTree& tree = map.octree();
-    if (tree.size() > 0) {
+    const bool fresh = dist2_.size() != total;
+    if (unknown_blocks_ || fresh) dist2_.assign(total, unknown_blocks_ ? 0.0f : empty);
+    // The leaves over the field: each obstacle leaf's cells (or, when unknown cells block, each
+    // known free leaf's) to fn(cell index, obstacle).
+    const auto forEachLeafCell = [&](auto&& fn) {
+      const octomap::OcTree& tree = map.octree();
+      if (tree.size() == 0) return;
       const long offset = long(tree.coordToKey(0.0));
       auto key = [&](long i) { return octomap::key_type(i + offset); };
       const octomap::OcTreeKey kmin(key(lo[0]), key(lo[1]), key(lo[2]));
@@ -98,7 +111,6 @@ class OctomapClearance : public CollisionChecker {
       for (auto it = tree.begin_leafs_bbx(kmin, kmax), end = tree.end_leafs_bbx(); it != end; ++it) {
         const bool obstacle = it->getOccupancy() > threshold_;
         if (!obstacle && !unknown_blocks_) continue;
-        const float value = obstacle ? 0.0f : inf;  // a known free cell clears the "unknown" default
         const octomap::OcTreeKey k = it.getIndexKey();
         const long span = 1L << (tree.getTreeDepth() - it.getDepth());
         long c0[3], c1[3];
@@ -108,15 +120,87 @@ class OctomapClearance : public CollisionChecker {
         }
         for (long z = c0[2]; z < c1[2]; ++z)
           for (long y = c0[1]; y < c1[1]; ++y)
-            for (long x = c0[0]; x < c1[0]; ++x) dist2_[(std::size_t(z) * n_[1] + y) * n_[0] + x] = value;
+            for (long x = c0[0]; x < c1[0]; ++x) fn((std::size_t(z) * n_[1] + y) * n_[0] + x, obstacle);
+      }
+    };
+    if (unknown_blocks_) {  // nearly every cell an obstacle at first: the whole field each time
+      forEachLeafCell([&](std::size_t i, bool obstacle) { dist2_[i] = obstacle ? 0.0f : empty; });
+      rows_.assign(std::size_t(n_[1]) * n_[2], 1);
+      squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2], ctx_->threads(), cap, rows_);
+      return;
+    }
+    std::vector<std::uint64_t>& now = next_obstacles_;
+    now.assign((total + 63) / 64, 0);
+    forEachLeafCell([&](std::size_t i, bool) { now[i >> 6] |= std::uint64_t(1) << (i & 63); });
+    bool removed = false;
+    int added_lo[3] = {n_[0], n_[1], n_[2]}, added_hi[3] = {-1, -1, -1};  // the new obstacles' cells
+    for (std::size_t w = 0; w < now.size() && !fresh; ++w) {
+      removed = removed || (obstacles_[w] & ~now[w]);
+      for (std::uint64_t b = now[w] & ~obstacles_[w]; b; b &= b - 1) {
+        std::size_t i = w * 64 + std::size_t(__builtin_ctzll(b));
+        for (int a = 0; a < 3; ++a) {
+          const int c = int(i % std::size_t(n_[a]));
+          added_lo[a] = std::min(added_lo[a], c);
+          added_hi[a] = std::max(added_hi[a], c);
+          i /= std::size_t(n_[a]);
+        }
       }
     }
-    // isFree asks only whether the nearest obstacle is beyond the clearance: squared distances
-    // from the first free one (`cap`, the least integer isFree calls free) on read as the cap.
-    float cap = std::floor(float(clearance_ * clearance_ / (res_ * res_)));
-    while (cap > 0 && beyondClearance(cap - 1)) cap -= 1;
-    while (!beyondClearance(cap)) cap += 1;
-    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2], ctx_->threads(), cap);
+    obstacles_.swap(now);
+    if (!fresh && !removed) {
+      if (added_hi[0] < 0) return;  // the same obstacles: the same field
+      // New obstacles only lower distances: each cell's is the least of the old field's and that
+      // of the obstacles in a box around the new ones, which reaches no farther than the cap.
+      int reach = 0;
+      while (double(reach + 1) * (reach + 1) < double(cap)) ++reach;
+      int b0[3], m[3];
+      std::size_t sub_cells = 1;
+      for (int a = 0; a < 3; ++a) {
+        b0[a] = std::max(0, added_lo[a] - reach);
+        m[a] = std::min(n_[a] - 1, added_hi[a] + reach) - b0[a] + 1;
+        sub_cells *= std::size_t(m[a]);
+      }
+      // Far apart, the new cells' box is most of the field: then a new field costs no more.
+      if (sub_cells < total / 2) {
+        std::vector<float> sub(sub_cells, empty);
+        const auto at = [&](const int* c) {
+          return (std::size_t(c[2] + b0[2]) * n_[1] + std::size_t(c[1] + b0[1])) * n_[0] + std::size_t(c[0] + b0[0]);
+        };
+        int c[3];
+        for (c[2] = 0; c[2] < m[2]; ++c[2])
+          for (c[1] = 0; c[1] < m[1]; ++c[1])
+            for (c[0] = 0; c[0] < m[0]; ++c[0])
+              if (const std::size_t i = at(c); (obstacles_[i >> 6] >> (i & 63)) & 1)
+                sub[(std::size_t(c[2]) * m[1] + c[1]) * m[0] + c[0]] = 0.0f;
+        squaredDistanceTransform(sub, m[0], m[1], m[2], ctx_->threads(), cap);
+        for (c[2] = 0; c[2] < m[2]; ++c[2])
+          for (c[1] = 0; c[1] < m[1]; ++c[1]) {
+            bool near = false;
+            for (c[0] = 0; c[0] < m[0]; ++c[0]) {
+              float& d = dist2_[at(c)];
+              d = std::min(d, sub[(std::size_t(c[2]) * m[1] + c[1]) * m[0] + c[0]]);
+              near = near || d != empty;
+            }
+            if (near) rows_[std::size_t(c[2] + b0[2]) * n_[1] + std::size_t(c[1] + b0[1])] = 1;
+          }
+        return;
+      }
+    }
+    // A new field: only the last one's cells below the cap differ from an empty field, so
+    // setting them back costs what the obstacles' surroundings cost, where a fill of the whole
+    // field (and the transform reading it) was most of a rebuild.
+    const std::size_t rows = std::size_t(n_[1]) * n_[2];
+    if (!fresh)
+      for (std::size_t r = 0; r < rows; ++r)
+        if (rows_[r]) std::fill_n(dist2_.begin() + std::ptrdiff_t(r * std::size_t(n_[0])), n_[0], empty);
+    rows_.assign(rows, 0);
+    for (std::size_t w = 0; w < obstacles_.size(); ++w)
+      for (std::uint64_t b = obstacles_[w]; b; b &= b - 1) {
+        const std::size_t i = w * 64 + std::size_t(__builtin_ctzll(b));
+        dist2_[i] = 0.0f;
+        rows_[i / std::size_t(n_[0])] = 1;
+      }
+    squaredDistanceTransform(dist2_, n_[0], n_[1], n_[2], ctx_->threads(), cap, rows_);
   }
 
   // The obstacle nearest a cell is farther than the clearance (d2: its squared distance in cells).
@@ -133,6 +217,9 @@ class OctomapClearance : public CollisionChecker {
   mutable Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   mutable int n_[3] = {0, 0, 0};
   mutable std::vector<float> dist2_;
+  mutable std::vector<std::uint64_t> obstacles_;  // the obstacle cells dist2_ was built from, a bit each
+  mutable std::vector<std::uint64_t> next_obstacles_;
+  mutable std::vector<char> rows_;  // dist2_'s rows (along x, [y + z n_[1]]) that hold a cell below the cap
 };
 
 }  // namespace vantage::collision_checker

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "test_support.hpp"
@@ -69,4 +70,55 @@ TEST(OctomapClearance, DistanceFieldMatchesBruteForce) {
     disagreements += cc->isFree(q) != (d > 0.17);
   }
   EXPECT_EQ(disagreements, 0);
+}
+
+// The field follows obstacles that come and go: a few new cells near each other (the checker
+// then updates only the box around them), cells spread over the map (a new field), no change,
+// and cells that became free. Each time every answer agrees with a brute-force search.
+TEST(OctomapClearance, FollowsObstaclesThatAreAddedAndRemoved) {
+  WorldModel map;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> occupied;
+  const auto centre = [](Eigen::Vector3d p) {
+    for (int a = 0; a < 3; ++a) p[a] = (std::floor(p[a] / 0.025) + 0.5) * 0.025;
+    return p;
+  };
+  const auto add = [&](const Eigen::Vector3d& p) {
+    map.setCell(p, 0.9);
+    occupied.push_back(centre(p));
+  };
+  for (int i = 0; i < 20; ++i) add({u(rng), u(rng), 1.0 + u(rng)});
+  map.finishEdits();
+  const PlanningContext ctx = test::makeContext(map);
+  auto cc = test::makeCollisionChecker(ctx, "octomap_clearance", "{clearance_m: 0.17}");
+  const auto disagreements = [&] {
+    int wrong = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const Eigen::Vector3d q = centre({u(rng), u(rng), 1.1 + 0.9 * u(rng)});
+      double d = 1e9;
+      for (const auto& o : occupied) d = std::min(d, (o - q).norm());
+      wrong += cc->isFree(q) != (d > 0.17);
+    }
+    return wrong;
+  };
+  EXPECT_EQ(disagreements(), 0);
+  const Eigen::Vector3d cluster(0.3101, -0.2033, 1.2077);  // off the cells' faces
+  for (int i = 0; i < 5; ++i) add(cluster + Eigen::Vector3d(0.025 * i, 0.0125 * i, 0));
+  map.finishEdits();
+  EXPECT_FALSE(cc->isFree(centre(cluster) + Eigen::Vector3d(0, 0.1, 0)));
+  EXPECT_EQ(disagreements(), 0);
+  for (int i = 0; i < 20; ++i) add({u(rng), u(rng), 1.0 + u(rng)});
+  map.finishEdits();
+  EXPECT_EQ(disagreements(), 0);
+  map.finishEdits();  // a new revision, the same obstacles
+  EXPECT_EQ(disagreements(), 0);
+  for (int i = 0; i < 5; ++i) map.setCell(occupied[20 + std::size_t(i)], 0.2);  // the cluster, free again
+  occupied.erase(occupied.begin() + 20, occupied.begin() + 25);
+  map.finishEdits();
+  EXPECT_TRUE(cc->isFree(centre(cluster) + Eigen::Vector3d(0, 0.1, 0)) ==
+              std::all_of(occupied.begin(), occupied.end(), [&](const Eigen::Vector3d& o) {
+                return (o - (centre(cluster) + Eigen::Vector3d(0, 0.1, 0))).norm() > 0.17;
+              }));
+  EXPECT_EQ(disagreements(), 0);
 }
