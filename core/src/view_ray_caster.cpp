@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vantage/context.hpp"
@@ -42,6 +43,24 @@ void ViewRayCaster::snapTarget(double res) {
   }
   target_ = Box3d(lo, hi);
   snapped_res_ = res;
+}
+
+void ViewRayCaster::DirectionCache::bind(const Eigen::Matrix3d& R, double res, std::size_t rays) {
+  if (stamp_.size() != rays) {
+    rays_.resize(rays);
+    stamp_.assign(rays, 0);
+    generation_ = 0;
+  } else if (generation_ != 0 && R == R_ && res == res_) {
+    // Equal values give equal rays: a zero's sign in R can only flip a zero of the direction,
+    // which every use tests as zero before it divides.
+    return;
+  }
+  R_ = R;
+  res_ = res;
+  if (++generation_ == 0) {  // wrapped: stamps of 2^32 orientations ago would look current
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    generation_ = 1;
+  }
 }
 
 bool ViewRayCaster::visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const {

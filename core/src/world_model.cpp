@@ -329,7 +329,8 @@ void forEachLeafIn(const octomap::OcTree& tree, const long lo[3], const long n[3
 }
 }  // namespace
 
-OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {
+OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region)
+    : res_(map.resolution()), inv_res_(1.0 / res_) {
   revision_ = map.revision();
   long lo[3], n[3];
   alignRegion(res_, region, lo, n, origin_);
@@ -344,7 +345,8 @@ OccupancyGrid::OccupancyGrid(const WorldModel& map, const Box3d& region) : res_(
   });
 }
 
-SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& region) : res_(map.resolution()) {
+SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& region)
+    : res_(map.resolution()), inv_res_(1.0 / res_) {
   revision_ = map.revision();
   long lo[3], n[3];
   alignRegion(res_, region, lo, n, origin_);

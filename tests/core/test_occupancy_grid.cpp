@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iostream>
 #include <random>
 #include <set>
 
@@ -86,6 +87,31 @@ TEST(OccupancyGrid, TraversalAgreesWithDenseSampling) {
       EXPECT_TRUE(set.count(cellOf(p))) << "sample " << s << " of trial " << trial;
     }
   }
+}
+
+// The cell lookup floors x * (1 / res) instead of x / res where the two cannot floor apart: on
+// and around every cell face of a grid it gives the division's cell, also where the product alone
+// would not.
+TEST(OccupancyGrid, FloorOfQuotientIsTheDivisionsFloorBitForBit) {
+  int checked = 0, product_alone_wrong = 0;
+  for (const double res : {0.025, 0.05, 0.1, 0.01, 0.3, 1.0 / 3.0}) {
+    const double inv = 1.0 / res;
+    for (int k = -400; k <= 400; ++k) {
+      double x = k * res;
+      for (int n = 0; n < 3; ++n) x = std::nextafter(x, -1e300);
+      for (int n = 0; n < 7; ++n, x = std::nextafter(x, 1e300)) {
+        const double want = std::floor(x / res);
+        ASSERT_EQ(detail::floorOfQuotient(x, res, inv), want) << "x = " << x << ", res = " << res;
+        product_alone_wrong += std::floor(x * inv) != want;
+        ++checked;
+      }
+      const double mid = (k + 0.5) * res;
+      ASSERT_EQ(detail::floorOfQuotient(mid, res, inv), std::floor(mid / res));
+    }
+  }
+  std::cout << "[ measured ] " << checked << " points on or beside a cell face, " << product_alone_wrong
+            << " of which x * (1 / res) alone floors into another cell\n";
+  EXPECT_GT(product_alone_wrong, 0);  // the guard is what keeps the division's cells
 }
 
 TEST(OccupancyGrid, ClipRayToBox) {

@@ -55,6 +55,16 @@ std::vector<View> randomViews(std::mt19937& rng, int n) {
   }
   return views;
 }
+
+// One full-resolution capture of the thesis' validation scene from `from` carves free space
+// towards its target at (0, 0, 1).
+void carveFrom(WorldModel& map, const CameraModel& camera, const View& from) {
+  const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
+  std::mt19937_64 noise(1);
+  map.insertCloud(
+      toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(from.T_world_camera(), noise), from.T_world_camera()),
+      from.position_m, 2);
+}
 }  // namespace
 
 class EngineEquality : public ::testing::TestWithParam<std::string> {};
@@ -173,7 +183,6 @@ TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
 // The visibility gains leap through the free and the unknown space in front of the target
 // (Clearance::Uniform) and give the scores of walking every cell, in far fewer steps.
 TEST(ViewRayCaster, VisibilityGainsLeapThroughUniformSpaceWithTheWalksScores) {
-  const sim::Scene scene = sim::makeBuiltinScene("thesis_validation");
   const CameraModel camera = CameraModel::primesense();
   MapOptions mo;
   mo.max_range_m = camera.far_m;
@@ -183,12 +192,8 @@ TEST(ViewRayCaster, VisibilityGainsLeapThroughUniformSpaceWithTheWalksScores) {
     const Eigen::Vector3d to = target - p;
     return View(p, std::atan2(to.y(), to.x()), std::atan2(-to.z(), to.head<2>().norm()));
   };
-  // One full-resolution capture carves free space towards the target.
   const View first = look({0.9, 0.0, 1.5});
-  std::mt19937_64 noise(1);
-  map.insertCloud(
-      toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(first.T_world_camera(), noise), first.T_world_camera()),
-      first.position_m, 2);
+  carveFrom(map, camera, first);
   // Views in the carved space and in the unknown space around it.
   std::vector<View> views;
   for (int i = 0; i < 24; ++i)
@@ -224,6 +229,60 @@ TEST(ViewRayCaster, VisibilityGainsLeapThroughUniformSpaceWithTheWalksScores) {
     EXPECT_GT(scored, int(views.size()) / 2);
     EXPECT_EQ(walk.stats().rays_cast, leap.stats().rays_cast);
   }
+}
+
+// A worker keeps each camera ray's direction terms while the orientation stays (an exhaustive
+// grid's views share their seed's): the scores are those of computing every ray afresh, bit for
+// bit, also when the orientations alternate and come back.
+TEST(ViewRayCaster, AWorkersDirectionCacheScoresAsComputingEveryRayAfresh) {
+  const CameraModel camera = CameraModel::primesense();
+  MapOptions mo;
+  mo.max_range_m = camera.far_m;
+  WorldModel map(mo);
+  const View first({0.9, 0.0, 1.5}, kPi, 0.5);
+  carveFrom(map, camera, first);
+  // Runs of one orientation on a lattice, then another, and the first again.
+  std::vector<View> views;
+  const double orientations[][2] = {{kPi, 0.5}, {kPi, 0.45}, {kPi - 0.2, 0.5}, {kPi, 0.5}};
+  for (const auto& o : orientations)
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y)
+        for (int z = 0; z < 3; ++z)
+          views.emplace_back(Eigen::Vector3d(0.8 + 0.1 * x, 0.1 * y - 0.1, 1.4 + 0.1 * z), o[0], o[1]);
+  const TargetVolume volume({Eigen::Vector3d(0, 0, 1.0), 0.1, 0.2}, 1.5, TargetVolume::Shape::Cube);
+  const auto check = [&](const auto& kernel, const char* name) {
+    ViewRayCaster caster;
+    caster.configure(camera, 10, 0.8, volume.box());
+    caster.setClearance(clearanceFor<std::decay_t<decltype(kernel)>>());
+    for (const int threads : {1, 2}) {
+      std::vector<double> batch(views.size());
+      caster.scoreBatch(map, views, batch, threads, kernel);
+      const OccupancyGrid& grid = caster.snapshot(map, views, threads);
+      int scored = 0;
+      for (std::size_t i = 0; i < views.size(); ++i) {
+        EXPECT_EQ(batch[i], caster.scoreView(grid, views[i], kernel)) << name << ", view " << i;
+        scored += batch[i] > 0.0;
+      }
+      EXPECT_GT(scored, int(views.size()) / 2) << name;
+    }
+  };
+  check(GaussianKernel{}, "gaussian");
+  check(VisibilityKernel<VisibleEntropyGain>{{}, false}, "visible entropy");
+
+  // The cache itself: it forgets a ray when the orientation or the resolution changes.
+  ViewRayCaster::DirectionCache cache;
+  const Eigen::Vector3d ray(0.3, -0.2, 1.0);
+  const Eigen::Matrix3d R1 = views.front().T_world_camera().linear(), R2 = views[27].T_world_camera().linear();
+  cache.bind(R1, 0.025, 4);
+  EXPECT_EQ(cache.get(2, ray).d.dir, R1 * ray);
+  cache.bind(R2, 0.025, 4);
+  EXPECT_EQ(cache.get(2, ray).d.dir, R2 * ray);
+  cache.bind(R1, 0.025, 4);
+  EXPECT_EQ(cache.get(2, ray).d.dir, R1 * ray);
+  EXPECT_EQ(cache.get(2, ray).cells_per_t, (R1 * ray).norm() / 0.025);
+  cache.bind(R1, 0.05, 4);
+  EXPECT_EQ(cache.get(2, ray).cells_per_t, (R1 * ray).norm() / 0.05);
+  EXPECT_EQ(cache.get(2, ray).d.t_delta[2], 0.05 / std::abs((R1 * ray).z()));
 }
 
 // The sparse snapshot holds the dense one's cells, in blocks only where the map knows something.

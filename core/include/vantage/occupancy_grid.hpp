@@ -25,6 +25,29 @@ enum class Clearance {
   Uniform,   ///< distance to the nearest cell of another probability or above the threshold (the visibility gains)
 };
 
+namespace detail {
+/// floor(x / res), bit for bit as the division gives it, mostly without dividing: x * (1 / res)
+/// differs from the rounded quotient by a few ulps, so where it lies farther than 1e-6 from an
+/// integer both floor alike; only a point that close to a cell face pays the division.
+inline double floorOfQuotient(double x, double res, double inv_res) {
+  const double y = x * inv_res, f = std::floor(y), frac = y - f;
+  return frac > 1e-6 && frac < 1.0 - 1e-6 ? f : std::floor(x / res);
+}
+}  // namespace detail
+
+/// The terms of a ray's cell walk that depend on its direction alone, at a grid resolution: views
+/// of one orientation share them (an exhaustive grid's views all have their seed's), so a caller
+/// may compute them once per ray of the camera instead of once per ray cast.
+struct RayDirection {
+  RayDirection() = default;
+  RayDirection(const Eigen::Vector3d& d, double res) : dir(d), inv(d.cwiseInverse()) {
+    for (int a = 0; a < 3; ++a)
+      t_delta[a] = dir[a] > 0.0 ? res / dir[a] : dir[a] < 0.0 ? -res / dir[a] : std::numeric_limits<double>::infinity();
+  }
+  Eigen::Vector3d dir, inv;  ///< inv: dir.cwiseInverse(), for the slab tests
+  double t_delta[3];         ///< how far apart its crossings of one axis' cell faces are
+};
+
 class OccupancyGrid {
  public:
   OccupancyGrid() = default;
@@ -55,7 +78,7 @@ class OccupancyGrid {
   void cellAt(const Eigen::Vector3d& p, int c[3]) const {
     const int n[3] = {nx_, ny_, nz_};
     for (int a = 0; a < 3; ++a) {
-      c[a] = static_cast<int>(std::floor((p[a] - origin_[a]) / res_));
+      c[a] = static_cast<int>(detail::floorOfQuotient(p[a] - origin_[a], res_, inv_res_));
       c[a] = c[a] < 0 ? 0 : (c[a] >= n[a] ? n[a] - 1 : c[a]);
     }
   }
@@ -72,16 +95,16 @@ class OccupancyGrid {
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
                 Kernel&& kernel) const {
-    traverse(origin, dir, dir.cwiseInverse(), t_begin, t_end, kernel);
+    traverse(origin, RayDirection(dir, res_), t_begin, t_end, kernel);
   }
-  /// The same, with dir.cwiseInverse() computed by the caller.
+  /// The same, with the direction's terms computed by the caller (at this grid's resolution).
   template <class Kernel>
-  void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
-                double t_begin, double t_end, Kernel&& kernel) const;
+  void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
+                Kernel&& kernel) const;
 
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
-  double res_ = 1.0;
+  double res_ = 1.0, inv_res_ = 1.0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> p_;
   std::vector<float> clearance_;
@@ -127,30 +150,29 @@ struct CellWalk {
 
 /// False when the segment misses the grid. Shared by the dense and the sparse snapshot, so that
 /// both visit the same cells with the same entry and exit parameters.
-inline bool startCellWalk(const Eigen::Vector3d& lo, double res, const int n[3], const Eigen::Vector3d& origin,
-                          const Eigen::Vector3d& dir, const Eigen::Vector3d& inv, double t_begin, double t_end,
+inline bool startCellWalk(const Eigen::Vector3d& lo, double res, double inv_res, const int n[3],
+                          const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
                           CellWalk& w) {
+  const Eigen::Vector3d& dir = ray.dir;
   const Box3d bounds(lo, lo + res * Eigen::Vector3d(n[0], n[1], n[2]));
-  if (!clipRayToBox(bounds, origin, dir, inv, t_begin, t_end, w.t0, w.t1)) return false;
+  if (!clipRayToBox(bounds, origin, dir, ray.inv, t_begin, t_end, w.t0, w.t1)) return false;
   // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly
   // on a cell face (a box aligned with the map) starts in the cell behind the face.
   const Eigen::Vector3d start = origin + dir * (w.t0 + std::min(1e-9, 0.5 * (w.t1 - w.t0)));
   for (int a = 0; a < 3; ++a) {
-    int c = static_cast<int>(std::floor((start[a] - lo[a]) / res));
+    int c = static_cast<int>(floorOfQuotient(start[a] - lo[a], res, inv_res));
     if (c < 0) c = 0;
     if (c >= n[a]) c = n[a] - 1;
     w.cell[a] = c;
+    w.t_delta[a] = ray.t_delta[a];
     if (dir[a] > 0.0) {
       w.step[a] = 1;
-      w.t_delta[a] = res / dir[a];
       w.t_next[a] = (lo[a] + (c + 1) * res - origin[a]) / dir[a];
     } else if (dir[a] < 0.0) {
       w.step[a] = -1;
-      w.t_delta[a] = -res / dir[a];
       w.t_next[a] = (lo[a] + c * res - origin[a]) / dir[a];
     } else {
       w.step[a] = 0;
-      w.t_delta[a] = std::numeric_limits<double>::infinity();
       w.t_next[a] = std::numeric_limits<double>::infinity();
     }
   }
@@ -199,11 +221,11 @@ void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) 
 }  // namespace detail
 
 template <class Kernel>
-void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
-                             double t_begin, double t_end, Kernel&& kernel) const {
+void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
+                             Kernel&& kernel) const {
   const int limit[3] = {nx_, ny_, nz_};
   detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, limit, origin, dir, inv_dir, t_begin, t_end, w)) return;
+  if (!detail::startCellWalk(origin_, res_, inv_res_, limit, origin, ray, t_begin, t_end, w)) return;
   // The linear index moves by a fixed stride per axis step: no multiplication per voxel.
   const std::ptrdiff_t stride[3] = {w.step[0], w.step[1] * std::ptrdiff_t(nx_), w.step[2] * std::ptrdiff_t(nx_) * ny_};
   std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);

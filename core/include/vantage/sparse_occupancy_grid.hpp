@@ -38,11 +38,11 @@ class SparseOccupancyGrid {
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
                 Kernel&& kernel) const {
-    traverse(origin, dir, dir.cwiseInverse(), t_begin, t_end, kernel);
+    traverse(origin, RayDirection(dir, res_), t_begin, t_end, kernel);
   }
   template <class Kernel>
-  void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
-                double t_begin, double t_end, Kernel&& kernel) const;
+  void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
+                Kernel&& kernel) const;
 
  private:
   static std::uint64_t blockKey(int bx, int by, int bz) {
@@ -58,7 +58,7 @@ class SparseOccupancyGrid {
   }
 
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
-  double res_ = 1.0;
+  double res_ = 1.0, inv_res_ = 1.0;
   int n_[3] = {0, 0, 0};
   std::unordered_map<std::uint64_t, std::size_t> offset_;  // block key -> its first value in p_
   std::vector<float> p_;
@@ -66,11 +66,10 @@ class SparseOccupancyGrid {
 };
 
 template <class Kernel>
-void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                                   const Eigen::Vector3d& inv_dir, double t_begin, double t_end,
+void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
                                    Kernel&& kernel) const {
   detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, n_, origin, dir, inv_dir, t_begin, t_end, w)) return;
+  if (!detail::startCellWalk(origin_, res_, inv_res_, n_, origin, ray, t_begin, t_end, w)) return;
   // The block is looked up only when the ray enters another one (every few cells).
   int bx = w.cell[0] >> kBlockBits, by = w.cell[1] >> kBlockBits, bz = w.cell[2] >> kBlockBits;
   const float* b = block(bx, by, bz);

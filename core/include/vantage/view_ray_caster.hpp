@@ -8,7 +8,8 @@
 // volume — the image rectangle bounding the projection of its 8 corners, then an exact slab test
 // per ray. Per ray: Amanatides-Woo traversal from the camera to where the ray leaves the target
 // volume (or the far range), stopped by the first cell with P > occupied_threshold, also outside
-// the target. Scorers plug a per-ray kernel into it (a template: no virtual call and no
+// the target. Each worker keeps the rays' direction terms while the views' orientation stays
+// (DirectionCache). Scorers plug a per-ray kernel into it (a template: no virtual call and no
 // allocation per ray or voxel).
 //
 // Kernel protocol (copied per view, so it may keep per-view and per-ray state):
@@ -96,9 +97,42 @@ class ViewRayCaster {
   void scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores, int threads,
                   const Kernel& kernel);
 
-  /// `grid`: the dense or the sparse snapshot (prepare()).
+  /// The direction terms of every camera ray for the last orientation a worker scored, filled as
+  /// rays are cast: a worker scoring views of one orientation one after another (an exhaustive
+  /// grid's 2,744 views per seed) computes them once per ray, not once per view. One per worker.
+  class DirectionCache {
+   public:
+    struct Ray {
+      RayDirection d;
+      double cells_per_t;  ///< |dir| / resolution: cells per unit of the ray's parameter
+    };
+    /// Forgets the rays unless `R` and `res` equal the ones they were computed for.
+    void bind(const Eigen::Matrix3d& R, double res, std::size_t rays);
+    /// Camera ray `k` (`camera_ray` in the camera frame) in the bound orientation.
+    const Ray& get(std::size_t k, const Eigen::Vector3d& camera_ray) {
+      if (stamp_[k] != generation_) {
+        rays_[k] = make(R_, camera_ray, res_);
+        stamp_[k] = generation_;
+      }
+      return rays_[k];
+    }
+    static Ray make(const Eigen::Matrix3d& R, const Eigen::Vector3d& camera_ray, double res) {
+      const Eigen::Vector3d dir = R * camera_ray;
+      return {RayDirection(dir, res), dir.norm() / res};
+    }
+
+   private:
+    Eigen::Matrix3d R_ = Eigen::Matrix3d::Zero();
+    double res_ = 0.0;
+    std::vector<Ray> rays_;
+    std::vector<std::uint32_t> stamp_;
+    std::uint32_t generation_ = 0;
+  };
+
+  /// `grid`: the dense or the sparse snapshot (prepare()). `cache`: the worker's, or none.
   template <class Kernel, class Grid>
-  double scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr) const;
+  double scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr,
+                   DirectionCache* cache = nullptr) const;
   template <class Kernel>
   double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
                             RayCastStats* stats = nullptr) const;
@@ -176,9 +210,10 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
   }
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
     RayCastStats st;
+    DirectionCache cache;
     for (std::size_t i = b; i < e; ++i)
-      scores[i] =
-          sparse_mode_ ? scoreView(sparse_grid_, views[i], kernel, &st) : scoreView(grid_, views[i], kernel, &st);
+      scores[i] = sparse_mode_ ? scoreView(sparse_grid_, views[i], kernel, &st, &cache)
+                               : scoreView(grid_, views[i], kernel, &st, &cache);
     n_views_ += st.views, n_rays_ += st.rays_cast, n_steps_ += st.voxel_steps;
   });
 }
@@ -188,11 +223,11 @@ namespace detail {
 // clearance is the distance in cells from its centre to the nearest centre the field marks (an
 // occupied cell; for the uniform field also one beside a cell of another probability): from any
 // point in the cell a move of that less sqrt 3 (1.75, with a margin) reaches none. `camera_clear` is the
-// camera cell's, less 1.75. Returns where the leaps stopped (at most t0), a step per leap.
+// camera cell's, less 1.75; `cells_per_t` is |dir| / resolution. Returns where the leaps stopped
+// (at most t0), a step per leap.
 template <class Grid>
-double leap(const Grid& grid, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double t0, double camera_clear,
-            std::uint64_t& steps) {
-  const double cells_per_t = dir.norm() / grid.resolution();
+double leap(const Grid& grid, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double cells_per_t, double t0,
+            double camera_clear, std::uint64_t& steps) {
   const float* clear = grid.clearance().data();
   double t = std::min(camera_clear / cells_per_t, t0);
   ++steps;
@@ -207,7 +242,8 @@ double leap(const Grid& grid, const Eigen::Vector3d& o, const Eigen::Vector3d& d
 }  // namespace detail
 
 template <class Kernel, class Grid>
-double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats) const {
+double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats,
+                                DirectionCache* cache) const {
   const Pose T = view.T_world_camera();
   int c0, c1, r0, r1;
   if (stats) ++stats->views;
@@ -227,13 +263,17 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
     skip = grid.clearanceKind() == kField;
     if (skip) camera_clear = grid.clearance()[grid.cellIndexAt(o)] - 1.75;
   }
+  const double res = grid.resolution();
+  if (cache) cache->bind(R, res, rays_.size());
+  DirectionCache::Ray own;
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c) {
       // The ray's z is 1 in the camera frame, so its parameter is the depth: [near, far] bounds it.
-      const Eigen::Vector3d dir = R * rays_[std::size_t(r) * cols_ + c];
-      const Eigen::Vector3d inv = dir.cwiseInverse();  // the target's and the grid's slab tests share it
+      const std::size_t k = std::size_t(r) * cols_ + c;
+      const DirectionCache::Ray& ray = cache ? cache->get(k, rays_[k]) : (own = DirectionCache::make(R, rays_[k], res));
+      const Eigen::Vector3d& dir = ray.d.dir;
       double t0, t1;
-      if (!clipRayToBox(target_, o, dir, inv, near_m_, far_m_, t0, t1)) continue;
+      if (!clipRayToBox(target_, o, dir, ray.d.inv, near_m_, far_m_, t0, t1)) continue;
       ++rays;
       kernel.beginRay();
       bool stopped = false;
@@ -243,12 +283,14 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
           // Empty-space skipping up to where counting starts (t0); near an occupied cell the exact
           // traversal takes over.
           bool blocked = false;
-          const double t = camera_clear >= 2.0 && t0 > 0.0 ? detail::leap(grid, o, dir, t0, camera_clear, steps) : 0.0;
+          const double t = camera_clear >= 2.0 && t0 > 0.0
+                               ? detail::leap(grid, o, dir, ray.cells_per_t, t0, camera_clear, steps)
+                               : 0.0;
           if (t < t0) {
             // The cell where counting starts belongs to the counting pass below, also when it
             // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
             const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
-            grid.traverse(o, dir, inv, t, t0, [&](std::size_t idx, float p, double, double) {
+            grid.traverse(o, ray.d, t, t0, [&](std::size_t idx, float p, double, double) {
               if (idx == first_counted) return false;
               ++steps;
               if (p > occ) blocked = true;
@@ -266,7 +308,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
         if (skip && camera_clear >= 2.0 && t0 > 0.0) {
           // Leaps as above, through cells of the camera cell's probability (none above the
           // threshold), up to t0: the kernel counts nothing there, it only scales.
-          const double t = detail::leap(grid, o, dir, t0, camera_clear, steps);
+          const double t = detail::leap(grid, o, dir, ray.cells_per_t, t0, camera_clear, steps);
           // The walk steps one axis at a time, so from the cell it starts in to the one it resumes
           // in (both found as traverse() finds a start cell) it crosses their axis distance in cells.
           int a[3], b[3];
@@ -277,7 +319,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
           t_start = t;
         }
       }
-      grid.traverse(o, dir, inv, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
+      grid.traverse(o, ray.d, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
         ++steps;
         total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
         if (p > occ) {
