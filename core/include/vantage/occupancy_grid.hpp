@@ -184,8 +184,11 @@ inline bool startCellWalk(const Eigen::Vector3d& lo, double res, double inv_res,
 /// a cell inside `n`. The walk's state lives in registers, one branch per axis: kept in w's
 /// arrays and indexed by the axis, each step waited on the last one's store (OctoMap's walk, the
 /// same change: 10.6 to 3.2 ns a step).
+/// Inlined into its caller, as is OccupancyGrid::traverse: out of line, what a kernel keeps (the
+/// view's sum, the step count, the cell index) lived behind the lambdas' references, and every
+/// step stored and loaded it again (bench eval's sweep at 1 thread 1.45 -> 1.24 s).
 template <class Visit, class Moved>
-void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) {
+[[gnu::always_inline]] inline void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) {
   double t = w.t0;
   const double t1 = w.t1;
   // A cell entered at t1 (up to rounding of the boundary sums) has no length inside the segment.
@@ -221,8 +224,8 @@ void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) 
 }  // namespace detail
 
 template <class Kernel>
-void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
-                             Kernel&& kernel) const {
+[[gnu::always_inline]] inline void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray,
+                                                           double t_begin, double t_end, Kernel&& kernel) const {
   const int limit[3] = {nx_, ny_, nz_};
   detail::CellWalk w;
   if (!detail::startCellWalk(origin_, res_, inv_res_, limit, origin, ray, t_begin, t_end, w)) return;
