@@ -64,26 +64,51 @@ void ViewRayCaster::DirectionCache::bind(const Eigen::Matrix3d& R, double res, s
 }
 
 bool ViewRayCaster::visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const {
+  // A ray counts the target box only at depths in [near, far] (its parameter is the depth), so
+  // the rays that can see it pass through the projection of the box clipped to that slab: a
+  // convex polytope whose vertices are the box's corners inside the slab and the points where its
+  // edges cross the slab's two planes. (Projecting the 8 corners alone had no finite rectangle
+  // once a corner lay behind the camera: such views tested all of the image's rays, and in an
+  // exhaustive sweep a third of the views did, 4 of every 5 rays tested.)
   const Eigen::Matrix3d Rt = T.linear().transpose();
   const Eigen::Vector3d o = T.translation();
+  Eigen::Vector3d pc[8];
+  for (int i = 0; i < 8; ++i)
+    pc[i] = Rt * (Eigen::Vector3d((i & 1) ? target_.max().x() : target_.min().x(),
+                                  (i & 2) ? target_.max().y() : target_.min().y(),
+                                  (i & 4) ? target_.max().z() : target_.min().z()) -
+                  o);
   double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d corner((i & 1) ? target_.max().x() : target_.min().x(),
-                                 (i & 2) ? target_.max().y() : target_.min().y(),
-                                 (i & 4) ? target_.max().z() : target_.min().z());
-    const Eigen::Vector3d pc = Rt * (corner - o);
-    if (pc.z() <= 1e-9) {  // a corner behind the camera: no finite rectangle; cast every ray
-      c0 = 0, c1 = cols_ - 1, r0 = 0, r1 = rows_ - 1;
-      return true;
-    }
-    const double u = camera_.fx * pc.x() / pc.z() + camera_.cx, v = camera_.fy * pc.y() / pc.z() + camera_.cy;
+  const auto add = [&](const Eigen::Vector3d& p) {
+    const double u = camera_.fx * p.x() / p.z() + camera_.cx, v = camera_.fy * p.y() / p.z() + camera_.cy;
     umin = std::min(umin, u), umax = std::max(umax, u), vmin = std::min(vmin, v), vmax = std::max(vmax, v);
-  }
-  // Ray (c, r) passes through pixel ((c + 0.5) step, (r + 0.5) step).
-  c0 = std::max(0, int(std::ceil(umin / step_ - 0.5)));
-  c1 = std::min(cols_ - 1, int(std::floor(umax / step_ - 0.5)));
-  r0 = std::max(0, int(std::ceil(vmin / step_ - 0.5)));
-  r1 = std::min(rows_ - 1, int(std::floor(vmax / step_ - 0.5)));
+  };
+  for (int i = 0; i < 8; ++i)
+    if (pc[i].z() >= near_m_ && pc[i].z() <= far_m_) add(pc[i]);
+  for (int i = 0; i < 8; ++i)
+    for (const int bit : {1, 2, 4}) {
+      if (i & bit) continue;
+      const Eigen::Vector3d &a = pc[i], &b = pc[i | bit];
+      for (const double z : {near_m_, far_m_})
+        if ((a.z() - z) * (b.z() - z) < 0.0) {
+          Eigen::Vector3d x = a + (z - a.z()) / (b.z() - a.z()) * (b - a);
+          x.z() = z;
+          add(x);
+        }
+    }
+  if (umin > umax) return false;  // nothing of the box at a depth the rays count
+  // Ray (c, r) passes through pixel ((c + 0.5) step, (r + 0.5) step). The rectangle grows by
+  // 1e-6 px against the rounding of the vertices above: a ray grazing the polytope is kept.
+  // Clamped as doubles: a vertex just past the near plane can project far outside any int.
+  constexpr double kSlack_px = 1e-6;
+  const auto first = [&](double x, int n) {
+    return int(std::clamp(std::ceil((x - kSlack_px) / step_ - 0.5), 0.0, double(n)));
+  };
+  const auto last = [&](double x, int n) {
+    return int(std::clamp(std::floor((x + kSlack_px) / step_ - 0.5), -1.0, double(n - 1)));
+  };
+  c0 = first(umin, cols_), c1 = last(umax, cols_);
+  r0 = first(vmin, rows_), r1 = last(vmax, rows_);
   return c0 <= c1 && r0 <= r1;
 }
 

@@ -8,6 +8,7 @@
 
 #include "vantage/distance_transform.hpp"
 #include "vantage/occupancy_grid.hpp"
+#include "vantage/sparse_occupancy_grid.hpp"
 #include "vantage/world_model.hpp"
 
 using namespace vantage;
@@ -87,6 +88,150 @@ TEST(OccupancyGrid, TraversalAgreesWithDenseSampling) {
       EXPECT_TRUE(set.count(cellOf(p))) << "sample " << s << " of trial " << trial;
     }
   }
+}
+
+// Where a ray crosses two or three cell faces at once, the walk steps along x only when x's face
+// comes strictly first, else along y only when y's comes strictly before z's, else along z (the
+// rule every engine and snapshot shares; the walk picks the axis with masks, not branches).
+TEST(OccupancyGrid, TiesBetweenAxesStepXOnlyWhenStrictlyFirstThenY) {
+  WorldModel map;
+  const double r = map.resolution();
+  const OccupancyGrid grid(map, Box3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10 * r)));
+  ASSERT_EQ(grid.origin(), Eigen::Vector3d::Zero());
+  const auto walk = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, std::size_t cells) {
+    std::vector<std::array<int, 3>> out;
+    std::vector<double> exits;
+    grid.traverse(o, d, 0.0, 100.0, [&](std::size_t idx, float, double, double t_exit) {
+      const int i = int(idx);
+      out.push_back({i % grid.nx(), (i / grid.nx()) % grid.ny(), i / (grid.nx() * grid.ny())});
+      exits.push_back(t_exit);
+      return out.size() < cells;
+    });
+    return std::make_pair(out, exits);
+  };
+  using C = std::vector<std::array<int, 3>>;
+  // From a cell corner along the diagonal: three faces at every step of r; z, then y, then x.
+  const auto [diagonal, exits] = walk(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 1, 1), 7);
+  EXPECT_EQ(diagonal, (C{{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {1, 1, 1}, {1, 1, 2}, {1, 2, 2}, {2, 2, 2}}));
+  // The faces of a tie are crossed at one t: the cells between them are left as they are entered.
+  EXPECT_EQ(exits[0], r);
+  EXPECT_EQ(exits[1], r);
+  EXPECT_EQ(exits[2], r);
+  EXPECT_EQ(exits[3], 2 * r);
+  // In the plane z = r / 2 (no z face ahead): x and y tie, y goes first.
+  EXPECT_EQ(walk(Eigen::Vector3d(0, 0, r / 2), Eigen::Vector3d(1, 1, 0), 5).first,
+            (C{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 2, 0}, {2, 2, 0}}));
+  // x and z tie (no y face ahead): z goes first.
+  EXPECT_EQ(walk(Eigen::Vector3d(0, r / 2, 0), Eigen::Vector3d(1, 0, 1), 5).first,
+            (C{{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 2}, {2, 0, 2}}));
+  // Backwards from the far corner: the same rule on the faces below.
+  const double e = 10 * r;
+  EXPECT_EQ(walk(Eigen::Vector3d(e, e, e), Eigen::Vector3d(-1, -1, -1), 4).first,
+            (C{{9, 9, 9}, {9, 9, 8}, {9, 8, 8}, {8, 8, 8}}));
+}
+
+// A caller that knows its segment lies inside the grid (Segment::Inside, as the ray caster's
+// views do) skips the clip: the same cells with the same probabilities and the same t's, bit for
+// bit, in the dense and the sparse snapshot.
+TEST(OccupancyGrid, InsideSegmentsWalkAsClippedOnes) {
+  WorldModel map;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-0.4, 0.4), pr(0.05, 0.95);
+  for (int i = 0; i < 4000; ++i) {
+    const double x = u(rng), y = u(rng), z = u(rng);
+    map.setCell(Eigen::Vector3d(x, y, z), pr(rng));
+  }
+  map.finishEdits();
+  const Box3d region(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5));
+  const OccupancyGrid dense(map, region);
+  const SparseOccupancyGrid sparse(map, region);
+  struct Visit {
+    float p;
+    double t_enter, t_exit;
+    bool operator==(const Visit& o) const { return p == o.p && t_enter == o.t_enter && t_exit == o.t_exit; }
+  };
+  const auto record = [](const auto& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& d, double t0, double t1,
+                         Segment segment) {
+    std::vector<Visit> out;
+    grid.traverse(
+        a, RayDirection(d, grid.resolution()), t0, t1,
+        [&](std::size_t, float p, double te, double tx) {
+          out.push_back({p, te, tx});
+          return true;
+        },
+        segment);
+    return out;
+  };
+  std::size_t cells = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Ends a cell or more inside; every fifth direction along a grid axis or plane.
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng));
+    Eigen::Vector3d d = Eigen::Vector3d(u(rng), u(rng), u(rng)) - a;
+    if (trial % 5 == 0) d[trial / 5 % 3] = 0.0;
+    if (trial % 10 == 0) d[(trial / 5 + 1) % 3] = 0.0;
+    const double t0 = trial % 3 == 0 ? 0.0 : 0.3, t1 = 1.0;
+    const auto clipped = record(dense, a, d, t0, t1, Segment::Clip);
+    EXPECT_EQ(record(dense, a, d, t0, t1, Segment::Inside), clipped) << "trial " << trial;
+    EXPECT_EQ(record(sparse, a, d, t0, t1, Segment::Inside), clipped) << "trial " << trial;
+    EXPECT_EQ(record(sparse, a, d, t0, t1, Segment::Clip), clipped) << "trial " << trial;
+    cells += clipped.size();
+  }
+  EXPECT_GT(cells, 2000u * 10);  // the segments cross cells of many probabilities, not one or two
+}
+
+// The walk with masks (cache-resident snapshots) and the one with branches (larger ones) visit
+// the same cells with the same t's and report the same steps, also through ties and along axes.
+TEST(OccupancyGrid, TheBranchlessAndTheBranchingWalkAgree) {
+  const double res = 0.025;
+  const int n[3] = {40, 40, 40};
+  const Eigen::Vector3d lo = Eigen::Vector3d::Constant(-0.5);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  std::uniform_int_distribution<int> cell(-20, 20);
+  struct Step {
+    double t_enter, t_exit;
+    int c[3], m[3];
+    bool operator==(const Step& o) const {
+      return t_enter == o.t_enter && t_exit == o.t_exit && std::equal(c, c + 3, o.c) && std::equal(m, m + 3, o.m);
+    }
+  };
+  std::size_t steps = 0, ties = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    // A third from cell corners along lattice directions (faces crossed at once), some along an
+    // axis or a plane, the rest anywhere; some leave the grid.
+    Eigen::Vector3d a(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    if (trial % 3 == 0) {
+      a = res * Eigen::Vector3d(cell(rng), cell(rng), cell(rng));
+      d = Eigen::Vector3d(cell(rng) % 3, cell(rng) % 3, cell(rng) % 3);
+      if (d.isZero()) d.x() = 1.0;
+    } else if (trial % 3 == 1) {
+      d[trial % 2] = 0.0;
+    }
+    detail::CellWalk w;
+    if (!detail::startCellWalk(lo, res, 1.0 / res, n, a, RayDirection(d, res), 0.0, 2.0, Segment::Clip, w)) continue;
+    std::vector<Step> with[2];
+    for (const bool branchless : {true, false}) {
+      std::vector<Step>& out = with[branchless];
+      Step last{};
+      const auto visit = [&](double te, double tx, int cx, int cy, int cz) {
+        last.t_enter = te, last.t_exit = tx, last.c[0] = cx, last.c[1] = cy, last.c[2] = cz;
+        out.push_back(last);
+        return out.size() < 400;
+      };
+      const auto moved = [&](int mx, int my, int mz, int, int, int) {
+        out.back().m[0] = mx, out.back().m[1] = my, out.back().m[2] = mz;
+      };
+      if (branchless)
+        detail::walkCells<true>(w, n, visit, moved);
+      else
+        detail::walkCells<false>(w, n, visit, moved);
+    }
+    ASSERT_EQ(with[true], with[false]) << "trial " << trial;
+    steps += with[true].size();
+    for (const Step& s : with[true]) ties += s.t_exit == s.t_enter;
+  }
+  EXPECT_GT(steps, 3000u * 20);
+  EXPECT_GT(ties, 1000u);  // faces crossed at one t: the rule that breaks ties is exercised
 }
 
 // The cell lookup floors x * (1 / res) instead of x / res where the two cannot floor apart: on

@@ -178,6 +178,49 @@ TEST(ViewRayCaster, CullingKeepsEveryRayThatSeesTheTarget) {
   // The culling pays: far fewer rays cast than the 3072 per view.
   EXPECT_LT(caster.stats().rays_cast, 3072u * views.size() / 3);
   EXPECT_EQ(caster.stats().views, views.size());
+
+  // Where the box straddles the camera's plane or its near or far depth, the rectangle bounds the
+  // box clipped to [near, far]: cameras inside the box, beside it looking anywhere, and about
+  // far_m away, where only the near part of the box is in range. Each view casts every ray of
+  // the image whose slab test passes (counted here over all of them), and scores as the
+  // reference; not the far ones: OctoMap's key ray stops a cell short of its end point, so there
+  // the reference misses the last cell in range.
+  const Eigen::Vector3d centre = ctx.target().box().center();
+  const CameraModel& cam = ctx.camera();
+  std::uniform_real_distribution<double> any(-kPi, kPi), tilt(-1.4, 1.4), near_box(-0.35, 0.35), off(-0.2, 0.2);
+  std::vector<View> near, far;
+  for (int i = 0; i < (test::kSanitized ? 60 : 240); ++i) {
+    const int kind = i % 3;
+    if (kind < 2) {
+      const double x = near_box(rng), y = near_box(rng), z = near_box(rng), yaw = any(rng), pitch = tilt(rng);
+      near.emplace_back(centre + (kind == 0 ? 0.4 : 1.0) * Eigen::Vector3d(x, y, z), yaw, pitch);
+    } else {
+      const double a = any(rng), dz = off(rng), yaw = 0.3 * off(rng), pitch = 0.3 * off(rng);
+      far.emplace_back(centre + Eigen::Vector3d((cam.far_m - 0.05) * std::cos(a), (cam.far_m - 0.05) * std::sin(a), dz),
+                       a + kPi + yaw, pitch);
+    }
+  }
+  std::vector<double> c(near.size()), d(near.size());
+  caster.scoreBatch(map, near, c, 2, CountRays{});
+  reference.scoreBatch(map, near, d, 1, CountRays{});
+  EXPECT_EQ(c, d);
+  const std::vector<Eigen::Vector3d> rays = cam.subsampledRays();
+  int partly = 0;  // views with some rays on the box, not all
+  for (const auto* batch : {&near, &far})
+    for (const View& v : *batch) {
+      const Pose T = v.T_world_camera();
+      std::uint64_t want = 0;
+      for (const Eigen::Vector3d& r : rays) {
+        double t0, t1;
+        want += clipRayToBox(caster.targetBox(), T.translation(), T.linear() * r, cam.near_m, cam.far_m, t0, t1);
+      }
+      caster.resetStats();
+      std::vector<double> one(1);
+      caster.scoreBatch(map, {v}, one, 1, CountRays{});
+      EXPECT_EQ(caster.stats().rays_cast, want) << "view at " << v.position_m.transpose();
+      partly += want > 0 && want < rays.size();
+    }
+  EXPECT_GT(partly, int(near.size() + far.size()) / 3);
 }
 
 // The visibility gains leap through the free and the unknown space in front of the target

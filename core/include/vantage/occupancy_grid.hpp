@@ -2,6 +2,10 @@
 // Dense snapshot of the map over a box, and Amanatides-Woo traversal with a per-voxel kernel.
 // This is the hot path of every ray-casting scorer: no allocation and no virtual call per ray or
 // voxel; kernels are templates inlined into the traversal.
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -24,6 +28,16 @@ enum class Clearance {
   Occupied,  ///< distance to the nearest cell above the occupancy threshold (kernels that ignore uncounted cells)
   Uniform,   ///< distance to the nearest cell of another probability or above the threshold (the visibility gains)
 };
+
+/// Whether a traversal clips its segment to the grid (Clip), or its caller knows both ends lie
+/// strictly inside the grid's bounds (Inside: the clip would change nothing, and it cost the
+/// Gaussian sweep 7 %).
+enum class Segment { Clip, Inside };
+
+/// How a traversal picks the axis it steps along (detail::walkCells): with masks, with branches,
+/// or by the snapshot's size (masks up to OccupancyGrid::kCacheResidentCells). Every way visits
+/// the same cells with the same t's.
+enum class Walk { BySize, Masks, Branches };
 
 namespace detail {
 /// floor(x / res), bit for bit as the division gives it, mostly without dividing: x * (1 / res)
@@ -97,10 +111,14 @@ class OccupancyGrid {
                 Kernel&& kernel) const {
     traverse(origin, RayDirection(dir, res_), t_begin, t_end, kernel);
   }
+  /// Snapshots up to this many cells (128 MiB of probabilities) walk with masks, larger ones
+  /// with branches (Walk::BySize; detail::walkCells says why).
+  static constexpr std::size_t kCacheResidentCells = std::size_t(32) << 20;
   /// The same, with the direction's terms computed by the caller (at this grid's resolution).
-  template <class Kernel>
-  void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
-                Kernel&& kernel) const;
+  template <Walk kWalk = Walk::BySize, class Kernel>
+  void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end, Kernel&& kernel,
+                Segment segment = Segment::Clip) const;
+  bool cacheResident() const { return p_.size() <= kCacheResidentCells; }
 
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
@@ -152,10 +170,15 @@ struct CellWalk {
 /// both visit the same cells with the same entry and exit parameters.
 inline bool startCellWalk(const Eigen::Vector3d& lo, double res, double inv_res, const int n[3],
                           const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
-                          CellWalk& w) {
+                          Segment segment, CellWalk& w) {
   const Eigen::Vector3d& dir = ray.dir;
-  const Box3d bounds(lo, lo + res * Eigen::Vector3d(n[0], n[1], n[2]));
-  if (!clipRayToBox(bounds, origin, dir, ray.inv, t_begin, t_end, w.t0, w.t1)) return false;
+  if (segment == Segment::Inside) {
+    if (t_begin > t_end) return false;
+    w.t0 = t_begin, w.t1 = t_end;
+  } else {
+    const Box3d bounds(lo, lo + res * Eigen::Vector3d(n[0], n[1], n[2]));
+    if (!clipRayToBox(bounds, origin, dir, ray.inv, t_begin, t_end, w.t0, w.t1)) return false;
+  }
   // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly
   // on a cell face (a box aligned with the map) starts in the cell behind the face.
   const Eigen::Vector3d start = origin + dir * (w.t0 + std::min(1e-9, 0.5 * (w.t1 - w.t0)));
@@ -179,63 +202,140 @@ inline bool startCellWalk(const Eigen::Vector3d& lo, double res, double inv_res,
   return true;
 }
 
+/// The walk's per-axis arithmetic without branches: a boundary parameter in an SSE2 lane, a
+/// comparison as an all-ones mask (SSE4.1 blends where the build has them); plain doubles and
+/// bools elsewhere (the same values).
+namespace lane {
+#if defined(__SSE2__)
+using D = __m128d;
+using M = __m128d;
+inline D make(double x) { return _mm_set_sd(x); }
+inline double value(D x) { return _mm_cvtsd_f64(x); }
+inline M less(D a, D b) { return _mm_cmplt_sd(a, b); }
+inline M both(M a, M b) { return _mm_and_pd(a, b); }
+inline M notFirst(M a, M b) { return _mm_andnot_pd(a, b); }  ///< !a && b
+inline D least(D a, D b, D c) { return _mm_min_sd(_mm_min_sd(a, b), c); }
+inline int bits(M m) { return -(_mm_movemask_pd(m) & 1); }  ///< -1 or 0
+#if defined(__SSE4_1__)
+/// Where x_lt_y: !(x < z), else !(y < z) (a blend shortens the walk's chain of dependent steps).
+inline M zFirst(D x, D y, D z, M x_lt_y) { return _mm_blendv_pd(_mm_cmpnlt_sd(y, z), _mm_cmpnlt_sd(x, z), x_lt_y); }
+inline D advance(D t, D delta, M m) { return _mm_blendv_pd(t, _mm_add_sd(t, delta), m); }
+#else
+inline M zFirst(D x, D y, D z, M x_lt_y) {
+  const M xz = _mm_cmplt_sd(x, z), yz = _mm_cmplt_sd(y, z);
+  return _mm_andnot_pd(_mm_or_pd(_mm_and_pd(x_lt_y, xz), _mm_andnot_pd(x_lt_y, yz)),
+                       _mm_castsi128_pd(_mm_set1_epi32(-1)));
+}
+inline D advance(D t, D delta, M m) { return _mm_add_sd(t, _mm_and_pd(delta, m)); }  // + 0 keeps t
+#endif
+#else
+using D = double;
+using M = bool;
+inline D make(double x) { return x; }
+inline double value(D x) { return x; }
+inline M less(D a, D b) { return a < b; }
+inline M both(M a, M b) { return a && b; }
+inline M notFirst(M a, M b) { return !a && b; }
+inline D least(D a, D b, D c) { return std::min(std::min(a, b), c); }
+inline int bits(M m) { return -int(m); }
+inline M zFirst(D x, D y, D z, M x_lt_y) { return x_lt_y ? !(x < z) : !(y < z); }
+inline D advance(D t, D delta, M m) { return m ? t + delta : t; }
+#endif
+}  // namespace lane
+
 /// Steps `w` through its cells up to t1: visit(t_enter, t_exit, cx, cy, cz) for the cell it is
-/// in (false stops the walk), then moved(axis, cx, cy, cz) once it has stepped along `axis` into
-/// a cell inside `n`. The walk's state lives in registers, one branch per axis: kept in w's
-/// arrays and indexed by the axis, each step waited on the last one's store (OctoMap's walk, the
-/// same change: 10.6 to 3.2 ns a step).
+/// in (false stops the walk), then moved(mx, my, mz, cx, cy, cz) once it has stepped into a cell
+/// inside `n`, the m's -1 on the axis it stepped along and 0 on the others. Both ways below visit
+/// the same cells with the same t's:
+/// - kBranchless: which face comes first is as good as random from step to step, and as branches
+///   its mispredictions cost the Gaussian sweep a tenth; the axis is a mask of compares instead,
+///   and it selects what moves.
+/// - branches: more steps fit in the processor's window, so more cache misses overlap, which
+///   pays where the cells do not fit in the caches: on a 575 MiB snapshot the masks made a view
+///   1.7x slower (bench scale's 10 m target; the 153 MiB and smaller ones 0.6-0.95x).
+/// The walk's state lives in registers: kept in w's arrays and indexed by the axis, each step
+/// waited on the last one's store (OctoMap's walk, the same change: 10.6 to 3.2 ns a step).
 /// Inlined into its caller, as is OccupancyGrid::traverse: out of line, what a kernel keeps (the
 /// view's sum, the step count, the cell index) lived behind the lambdas' references, and every
 /// step stored and loaded it again (bench eval's sweep at 1 thread 1.45 -> 1.24 s).
-template <class Visit, class Moved>
+template <bool kBranchless, class Visit, class Moved>
 [[gnu::always_inline]] inline void walkCells(const CellWalk& w, const int n[3], Visit&& visit, Moved&& moved) {
   double t = w.t0;
   const double t1 = w.t1;
   // A cell entered at t1 (up to rounding of the boundary sums) has no length inside the segment.
   const double t_stop = t1 - 1e-9;
   int cx = w.cell[0], cy = w.cell[1], cz = w.cell[2];
-  double nx = w.t_next[0], ny = w.t_next[1], nz = w.t_next[2];
   // Copies of what the walk only reads: through `w` and `n` every store of a kernel could alias
   // them, and they would be loaded again each step.
-  const int step[3] = {w.step[0], w.step[1], w.step[2]}, limit[3] = {n[0], n[1], n[2]};
-  const double delta[3] = {w.t_delta[0], w.t_delta[1], w.t_delta[2]};
-  // Leaves the cell through the boundary at `next` on axis A; false when the walk ends.
-  const auto leave = [&](auto axis, double& next, int& cell) {
-    constexpr int A = decltype(axis)::value;
-    if (!visit(t, next < t1 ? next : t1, cx, cy, cz)) return false;
-    t = next;
-    cell += step[A];
-    if (cell < 0 || cell >= limit[A]) return false;
-    moved(A, cx, cy, cz);
-    next += delta[A];
-    return true;
-  };
-  using X = std::integral_constant<int, 0>;
-  using Y = std::integral_constant<int, 1>;
-  using Z = std::integral_constant<int, 2>;
-  while (t < t_stop) {
-    // The axis whose boundary comes first is where the ray leaves this cell (x only when
-    // strictly first, else y only when strictly before z).
-    const bool go = nx < ny ? (nx < nz ? leave(X{}, nx, cx) : leave(Z{}, nz, cz))
-                            : (ny < nz ? leave(Y{}, ny, cy) : leave(Z{}, nz, cz));
-    if (!go) return;
+  const int sx = w.step[0], sy = w.step[1], sz = w.step[2];
+  const unsigned lx = unsigned(n[0]), ly = unsigned(n[1]), lz = unsigned(n[2]);
+  if constexpr (kBranchless) {
+    lane::D nx = lane::make(w.t_next[0]), ny = lane::make(w.t_next[1]), nz = lane::make(w.t_next[2]);
+    const lane::D dx = lane::make(w.t_delta[0]), dy = lane::make(w.t_delta[1]), dz = lane::make(w.t_delta[2]);
+    while (t < t_stop) {
+      // The axis whose face comes first is where the ray leaves this cell: x only when strictly
+      // first, else y only when strictly before z, else z.
+      const lane::M x_before_y = lane::less(nx, ny);
+      const lane::M ax = lane::both(x_before_y, lane::less(nx, nz));
+      const lane::M ay = lane::notFirst(x_before_y, lane::less(ny, nz));
+      const lane::M az = lane::zFirst(nx, ny, nz, x_before_y);
+      // The first face is the least of the three (ties hold equal values).
+      const double next = lane::value(lane::least(nx, ny, nz));
+      if (!visit(t, next < t1 ? next : t1, cx, cy, cz)) return;
+      t = next;
+      const int mx = lane::bits(ax), my = lane::bits(ay), mz = lane::bits(az);
+      cx += sx & mx;
+      cy += sy & my;
+      cz += sz & mz;
+      if (unsigned(cx) >= lx || unsigned(cy) >= ly || unsigned(cz) >= lz) return;
+      moved(mx, my, mz, cx, cy, cz);
+      nx = lane::advance(nx, dx, ax);
+      ny = lane::advance(ny, dy, ay);
+      nz = lane::advance(nz, dz, az);
+    }
+  } else {
+    double nx = w.t_next[0], ny = w.t_next[1], nz = w.t_next[2];
+    const double dx = w.t_delta[0], dy = w.t_delta[1], dz = w.t_delta[2];
+    // Leaves the cell through the face at `next`; false when the walk ends.
+    const auto leave = [&](int mx, int my, int mz, double& next, double delta, int& cell, int step, unsigned limit) {
+      if (!visit(t, next < t1 ? next : t1, cx, cy, cz)) return false;
+      t = next;
+      cell += step;
+      if (unsigned(cell) >= limit) return false;
+      moved(mx, my, mz, cx, cy, cz);
+      next += delta;
+      return true;
+    };
+    while (t < t_stop) {
+      const bool go = nx < ny ? (nx < nz ? leave(-1, 0, 0, nx, dx, cx, sx, lx) : leave(0, 0, -1, nz, dz, cz, sz, lz))
+                              : (ny < nz ? leave(0, -1, 0, ny, dy, cy, sy, ly) : leave(0, 0, -1, nz, dz, cz, sz, lz));
+      if (!go) return;
+    }
   }
 }
 }  // namespace detail
 
-template <class Kernel>
+template <Walk kWalk, class Kernel>
 [[gnu::always_inline]] inline void OccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray,
-                                                           double t_begin, double t_end, Kernel&& kernel) const {
+                                                           double t_begin, double t_end, Kernel&& kernel,
+                                                           Segment segment) const {
   const int limit[3] = {nx_, ny_, nz_};
   detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, inv_res_, limit, origin, ray, t_begin, t_end, w)) return;
+  if (!detail::startCellWalk(origin_, res_, inv_res_, limit, origin, ray, t_begin, t_end, segment, w)) return;
   // The linear index moves by a fixed stride per axis step: no multiplication per voxel.
   const std::ptrdiff_t stride[3] = {w.step[0], w.step[1] * std::ptrdiff_t(nx_), w.step[2] * std::ptrdiff_t(nx_) * ny_};
   std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);
   const float* p = p_.data();
-  detail::walkCells(
-      w, limit, [&](double t_enter, double t_exit, int, int, int) { return kernel(idx, p[idx], t_enter, t_exit); },
-      [&](int a, int, int, int) { idx += stride[a]; });
+  const auto visit = [&](double t_enter, double t_exit, int, int, int) { return kernel(idx, p[idx], t_enter, t_exit); };
+  const auto moved = [&](int mx, int my, int mz, int, int, int) {
+    idx += (stride[0] & mx) | (stride[1] & my) | (stride[2] & mz);
+  };
+  // Both ways inlined in one caller made its code larger and the Gaussian sweep 5 % slower, so
+  // the ray caster picks one per batch.
+  if (kWalk == Walk::Masks || (kWalk == Walk::BySize && cacheResident()))
+    detail::walkCells<true>(w, limit, visit, moved);
+  else
+    detail::walkCells<false>(w, limit, visit, moved);
 }
 
 }  // namespace vantage

@@ -40,9 +40,11 @@ class SparseOccupancyGrid {
                 Kernel&& kernel) const {
     traverse(origin, RayDirection(dir, res_), t_begin, t_end, kernel);
   }
-  template <class Kernel>
-  void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
-                Kernel&& kernel) const;
+  /// Always walks with masks: its blocks are what the map knows, a few MiB (kWalk is for callers
+  /// generic over both snapshots).
+  template <Walk kWalk = Walk::BySize, class Kernel>
+  void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end, Kernel&& kernel,
+                Segment segment = Segment::Clip) const;
 
  private:
   static std::uint64_t blockKey(int bx, int by, int bz) {
@@ -65,24 +67,23 @@ class SparseOccupancyGrid {
   std::uint64_t revision_ = 0;
 };
 
-template <class Kernel>
+template <Walk, class Kernel>
 void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
-                                   Kernel&& kernel) const {
+                                   Kernel&& kernel, Segment segment) const {
   detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, inv_res_, n_, origin, ray, t_begin, t_end, w)) return;
+  if (!detail::startCellWalk(origin_, res_, inv_res_, n_, origin, ray, t_begin, t_end, segment, w)) return;
   // The block is looked up only when the ray enters another one (every few cells).
   int bx = w.cell[0] >> kBlockBits, by = w.cell[1] >> kBlockBits, bz = w.cell[2] >> kBlockBits;
   const float* b = block(bx, by, bz);
-  detail::walkCells(
+  detail::walkCells<true>(
       w, n_,
       [&](double t_enter, double t_exit, int cx, int cy, int cz) {
         return kernel(kNoCell, b ? b[inBlock(cx, cy, cz)] : 0.5f, t_enter, t_exit);
       },
-      [&](int a, int cx, int cy, int cz) {
-        const int now = (a == 0 ? cx : a == 1 ? cy : cz) >> kBlockBits;
-        int& cur = a == 0 ? bx : (a == 1 ? by : bz);
-        if (now == cur) return;
-        cur = now;
+      [&](int, int, int, int cx, int cy, int cz) {
+        const int nbx = cx >> kBlockBits, nby = cy >> kBlockBits, nbz = cz >> kBlockBits;
+        if (nbx == bx && nby == by && nbz == bz) return;
+        bx = nbx, by = nby, bz = nbz;
         b = block(bx, by, bz);
       });
 }

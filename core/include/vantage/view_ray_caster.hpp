@@ -130,7 +130,8 @@ class ViewRayCaster {
   };
 
   /// `grid`: the dense or the sparse snapshot (prepare()). `cache`: the worker's, or none.
-  template <class Kernel, class Grid>
+  /// `kWalk`: how the traversals pick their axis (scoreBatch picks once per batch).
+  template <class Kernel, class Grid, Walk kWalk = Walk::BySize>
   double scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr,
                    DirectionCache* cache = nullptr) const;
   template <class Kernel>
@@ -173,7 +174,8 @@ class ViewRayCaster {
   void snapTarget(double resolution);
   void computeField(int threads);
   /// Ray-grid rectangle [c0, c1] x [r0, r1] that can see the target box from `T`; false when
-  /// nothing can (box behind or outside the image). Conservative: the slab test decides per ray.
+  /// nothing can (the box behind, beyond the range or outside the image). Conservative: the slab
+  /// test decides per ray.
   bool visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const;
 
   CameraModel camera_;
@@ -211,9 +213,14 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
     RayCastStats st;
     DirectionCache cache;
-    for (std::size_t i = b; i < e; ++i)
-      scores[i] = sparse_mode_ ? scoreView(sparse_grid_, views[i], kernel, &st, &cache)
-                               : scoreView(grid_, views[i], kernel, &st, &cache);
+    if (sparse_mode_)
+      for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(sparse_grid_, views[i], kernel, &st, &cache);
+    else if (grid_.cacheResident())
+      for (std::size_t i = b; i < e; ++i)
+        scores[i] = scoreView<Kernel, OccupancyGrid, Walk::Masks>(grid_, views[i], kernel, &st, &cache);
+    else
+      for (std::size_t i = b; i < e; ++i)
+        scores[i] = scoreView<Kernel, OccupancyGrid, Walk::Branches>(grid_, views[i], kernel, &st, &cache);
     n_views_ += st.views, n_rays_ += st.rays_cast, n_steps_ += st.voxel_steps;
   });
 }
@@ -241,7 +248,7 @@ double leap(const Grid& grid, const Eigen::Vector3d& o, const Eigen::Vector3d& d
 }
 }  // namespace detail
 
-template <class Kernel, class Grid>
+template <class Kernel, class Grid, Walk kWalk>
 double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats,
                                 DirectionCache* cache) const {
   const Pose T = view.T_world_camera();
@@ -264,6 +271,12 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
     if (skip) camera_clear = grid.clearance()[grid.cellIndexAt(o)] - 1.75;
   }
   const double res = grid.resolution();
+  // Every segment walked below runs from the camera or a point after it towards the target box
+  // and ends in it: where both lie a cell or more inside the snapshot (prepare() makes them so),
+  // so does every segment, and clipping it to the snapshot would change nothing.
+  const Box3d within(grid.bounds().min() + Eigen::Vector3d::Constant(res),
+                     grid.bounds().max() - Eigen::Vector3d::Constant(res));
+  const Segment segment = within.contains(o) && within.contains(target_) ? Segment::Inside : Segment::Clip;
   if (cache) cache->bind(R, res, rays_.size());
   DirectionCache::Ray own;
   for (int r = r0; r <= r1; ++r)
@@ -290,12 +303,15 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
             // The cell where counting starts belongs to the counting pass below, also when it
             // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
             const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
-            grid.traverse(o, ray.d, t, t0, [&](std::size_t idx, float p, double, double) {
-              if (idx == first_counted) return false;
-              ++steps;
-              if (p > occ) blocked = true;
-              return !blocked;
-            });
+            grid.template traverse<kWalk>(
+                o, ray.d, t, t0,
+                [&](std::size_t idx, float p, double, double) {
+                  if (idx == first_counted) return false;
+                  ++steps;
+                  if (p > occ) blocked = true;
+                  return !blocked;
+                },
+                segment);
           }
           if (blocked) {
             total += kernel.endRay(true);
@@ -319,15 +335,18 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
           t_start = t;
         }
       }
-      grid.traverse(o, ray.d, t_start, t1, [&](std::size_t idx, float p, double, double t_exit) {
-        ++steps;
-        total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
-        if (p > occ) {
-          stopped = true;
-          return false;
-        }
-        return true;
-      });
+      grid.template traverse<kWalk>(
+          o, ray.d, t_start, t1,
+          [&](std::size_t idx, float p, double, double t_exit) {
+            ++steps;
+            total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
+            if (p > occ) {
+              stopped = true;
+              return false;
+            }
+            return true;
+          },
+          segment);
       total += kernel.endRay(stopped);
     }
   if (stats) stats->rays_cast += rays, stats->voxel_steps += steps;
