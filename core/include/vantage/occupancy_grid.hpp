@@ -252,7 +252,7 @@ inline D advance(D t, D delta, M m) { return m ? t + delta : t; }
 ///   and it selects what moves.
 /// - branches: more steps fit in the processor's window, so more cache misses overlap, which
 ///   pays where the cells do not fit in the caches: on a 575 MiB snapshot the masks made a view
-///   1.7x slower (bench scale's 10 m target; the 153 MiB and smaller ones 0.6-0.95x).
+///   1.7x slower (bench scale's 10 m target; the 153 MiB and smaller ones 0.6-1.0x).
 /// The walk's state lives in registers: kept in w's arrays and indexed by the axis, each step
 /// waited on the last one's store (OctoMap's walk, the same change: 10.6 to 3.2 ns a step).
 /// Inlined into its caller, as is OccupancyGrid::traverse: out of line, what a kernel keeps (the
@@ -306,7 +306,7 @@ template <bool kBranchless, class Visit, class Moved>
       next += delta;
       return true;
     };
-    while (t < t_stop) {
+    while (t < t_stop) {  // the same rule as above
       const bool go = nx < ny ? (nx < nz ? leave(-1, 0, 0, nx, dx, cx, sx, lx) : leave(0, 0, -1, nz, dz, cz, sz, lz))
                               : (ny < nz ? leave(0, -1, 0, ny, dy, cy, sy, ly) : leave(0, 0, -1, nz, dz, cz, sz, lz));
       if (!go) return;
