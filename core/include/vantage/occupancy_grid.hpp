@@ -250,9 +250,9 @@ inline D advance(D t, D delta, M m) { return m ? t + delta : t; }
 /// - kBranchless: which face comes first is as good as random from step to step, and as branches
 ///   its mispredictions cost the Gaussian sweep a tenth; the axis is a mask of compares instead,
 ///   and it selects what moves.
-/// - branches: more steps fit in the processor's window, so more cache misses overlap, which
-///   pays where the cells do not fit in the caches: on a 575 MiB snapshot the masks made a view
-///   1.7x slower (bench scale's 10 m target; the 153 MiB and smaller ones 0.6-1.0x).
+/// - branches: where the cells do not fit in the caches. On a 575 MiB snapshot the masks made a
+///   view 1.7x slower (bench scale's 10 m target; the 153 MiB and smaller ones 0.6-1.0x); why is
+///   not measured (a guess: fewer steps fit in the processor's window, so fewer misses overlap).
 /// The walk's state lives in registers: kept in w's arrays and indexed by the axis, each step
 /// waited on the last one's store (OctoMap's walk, the same change: 10.6 to 3.2 ns a step).
 /// Inlined into its caller, as is OccupancyGrid::traverse: out of line, what a kernel keeps (the
