@@ -68,8 +68,8 @@ bool ViewRayCaster::visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r
   // the rays that can see it pass through the projection of the box clipped to that slab: a
   // convex polytope whose vertices are the box's corners inside the slab and the points where its
   // edges cross the slab's two planes. (Projecting the 8 corners alone had no finite rectangle
-  // once a corner lay behind the camera: such views tested all of the image's rays, and in an
-  // exhaustive sweep a third of the views did, 4 of every 5 rays tested.)
+  // once a corner lay behind the camera: such views tested all of the image's rays, and in
+  // bench eval's exhaustive sweep a fifth of the views did, three of every four rays tested.)
   const Eigen::Matrix3d Rt = T.linear().transpose();
   const Eigen::Vector3d o = T.translation();
   Eigen::Vector3d pc[8];

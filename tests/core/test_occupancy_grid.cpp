@@ -92,7 +92,7 @@ TEST(OccupancyGrid, TraversalAgreesWithDenseSampling) {
 
 // Where a ray crosses two or three cell faces at once, the walk steps along x only when x's face
 // comes strictly first, else along y only when y's comes strictly before z's, else along z (the
-// rule every engine and snapshot shares; the walk picks the axis with masks, not branches).
+// rule every engine and snapshot shares, in the walk with masks and in the one with branches).
 TEST(OccupancyGrid, TiesBetweenAxesStepXOnlyWhenStrictlyFirstThenY) {
   WorldModel map;
   const double r = map.resolution();
