@@ -133,8 +133,12 @@ void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& view
   region.extend(need.max() + Eigen::Vector3d::Constant(kSnapshotMargin_m));
   const double res = map.resolution();
   const Eigen::Vector3d extent = region.sizes() + Eigen::Vector3d::Constant(2 * res);
-  // A float of occupancy and a float of clearance per cell.
-  const double dense_mib = (extent / res).prod() * 2 * sizeof(float) / (1 << 20);
+  // A float of occupancy and one of clearance per cell (none without a field), and one of
+  // uniform clearance per cell of the target.
+  const double fields = clearance_ == Clearance::None ? 0.0 : 1.0;
+  const double target_cells =
+      clearance_ == Clearance::OccupiedAndUniform ? (target_.sizes() / res + Eigen::Vector3d::Constant(3)).prod() : 0.0;
+  const double dense_mib = ((extent / res).prod() * (1.0 + fields) + target_cells) * sizeof(float) / (1 << 20);
   have_grid_ = false;  // until the new one is built and within the budget
   sparse_mode_ = dense_mib > std::min(dense_limit_mib_, memory_budget_mb_);
   if (sparse_mode_) {
@@ -164,6 +168,9 @@ void ViewRayCaster::computeField(int threads) {
       break;
     case Clearance::Uniform:
       grid_.computeUniformClearance(occupied_, threads);
+      break;
+    case Clearance::OccupiedAndUniform:
+      grid_.computeClearances(occupied_, target_, threads);
       break;
     case Clearance::None:
       grid_.dropClearance();

@@ -264,36 +264,66 @@ WorldModel WorldModel::loadBinary(const std::string& path, const MapOptions& opt
   return m;
 }
 
-void OccupancyGrid::computeClearance(float occupied, int threads) {
-  clearance_.resize(p_.size());
-  for (std::size_t i = 0; i < p_.size(); ++i) clearance_[i] = p_[i] > occupied ? 0.0f : kNoObstacle;
-  squaredDistanceTransform(clearance_, nx_, ny_, nz_, threads);
-  for (auto& c : clearance_) c = std::sqrt(c);
-  clearance_kind_ = Clearance::Occupied;
+void OccupancyGrid::fillClearance(float occupied, int threads, std::vector<float>& field) const {
+  field.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) field[i] = p_[i] > occupied ? 0.0f : kNoObstacle;
+  squaredDistanceTransform(field, nx_, ny_, nz_, threads);
+  for (auto& c : field) c = std::sqrt(c);
 }
 
-void OccupancyGrid::computeUniformClearance(float occupied, int threads) {
+void OccupancyGrid::fillUniformClearance(float occupied, int threads, const int lo[3], const int n[3],
+                                         std::vector<float>& field) const {
   // Seeds: the cells above the threshold and those with a face neighbour of another probability.
   // The nearest cell X whose P differs from a cell C's is a seed: X's neighbour one step towards
   // C (along the axis of the largest offset) is nearer C, so it holds C's P, which is not X's.
-  // So the distance to the nearest seed bounds the distance to any cell unlike C from below.
-  clearance_.resize(p_.size());
+  // So the distance to the nearest seed bounds the distance to any cell unlike C from below; in
+  // a box of cells, that neighbour lies in the box too, so neighbours outside it need no look.
+  field.resize(std::size_t(n[0]) * n[1] * n[2]);
+  const int hi[3] = {lo[0] + n[0], lo[1] + n[1], lo[2] + n[2]};
   const std::ptrdiff_t sx = 1, sy = nx_, sz = std::ptrdiff_t(nx_) * ny_;
-  parallelFor(std::size_t(nz_), threads, [&](std::size_t z0, std::size_t z1) {
-    for (int z = int(z0); z < int(z1); ++z)
-      for (int y = 0; y < ny_; ++y)
-        for (int x = 0; x < nx_; ++x) {
+  parallelFor(std::size_t(n[2]), threads, [&](std::size_t z0, std::size_t z1) {
+    for (int z = lo[2] + int(z0); z < lo[2] + int(z1); ++z)
+      for (int y = lo[1]; y < lo[1] + n[1]; ++y) {
+        std::size_t out = (std::size_t(z - lo[2]) * n[1] + (y - lo[1])) * n[0];
+        for (int x = lo[0]; x < lo[0] + n[0]; ++x, ++out) {
           const std::size_t i = index(x, y, z);
           const float v = p_[i];
-          const bool seed = v > occupied || (x > 0 && p_[i - sx] != v) || (x + 1 < nx_ && p_[i + sx] != v) ||
-                            (y > 0 && p_[i - sy] != v) || (y + 1 < ny_ && p_[i + sy] != v) ||
-                            (z > 0 && p_[i - sz] != v) || (z + 1 < nz_ && p_[i + sz] != v);
-          clearance_[i] = seed ? 0.0f : kNoObstacle;
+          const bool seed = v > occupied || (x > lo[0] && p_[i - sx] != v) || (x + 1 < hi[0] && p_[i + sx] != v) ||
+                            (y > lo[1] && p_[i - sy] != v) || (y + 1 < hi[1] && p_[i + sy] != v) ||
+                            (z > lo[2] && p_[i - sz] != v) || (z + 1 < hi[2] && p_[i + sz] != v);
+          field[out] = seed ? 0.0f : kNoObstacle;
         }
+      }
   });
-  squaredDistanceTransform(clearance_, nx_, ny_, nz_, threads);
-  for (auto& c : clearance_) c = std::sqrt(c);
-  clearance_kind_ = Clearance::Uniform;
+  squaredDistanceTransform(field, n[0], n[1], n[2], threads);
+  for (auto& c : field) c = std::sqrt(c);
+}
+
+void OccupancyGrid::computeClearance(float occupied, int threads) {
+  uniform_ = {};
+  fillClearance(occupied, threads, clearance_);
+  kind_ = Clearance::Occupied;
+}
+
+void OccupancyGrid::computeUniformClearance(float occupied, int threads) {
+  uniform_ = {};
+  const int lo[3] = {0, 0, 0}, n[3] = {nx_, ny_, nz_};
+  fillUniformClearance(occupied, threads, lo, n, clearance_);
+  kind_ = Clearance::Uniform;
+}
+
+void OccupancyGrid::computeClearances(float occupied, const Box3d& over, int threads) {
+  fillClearance(occupied, threads, clearance_);
+  int a[3], b[3];
+  cellAt(over.min(), a);
+  cellAt(over.max(), b);
+  const int n[3] = {nx_, ny_, nz_};
+  for (int k = 0; k < 3; ++k) {
+    ulo_[k] = std::max(0, a[k] - 1);
+    un_[k] = std::min(n[k] - 1, b[k] + 1) - ulo_[k] + 1;
+  }
+  fillUniformClearance(occupied, threads, ulo_, un_, uniform_);
+  kind_ = Clearance::OccupiedAndUniform;
 }
 
 namespace {

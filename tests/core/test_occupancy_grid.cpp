@@ -356,10 +356,10 @@ TEST(DistanceTransform, ReadsOnlyTheNamedRowsAndNamesTheRowsItLeavesBelowTheCap)
   }
 }
 
-// The uniform clearance bounds, from below and to within one cell, every cell's distance to the
-// nearest cell of another probability or above the threshold (brute force), at any thread count.
-TEST(OccupancyGrid, UniformClearanceBoundsTheDistanceToAnyUnlikeCell) {
-  WorldModel map;
+namespace {
+// A map of 20^3 cells about the origin: a free slab, a block of one-hit cells, occupied specks;
+// unknown (0.5) elsewhere. Returns the box of those cells.
+Box3d uniformRegions(WorldModel& map) {
   const double r = map.resolution();
   // The return type is spelled out: `auto` would return an Eigen expression over a dead temporary.
   const auto at = [&](int x, int y, int z) -> Eigen::Vector3d {
@@ -379,7 +379,30 @@ TEST(OccupancyGrid, UniformClearanceBoundsTheDistanceToAnyUnlikeCell) {
     map.setCell(at(x, y, z), 0.95);
   }
   map.finishEdits();
-  const Box3d region(Eigen::Vector3d::Constant(-10 * r), Eigen::Vector3d::Constant(10 * r));
+  return Box3d(Eigen::Vector3d::Constant(-10 * r), Eigen::Vector3d::Constant(10 * r));
+}
+
+// The distance from cell (x, y, z) to the nearest cell of `grid` in [lo, hi) (all three axes)
+// whose P differs from its own or exceeds 0.8, by brute force; 0 for such a cell itself.
+double nearestUnlike(const OccupancyGrid& grid, int x, int y, int z, int lo, int hi) {
+  const float v = grid.at(x, y, z);
+  double best = v > 0.8f ? 0.0 : 1e9;
+  for (int k = lo; k < hi && best > 0; ++k)
+    for (int j = lo; j < hi; ++j)
+      for (int i = lo; i < hi; ++i) {
+        const float w = grid.at(i, j, k);
+        if (w != v || w > 0.8f)
+          best = std::min(best, std::sqrt(double((x - i) * (x - i) + (y - j) * (y - j) + (z - k) * (z - k))));
+      }
+  return best;
+}
+}  // namespace
+
+// The uniform clearance bounds, from below and to within one cell, every cell's distance to the
+// nearest cell of another probability or above the threshold (brute force), at any thread count.
+TEST(OccupancyGrid, UniformClearanceBoundsTheDistanceToAnyUnlikeCell) {
+  WorldModel map;
+  const Box3d region = uniformRegions(map);
   OccupancyGrid one(map, region), two(map, region);
   one.computeUniformClearance(0.8f, 1);
   two.computeUniformClearance(0.8f, 3);
@@ -390,19 +413,45 @@ TEST(OccupancyGrid, UniformClearanceBoundsTheDistanceToAnyUnlikeCell) {
   for (int z = 0; z < nz; ++z)
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
-        const float v = one.at(x, y, z);
-        double best = v > 0.8f ? 0.0 : 1e9;
-        for (int k = 0; k < nz && best > 0; ++k)
-          for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-              const float w = one.at(i, j, k);
-              if (w != v || w > 0.8f)
-                best = std::min(best, std::sqrt(double((x - i) * (x - i) + (y - j) * (y - j) + (z - k) * (z - k))));
-            }
+        const double best = nearestUnlike(one, x, y, z, 0, nx);
         const float c = one.clearance()[one.index(x, y, z)];
         ASSERT_LE(c, best + 1e-6) << x << " " << y << " " << z;        // never leaps into an unlike cell
         ASSERT_GE(c, best - 1.0 - 1e-6) << x << " " << y << " " << z;  // and not much shorter
         far += c >= 4.0f;
       }
   EXPECT_GT(far, std::size_t(nx) * ny * nz / 10);  // room to leap in the free and unknown regions
+}
+
+// Both fields at once (the Gaussian's): the occupied clearance as computeClearance() gives it,
+// and the uniform one over the target's cells only, grown by a cell, bounding the distance to any
+// unlike cell among those (its leaps stay inside them), 0 outside them.
+TEST(OccupancyGrid, BothFieldsHoldTheUniformClearanceOverTheTargetsCells) {
+  WorldModel map;
+  const Box3d region = uniformRegions(map);
+  const double r = map.resolution();
+  OccupancyGrid both(map, region), occupied(map, region);
+  ASSERT_EQ(both.nx(), 20);
+  // A box over cells 5 to 14 (from -4.5 to 4.5 cells), so 4 to 15 with the extra cell.
+  both.computeClearances(0.8f, Box3d(Eigen::Vector3d::Constant(-4.5 * r), Eigen::Vector3d::Constant(4.5 * r)), 2);
+  occupied.computeClearance(0.8f, 1);
+  ASSERT_EQ(both.clearanceKind(), Clearance::OccupiedAndUniform);
+  EXPECT_EQ(both.clearance(), occupied.clearance());
+  EXPECT_EQ(both.uniformClearanceCells(), 12u * 12u * 12u);
+  std::size_t far = 0;
+  for (int z = 0; z < 20; ++z)
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 20; ++x) {
+        const int c[3] = {x, y, z};
+        const bool inside = x >= 4 && x < 16 && y >= 4 && y < 16 && z >= 4 && z < 16;
+        if (!inside) {
+          ASSERT_EQ(both.uniformClearanceAt(c), 0.0f) << x << " " << y << " " << z;
+          continue;
+        }
+        const double best = nearestUnlike(both, x, y, z, 4, 16);
+        const float u = both.uniformClearanceAt(c);
+        ASSERT_LE(u, best + 1e-6) << x << " " << y << " " << z;
+        ASSERT_GE(u, best - 1.0 - 1e-6) << x << " " << y << " " << z;
+        far += u >= 4.0f;
+      }
+  EXPECT_GT(far, 12u * 12u * 12u / 20);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 
 #include "test_support.hpp"
@@ -271,6 +272,126 @@ TEST(ViewRayCaster, VisibilityGainsLeapThroughUniformSpaceWithTheWalksScores) {
     // Through unknown space the visibility halves per cell: most scores are tiny, few are zero.
     EXPECT_GT(scored, int(views.size()) / 2);
     EXPECT_EQ(walk.stats().rays_cast, leap.stats().rays_cast);
+  }
+}
+
+// n additions in a row, made at once: the same double, bit for bit, across binades, in ties (where
+// each sum's last bit decides), where x is below half the sum's last place, and where the sum or
+// x rules the shortcut out.
+TEST(ViewRayCaster, AddRepeatedIsTheSumOfAdditionsInARowBitForBit) {
+  const auto inRow = [](double s, double x, std::uint64_t n) {
+    for (std::uint64_t i = 0; i < n; ++i) s += x;
+    return s;
+  };
+  const auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-30, 30), count(0, 3000);
+  int crossed = 0, ties = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double s = i % 17 == 0 ? 0.0 : std::ldexp(unit(rng), exponent(rng));
+    double x = std::ldexp(unit(rng), exponent(rng));
+    if (i % 7 == 0 && s > 0.0) {
+      // x a whole number and a half of s's last place: every addition a tie.
+      int e;
+      std::frexp(s, &e);
+      x = std::ldexp(1.0, e - 53) * (std::floor(unit(rng) * 1000.0) + 0.5);
+      ++ties;
+    }
+    if (i % 11 == 0) x = -x;                   // ruled out: added one by one
+    if (i % 13 == 0) x = s * 1e-17;            // below half a last place: no addition moves s
+    if (i % 19 == 0) x = std::ldexp(1.0, 40);  // larger than s
+    const std::uint64_t n = std::uint64_t(count(rng));
+    const double expected = inRow(s, x, n), got = detail::addRepeated(s, x, n);
+    ASSERT_EQ(bits(expected), bits(got)) << std::hexfloat << "s " << s << " x " << x << " n " << n << ": " << expected
+                                         << " vs " << got;
+    int e0, e1;
+    std::frexp(s, &e0);
+    std::frexp(expected, &e1);
+    crossed += s > 0.0 && e1 > e0;
+  }
+  EXPECT_GT(crossed, 5000);  // the sums left their binade, often several times
+  EXPECT_GT(ties, 2000);
+  // A Gaussian sum's sizes: 4 (g(0.5)) added to a view's running total, thousands of times.
+  for (const double s : {0.0, 3.989422804014327, 1000.0, 65535.9, 1e9})
+    for (const std::uint64_t n : {1u, 2u, 300u, 100000u}) {
+      const double x = 3.989422804014327, expected = inRow(s, x, n), got = detail::addRepeated(s, x, n);
+      ASSERT_EQ(bits(expected), bits(got)) << s << " " << n;
+    }
+  EXPECT_TRUE(std::isnan(detail::addRepeated(1.0, std::nan(""), 3)));
+  EXPECT_EQ(detail::addRepeated(1.0, 2.0, 0), 1.0);
+}
+
+namespace {
+// The Gaussian without its leaps inside the target: it leaps in front of it only, then walks.
+struct FrontOnlyGaussian : GaussianKernel {
+  static constexpr bool kSumsRuns = false;
+};
+}  // namespace
+
+// Inside a target whose cells are mostly unknown or free (a 3 m box at 5 cm after one capture),
+// the Gaussian leaps through cells of one probability and adds g(p) once for each: the scores of
+// walking every counted cell, bit for bit, in a fraction of the steps; also on the sparse
+// snapshot (which walks) and where rays stop at the seen surface (occupied after two captures).
+TEST(ViewRayCaster, TheGaussianLeapsThroughUniformSpaceInsideTheTargetWithTheWalksSums) {
+  const double w = 3.0;
+  sim::Scene scene;
+  Pose at = Pose::Identity();
+  at.translation() = Eigen::Vector3d(0, 0, -0.01);
+  scene.add({"floor", sim::transformed(sim::makeBox({8, 8, 0.02}), at), false});
+  at.translation() = Eigen::Vector3d(0, 0, w / 2);
+  scene.add({"target", sim::transformed(sim::makeBox({w, w / 2, w}), at), true});
+  CameraModel camera = CameraModel::primesense();
+  camera.far_m = 8.0;
+  MapOptions mo;
+  mo.resolution_m = 0.05;
+  mo.max_range_m = camera.far_m;
+  const TargetVolume volume({at.translation(), std::hypot(w / 2, w / 4), w}, 1.5, TargetVolume::Shape::Cube);
+  const auto look = [&](double a, double r, double z) {
+    const Eigen::Vector3d p(r * std::cos(a), r * std::sin(a), z), to = at.translation() - p;
+    return View(p, std::atan2(to.y(), to.x()), std::atan2(-to.z(), to.head<2>().norm()));
+  };
+  std::vector<View> views;
+  for (int i = 0; i < 16; ++i)
+    views.push_back(look(2 * kPi * i / 16 + 0.01, 4.1 + 0.05 * (i % 3), 1.8 + 0.07 * (i % 4)));
+  for (const int captures : {1, 2}) {
+    WorldModel map(mo);
+    for (int c = 0; c < captures; ++c) {
+      std::mt19937_64 noise(1);
+      const View& from = views[std::size_t(c)];
+      map.insertCloud(
+          toWorld(sim::DepthCamera(scene, camera, {}, 1).capture(from.T_world_camera(), noise), from.T_world_camera()),
+          from.position_m, 2);
+    }
+    const GaussianKernel kernel = GaussianKernel::make(0.5, 0.1, 1.0);
+    ViewRayCaster runs, front, walk, sparse;
+    for (ViewRayCaster* c : {&runs, &front, &walk, &sparse}) c->configure(camera, 10, 0.8, volume.box());
+    walk.setClearance(Clearance::None);
+    sparse.setDenseLimit(0);
+    std::vector<double> a(views.size()), b(views.size()), c(views.size()), d(views.size());
+    runs.scoreBatch(map, views, a, 2, kernel);
+    front.scoreBatch(map, views, b, 2, FrontOnlyGaussian{kernel});
+    ASSERT_EQ(front.clearance(), Clearance::Occupied);
+    walk.scoreBatch(map, views, c, 2, kernel);
+    sparse.scoreBatch(map, views, d, 2, kernel);
+    ASSERT_EQ(runs.clearance(), Clearance::OccupiedAndUniform);
+    ASSERT_FALSE(runs.sparse());
+    ASSERT_TRUE(sparse.sparse());
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      EXPECT_EQ(a[i], b[i]) << "view " << i << ", " << captures << " capture(s)";
+      EXPECT_EQ(a[i], c[i]) << "view " << i;
+      EXPECT_EQ(a[i], d[i]) << "view " << i;
+      EXPECT_GT(a[i], 0.0) << "view " << i;
+    }
+    const double steps = double(runs.stats().voxel_steps) / double(front.stats().voxel_steps);
+    std::cout << "[ measured ] " << captures << " capture(s): voxel steps leaping inside / walking inside " << steps
+              << "\n";
+    EXPECT_LT(steps, 0.5);  // measured 0.30 after one capture, 0.41 after two
+    EXPECT_EQ(runs.stats().rays_cast, front.stats().rays_cast);
   }
 }
 

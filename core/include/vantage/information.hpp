@@ -57,6 +57,7 @@ struct ProbabilityMemo {
 /// counted cells, memoised.
 struct GaussianKernel {
   static constexpr bool kCountedOnly = true;
+  static constexpr bool kSumsRuns = true;
   double mu = 0.5, a = 3.989422804014327, b = 50.0;  // defaults: mu 0.5, sigma 0.1, k 1
   ProbabilityMemo memo;
   static GaussianKernel make(double mu, double sigma, double k) {

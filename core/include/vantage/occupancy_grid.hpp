@@ -27,6 +27,7 @@ enum class Clearance {
   None,      ///< no field: every ray walks every cell
   Occupied,  ///< distance to the nearest cell above the occupancy threshold (kernels that ignore uncounted cells)
   Uniform,   ///< distance to the nearest cell of another probability or above the threshold (the visibility gains)
+  OccupiedAndUniform,  ///< both: Occupied in front of the target, Uniform inside it (the sums of kSumsRuns kernels)
 };
 
 /// Whether a traversal clips its segment to the grid (Clip), or its caller knows both ends lie
@@ -83,11 +84,24 @@ class OccupancyGrid {
   /// is clearanceKind(). computeClearance(): to the nearest cell with P > `occupied`.
   /// computeUniformClearance(): at most the distance to the nearest cell whose P differs from this
   /// one's or exceeds `occupied`, so every cell nearer holds this cell's P. Empty before either.
+  /// computeClearances(): the first in clearance(), the second over the cells of `over` only
+  /// (grown by a cell) and as if nothing lay outside them, in uniformClearanceAt(): what leaps
+  /// that stay inside `over` need.
   const std::vector<float>& clearance() const { return clearance_; }
-  Clearance clearanceKind() const { return clearance_kind_; }
+  Clearance clearanceKind() const { return kind_; }
   void computeClearance(float occupied, int threads = 1);
   void computeUniformClearance(float occupied, int threads = 1);
-  void dropClearance() { clearance_ = {}, clearance_kind_ = Clearance::None; }
+  void computeClearances(float occupied, const Box3d& over, int threads = 1);
+  void dropClearance() { clearance_ = {}, uniform_ = {}, kind_ = Clearance::None; }
+  /// The uniform clearance of cell `c` (computeClearances()); 0 outside the cells it covers.
+  float uniformClearanceAt(const int c[3]) const {
+    const int x = c[0] - ulo_[0], y = c[1] - ulo_[1], z = c[2] - ulo_[2];
+    if (unsigned(x) >= unsigned(un_[0]) || unsigned(y) >= unsigned(un_[1]) || unsigned(z) >= unsigned(un_[2]))
+      return 0.0f;
+    return uniform_[(std::size_t(z) * un_[1] + y) * un_[0] + x];
+  }
+  /// Cells computeClearances()'s uniform field holds.
+  std::size_t uniformClearanceCells() const { return uniform_.size(); }
   /// The cell containing `p`, clamped into the grid, as coordinates.
   void cellAt(const Eigen::Vector3d& p, int c[3]) const {
     const int n[3] = {nx_, ny_, nz_};
@@ -104,7 +118,8 @@ class OccupancyGrid {
   }
 
   /// Walks the cells the segment origin + t*dir, t in [t_begin, t_end], passes through, in order,
-  /// calling `kernel(cell_index, p_occupied, t_enter, t_exit)`; it returns false to stop the ray.
+  /// calling `kernel(cell_index, p_occupied, t_enter, t_exit)`, or with the cell's coordinates
+  /// after these where it takes them; it returns false to stop the ray.
   /// `dir` need not be unit length; t is in units of |dir|. Cells outside the grid are skipped.
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
@@ -125,8 +140,13 @@ class OccupancyGrid {
   double res_ = 1.0, inv_res_ = 1.0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> p_;
-  std::vector<float> clearance_;
-  Clearance clearance_kind_ = Clearance::None;
+  void fillClearance(float occupied, int threads, std::vector<float>& field) const;
+  // Over the cells [lo, lo + n) alone (the field x fastest).
+  void fillUniformClearance(float occupied, int threads, const int lo[3], const int n[3],
+                            std::vector<float>& field) const;
+  std::vector<float> clearance_, uniform_;
+  int ulo_[3] = {0, 0, 0}, un_[3] = {0, 0, 0};
+  Clearance kind_ = Clearance::None;
   std::uint64_t revision_ = 0;
 };
 
@@ -326,7 +346,12 @@ template <Walk kWalk, class Kernel>
   const std::ptrdiff_t stride[3] = {w.step[0], w.step[1] * std::ptrdiff_t(nx_), w.step[2] * std::ptrdiff_t(nx_) * ny_};
   std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);
   const float* p = p_.data();
-  const auto visit = [&](double t_enter, double t_exit, int, int, int) { return kernel(idx, p[idx], t_enter, t_exit); };
+  const auto visit = [&](double t_enter, double t_exit, int cx, int cy, int cz) {
+    if constexpr (std::is_invocable_v<Kernel, std::size_t, float, double, double, int, int, int>)
+      return kernel(idx, p[idx], t_enter, t_exit, cx, cy, cz);
+    else
+      return kernel(idx, p[idx], t_enter, t_exit);
+  };
   const auto moved = [&](int mx, int my, int mz, int, int, int) {
     idx += (stride[0] & mx) | (stride[1] & my) | (stride[2] & mz);
   };

@@ -57,9 +57,20 @@ struct PassesUncounted : std::false_type {};
 template <class K>
 struct PassesUncounted<K, std::void_t<decltype(K::kPassesUncounted)>> : std::bool_constant<K::kPassesUncounted> {};
 
+/// A kernel declaring `static constexpr bool kSumsRuns = true` (and kCountedOnly) adds for a
+/// counted cell a value of its probability alone, keeping no state from cell to cell (Eq. 4.4):
+/// the engine may then leap through space of one probability inside the target as well, adding
+/// that value once for every cell it crossed (detail::addRepeated: the walk's sum, bit for bit).
+template <class K, class = void>
+struct SumsRuns : std::false_type {};
+template <class K>
+struct SumsRuns<K, std::void_t<decltype(K::kSumsRuns)>> : std::bool_constant<K::kSumsRuns> {};
+
 /// The clearance field a kernel's empty-space skipping reads; None: it walks every cell.
 template <class K>
 constexpr Clearance clearanceFor() {
+  static_assert(!SumsRuns<K>::value || CountedOnly<K>::value, "kSumsRuns: uncounted cells must add nothing");
+  if constexpr (SumsRuns<K>::value) return Clearance::OccupiedAndUniform;
   if constexpr (CountedOnly<K>::value) return Clearance::Occupied;
   if constexpr (PassesUncounted<K>::value) return Clearance::Uniform;
   return Clearance::None;
@@ -131,9 +142,18 @@ class ViewRayCaster {
 
   /// `grid`: the dense or the sparse snapshot (prepare()). `cache`: the worker's, or none.
   /// `kWalk`: how the traversals pick their axis (scoreBatch picks once per batch).
-  template <class Kernel, class Grid, Walk kWalk = Walk::BySize>
+  /// `kLeapInside`: whether a kSumsRuns kernel leaps inside the target (scoreBatch: only where
+  /// the target is large enough for a segment of kRunSegmentCells).
+  template <class Kernel, class Grid, Walk kWalk = Walk::BySize, bool kLeapInside = SumsRuns<Kernel>::value>
   double scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats = nullptr,
                    DirectionCache* cache = nullptr) const;
+  /// Cells a leap through uniform space inside the target must cross, at least, to be taken.
+  static constexpr double kRunLeapCells = 4.0;
+  /// Counted segments shorter than this (in cells) walk without looking for leaps there. A leap
+  /// costs about as much as tens of steps (the walk starts again after it), so where uniform
+  /// runs are short it loses: the 0.3 m target at 1 cm (segments of up to 78 cells) took 1.31x
+  /// the time with 32 cells here, 1.03x with 64; the 10 m one 0.43x either way.
+  static constexpr double kRunSegmentCells = 64.0;
   template <class Kernel>
   double scoreViewReference(const WorldModel& map, const View& view, Kernel kernel,
                             RayCastStats* stats = nullptr) const;
@@ -141,14 +161,16 @@ class ViewRayCaster {
   /// A sparse snapshot larger than this is refused (ConfigError naming budget.memory_mb); a
   /// dense one larger than this is made sparse.
   void setMemoryBudget(double memory_mb) { memory_budget_mb_ = memory_mb; }
-  /// Dense snapshots up to this size (MiB, two floats a cell); larger ones are sparse.
+  /// Dense snapshots up to this size (MiB: a float of occupancy and one of clearance a cell, and
+  /// one of uniform clearance a target cell for kSumsRuns kernels); larger ones are sparse.
   void setDenseLimit(double mib) { dense_limit_mib_ = mib; }
   double denseLimit() const { return dense_limit_mib_; }
 
-  /// The clearance field dense snapshots get (default Occupied, what `gaussian` and `entropy`
-  /// skip with): set to clearanceFor<Kernel>() by the ray-casting scorers. Skipping happens only
-  /// where the field is the one the kernel needs, so None turns it off (to measure it).
-  void setClearance(Clearance c) { clearance_ = c; }
+  /// The clearance field dense snapshots get: unless set, the one the kernel last handed to
+  /// scoreBatch() needs (clearanceFor<Kernel>()); the ray-casting scorers set it, since they may
+  /// prepare a snapshot before scoring. Skipping happens only where the field is the one the
+  /// kernel needs, so None turns it off (to measure it).
+  void setClearance(Clearance c) { clearance_ = c, clearance_set_ = true; }
   Clearance clearance() const { return clearance_; }
 
   /// Builds the snapshot for `views` on `map` unless the one held still covers them for this
@@ -177,6 +199,12 @@ class ViewRayCaster {
   /// nothing can (the box behind, beyond the range or outside the image). Conservative: the slab
   /// test decides per ray.
   bool visibleRays(const Pose& T, int& c0, int& c1, int& r0, int& r1) const;
+  /// A kSumsRuns kernel's walk of one ray from t (at most t0) to t1, on a segment inside the
+  /// snapshot: past t0 it leaps through cells of one probability (the uniform field), adding
+  /// their value once a cell. Returns `total` with the ray's cells added.
+  template <Walk kWalk, class Kernel>
+  double walkRuns(const OccupancyGrid& grid, const Eigen::Vector3d& o, const DirectionCache::Ray& ray, double t,
+                  double t0, double t1, Kernel& kernel, double total, bool& stopped, std::uint64_t& steps) const;
 
   CameraModel camera_;
   int cols_ = 0, rows_ = 0, step_ = 10;
@@ -190,6 +218,7 @@ class ViewRayCaster {
   SparseOccupancyGrid sparse_grid_;
   bool have_grid_ = false, sparse_mode_ = false;
   Clearance clearance_ = Clearance::Occupied;
+  bool clearance_set_ = false;
   double memory_budget_mb_ = 8192, dense_limit_mib_ = 1024;
   std::uint64_t generation_ = 0;
   mutable std::atomic<std::uint64_t> n_views_{0}, n_rays_{0}, n_steps_{0};
@@ -200,6 +229,7 @@ class ViewRayCaster {
 template <class Kernel>
 void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& views, std::vector<double>& scores,
                                int threads, const Kernel& kernel) {
+  if (!clearance_set_) clearance_ = clearanceFor<Kernel>();
   prepare(map, views, threads);
   if (engine_ == Engine::Reference) {
     // The reference reads OctoMap; the dense grid (if any) only names cells for kernels.
@@ -213,14 +243,23 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
     RayCastStats st;
     DirectionCache cache;
+    // Where no segment through the target can be long enough to leap in, the walk without the
+    // leaps: only there, the code they add cost the thesis sweep 5 %.
+    const auto dense = [&](auto walk, auto inside) {
+      for (std::size_t i = b; i < e; ++i)
+        scores[i] = scoreView<Kernel, OccupancyGrid, decltype(walk)::value, decltype(inside)::value>(
+            grid_, views[i], kernel, &st, &cache);
+    };
+    using Masks = std::integral_constant<Walk, Walk::Masks>;
+    using Branches = std::integral_constant<Walk, Walk::Branches>;
+    using Leap = std::bool_constant<SumsRuns<Kernel>::value>;
+    const bool leap = SumsRuns<Kernel>::value && target_.sizes().norm() / grid_.resolution() >= kRunSegmentCells;
     if (sparse_mode_)
       for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(sparse_grid_, views[i], kernel, &st, &cache);
     else if (grid_.cacheResident())
-      for (std::size_t i = b; i < e; ++i)
-        scores[i] = scoreView<Kernel, OccupancyGrid, Walk::Masks>(grid_, views[i], kernel, &st, &cache);
+      leap ? dense(Masks{}, Leap{}) : dense(Masks{}, std::false_type{});
     else
-      for (std::size_t i = b; i < e; ++i)
-        scores[i] = scoreView<Kernel, OccupancyGrid, Walk::Branches>(grid_, views[i], kernel, &st, &cache);
+      leap ? dense(Branches{}, Leap{}) : dense(Branches{}, std::false_type{});
     n_views_ += st.views, n_rays_ += st.rays_cast, n_steps_ += st.voxel_steps;
   });
 }
@@ -246,9 +285,46 @@ double leap(const Grid& grid, const Eigen::Vector3d& o, const Eigen::Vector3d& d
   }
   return t;
 }
+
+/// `s` after adding `x` to it `n` times, each sum rounded as a double (to nearest, ties to even):
+/// the value n additions in a row give, bit for bit, mostly without making them. Where s lies in
+/// one binade and above x, every addition rounds the same fraction of x's last place away, so each
+/// adds the same multiple of the binade's spacing until the sum nears the binade's top.
+inline double addRepeated(double s, double x, std::uint64_t n) {
+  constexpr double kTwo53 = 9007199254740992.0;
+  const bool plain = !(x > 0.0) || !(s >= 0.0) || !std::isfinite(s) || !std::isfinite(x);
+  while (n > 0) {
+    if (plain || s < x || s < std::numeric_limits<double>::min()) {
+      s += x, --n;
+      continue;
+    }
+    int e;
+    std::frexp(s, &e);
+    const double u = std::ldexp(1.0, e - 53);                 // the spacing of doubles in [2^(e-1), 2^e)
+    const double q = x / u, j = std::floor(q), frac = q - j;  // exact: u is a power of two
+    if (frac == 0.5) {                                        // a tie: which way depends on the last bit of each sum
+      s += x, --n;
+      continue;
+    }
+    const std::uint64_t d = std::uint64_t(j) + (frac > 0.5 ? 1 : 0);  // what each addition adds, in u
+    if (d == 0) return s;                                             // each rounds back to s
+    // While m + k d + x/u < 2^53 (m = s/u), the k-th addition stays in the binade.
+    const std::uint64_t used = std::uint64_t(s / u) + std::uint64_t(j);
+    if (used >= std::uint64_t(kTwo53)) {  // the next sum leaves the binade
+      s += x, --n;
+      continue;
+    }
+    const std::uint64_t room = std::uint64_t(kTwo53) - used - 1;  // the k-th fits while k d <= room
+    // Mostly all n fit: one multiplication, no division (n d < 2^64 while n < 2^11 or d < 2^53 / n).
+    const std::uint64_t k = (n < (std::uint64_t(1) << 11) && (n - 1) * d <= room) ? n : std::min(n, room / d + 1);
+    s += double(k * d) * u;  // exact: a multiple of u within the binade
+    n -= k;
+  }
+  return s;
+}
 }  // namespace detail
 
-template <class Kernel, class Grid, Walk kWalk>
+template <class Kernel, class Grid, Walk kWalk, bool kLeapInside>
 double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kernel, RayCastStats* stats,
                                 DirectionCache* cache) const {
   const Pose T = view.T_world_camera();
@@ -262,6 +338,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
   std::uint64_t rays = 0, steps = 0;
   constexpr bool kDense = std::is_same_v<Grid, OccupancyGrid>;
   constexpr Clearance kField = clearanceFor<Kernel>();
+  constexpr bool kRuns = SumsRuns<Kernel>::value && kLeapInside;
   // Every ray's empty-space skipping (below) starts in the camera's cell: its clearance, once.
   // Only where the snapshot holds the field this kernel needs (setClearance()).
   bool skip = false;
@@ -291,7 +368,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
       kernel.beginRay();
       bool stopped = false;
       double t_start = 0.0;
-      if constexpr (kDense && kField == Clearance::Occupied) {
+      if constexpr (kDense && (kField == Clearance::Occupied || kField == Clearance::OccupiedAndUniform)) {
         if (skip) {
           // Empty-space skipping up to where counting starts (t0); near an occupied cell the exact
           // traversal takes over.
@@ -318,6 +395,14 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
             continue;
           }
           t_start = t0;
+        }
+      }
+      if constexpr (kDense && kRuns) {
+        // On a segment of a few cells a leap saves little, and looking for one costs the walk.
+        if (skip && segment == Segment::Inside && (t1 - t0) * ray.cells_per_t >= kRunSegmentCells) {
+          total = walkRuns<kWalk>(grid, o, ray, t_start, t0, t1, kernel, total, stopped, steps);
+          total += kernel.endRay(stopped);
+          continue;
         }
       }
       if constexpr (kDense && kField == Clearance::Uniform) {
@@ -351,6 +436,74 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
     }
   if (stats) stats->rays_cast += rays, stats->voxel_steps += steps;
   return kernel.finishView(total);
+}
+
+template <Walk kWalk, class Kernel>
+[[gnu::noinline]] double ViewRayCaster::walkRuns(const OccupancyGrid& grid, const Eigen::Vector3d& o,
+                                                 const DirectionCache::Ray& ray, double t, double t0, double t1,
+                                                 Kernel& kernel, double total, bool& stopped_out,
+                                                 std::uint64_t& steps_out) const {
+  // Kept here, not behind the references: the kernel's stores could alias them, and each step
+  // would store and load them again.
+  std::uint64_t steps = 0;
+  bool stopped = false;
+  const Eigen::Vector3d& dir = ray.d.dir;
+  const double cpt = ray.cells_per_t;
+  const float occ = occupied_;
+  // Leaps end two cells before the segment does, so that the walk takes its last cells by its own
+  // end rule.
+  const double tpc = 1.0 / cpt;  // t per cell: the leaps multiply (an ulp of their length is within the margin)
+  const double t_last = t1 - 2.0 * tpc;
+  for (;;) {
+    double t_from = -1.0, d = 0.0;
+    std::size_t from = 0;
+    int a[3] = {0, 0, 0};
+    // The field is read every fourth step: every step, with a branch that goes either way, cost
+    // the walk a fifth or more where it found few leaps.
+    unsigned phase = 0;
+    grid.template traverse<kWalk>(
+        o, ray.d, t, t1,
+        [&](std::size_t idx, float p, double t_enter, double t_exit, int cx, int cy, int cz) {
+          ++steps;
+          const bool counted = t_exit > t0 + 1e-9;  // as in scoreView's walk
+          // A leap from a cell wholly past t0 (so that all it crosses is counted).
+          if ((++phase & 3u) == 0 && t_enter > t0 + 1e-9) {
+            const int c[3] = {cx, cy, cz};
+            d = grid.uniformClearanceAt(c) - 1.75;
+            if (d >= kRunLeapCells && std::min(t_enter + d * tpc, t_last) > t_enter + kRunLeapCells * tpc) {
+              t_from = t_enter, from = idx, a[0] = cx, a[1] = cy, a[2] = cz;
+              return false;
+            }
+          }
+          total += kernel.cell(idx, p, counted);
+          if (p > occ) {
+            stopped = true;
+            return false;
+          }
+          return true;
+        },
+        Segment::Inside);
+    if (t_from < 0.0) {
+      steps_out += steps, stopped_out = stopped;
+      return total;
+    }
+    // Leaps while the field allows, sampled where the leaps land (detail::leap's rule).
+    t = std::min(t_from + d * tpc, t_last);
+    ++steps;
+    for (int c[3]; t < t_last; ++steps) {
+      grid.cellAt(o + dir * t, c);
+      const double more = grid.uniformClearanceAt(c) - 1.75;
+      if (more < 2.0) break;
+      t = std::min(t + more * tpc, t_last);
+    }
+    // Counted cells of one probability from the cell the leap left to the one it lands in, found
+    // as traverse() finds a start cell: the walk steps one axis at a time, so it would have
+    // crossed their axis distance.
+    int b[3];
+    grid.cellAt(o + dir * (t + std::min(1e-9, 0.5 * (t1 - t))), b);
+    const int n = std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
+    total = detail::addRepeated(total, kernel.cell(from, grid.at(a[0], a[1], a[2]), true), std::uint64_t(n));
+  }
 }
 
 }  // namespace vantage
