@@ -300,13 +300,13 @@ void OccupancyGrid::fillUniformClearance(float occupied, int threads, const int 
 }
 
 void OccupancyGrid::computeClearance(float occupied, int threads) {
-  uniform_ = {};
+  dropUniform();
   fillClearance(occupied, threads, clearance_);
   kind_ = Clearance::Occupied;
 }
 
 void OccupancyGrid::computeUniformClearance(float occupied, int threads) {
-  uniform_ = {};
+  dropUniform();
   const int lo[3] = {0, 0, 0}, n[3] = {nx_, ny_, nz_};
   fillUniformClearance(occupied, threads, lo, n, clearance_);
   kind_ = Clearance::Uniform;

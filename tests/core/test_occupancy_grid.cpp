@@ -454,4 +454,9 @@ TEST(OccupancyGrid, BothFieldsHoldTheUniformClearanceOverTheTargetsCells) {
         far += u >= 4.0f;
       }
   EXPECT_GT(far, 12u * 12u * 12u / 20);
+  // Another field computed in its place takes the uniform cells with it.
+  both.computeClearance(0.8f, 1);
+  const int centre[3] = {10, 10, 10};
+  EXPECT_EQ(both.uniformClearanceCells(), 0u);
+  EXPECT_EQ(both.uniformClearanceAt(centre), 0.0f);
 }

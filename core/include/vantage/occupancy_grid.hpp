@@ -92,7 +92,7 @@ class OccupancyGrid {
   void computeClearance(float occupied, int threads = 1);
   void computeUniformClearance(float occupied, int threads = 1);
   void computeClearances(float occupied, const Box3d& over, int threads = 1);
-  void dropClearance() { clearance_ = {}, uniform_ = {}, kind_ = Clearance::None; }
+  void dropClearance() { clearance_ = {}, dropUniform(), kind_ = Clearance::None; }
   /// The uniform clearance of cell `c` (computeClearances()); 0 outside the cells it covers.
   float uniformClearanceAt(const int c[3]) const {
     const int x = c[0] - ulo_[0], y = c[1] - ulo_[1], z = c[2] - ulo_[2];
@@ -144,6 +144,8 @@ class OccupancyGrid {
   // Over the cells [lo, lo + n) alone (the field x fastest).
   void fillUniformClearance(float occupied, int threads, const int lo[3], const int n[3],
                             std::vector<float>& field) const;
+  // Also empties the cells uniformClearanceAt() covers, so that it reads 0 everywhere.
+  void dropUniform() { uniform_ = {}, un_[0] = un_[1] = un_[2] = 0; }
   std::vector<float> clearance_, uniform_;
   int ulo_[3] = {0, 0, 0}, un_[3] = {0, 0, 0};
   Clearance kind_ = Clearance::None;
