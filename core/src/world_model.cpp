@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <unordered_map>
 
 #include "vantage/detail/octomap_ray.hpp"
 #include "vantage/distance_transform.hpp"
@@ -381,13 +382,14 @@ SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& reg
   long lo[3], n[3];
   alignRegion(res_, region, lo, n, origin_);
   for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(n[a]);
-  constexpr std::size_t kCells = std::size_t(kBlock) * kBlock * kBlock;
+  constexpr std::size_t kCells = kBlockCells;
+  std::unordered_map<std::uint64_t, std::size_t> offset;  // block key -> its first value in p_
   forEachLeafIn(map.octree(), lo, n, [&](const long c0[3], const long c1[3], float p) {
     // A pruned leaf spans many cells: one block lookup per block it covers, not one per cell.
     for (long bz = c0[2] >> kBlockBits; bz <= (c1[2] - 1) >> kBlockBits; ++bz)
       for (long by = c0[1] >> kBlockBits; by <= (c1[1] - 1) >> kBlockBits; ++by)
         for (long bx = c0[0] >> kBlockBits; bx <= (c1[0] - 1) >> kBlockBits; ++bx) {
-          auto [it, fresh] = offset_.try_emplace(blockKey(int(bx), int(by), int(bz)), p_.size());
+          auto [it, fresh] = offset.try_emplace(blockKey(int(bx), int(by), int(bz)), p_.size());
           if (fresh) p_.resize(p_.size() + kCells, 0.5f);
           float* b = p_.data() + it->second;
           for (long z = std::max(c0[2], bz << kBlockBits); z < std::min(c1[2], (bz + 1) << kBlockBits); ++z)
@@ -396,6 +398,16 @@ SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& reg
                 b[inBlock(int(x), int(y), int(z))] = p;
         }
   });
+  int bits = 1;
+  while ((std::size_t(1) << bits) < 2 * offset.size()) ++bits;
+  slots_.assign(std::size_t(1) << bits, Slot{kEmptyKey, 0});
+  mask_ = slots_.size() - 1;
+  shift_ = 64 - bits;
+  for (const auto& [key, first] : offset) {
+    std::size_t i = slotOf(key);
+    while (slots_[i].key != kEmptyKey) i = (i + 1) & mask_;
+    slots_[i] = {key, first};
+  }
 }
 
 float SparseOccupancyGrid::at(int ix, int iy, int iz) const {

@@ -179,6 +179,63 @@ TEST(OccupancyGrid, InsideSegmentsWalkAsClippedOnes) {
   EXPECT_GT(cells, 2000u * 10);  // the segments cross cells of many probabilities, not one or two
 }
 
+// Where a ray crosses blocks the map knows nothing of, traverseAbsent hands over their cells as
+// counts: expanded, they are the walk's cells in the walk's order, also on rays along an axis or a
+// plane, ending outside the snapshot or stopped by a cell; false from `absent` stops the ray
+// before that run.
+TEST(SparseOccupancyGrid, LeapsOverAbsentBlocksWithTheWalksCellsInItsOrder) {
+  WorldModel map;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pr(0.05, 0.95);
+  for (int k = 0; k < 12; ++k) {  // clusters of observed cells, absent blocks between them
+    const Eigen::Vector3d c(u(rng), u(rng), u(rng));
+    for (int i = 0; i < 150; ++i) map.setCell(c + 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng)), pr(rng));
+  }
+  map.finishEdits();
+  const SparseOccupancyGrid grid(map, Box3d(Eigen::Vector3d::Constant(-1.2), Eigen::Vector3d::Constant(1.2)));
+  const double res = grid.resolution();
+  std::size_t cells = 0, skipped = 0, runs = 0, refused = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Eigen::Vector3d a = 1.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    Eigen::Vector3d d = 1.1 * Eigen::Vector3d(u(rng), u(rng), u(rng)) - a;
+    if (trial % 5 == 0) d[trial / 5 % 3] = 0.0;
+    if (trial % 10 == 0) d[(trial / 5 + 1) % 3] = 0.0;
+    const RayDirection ray(d, res);
+    const double t0 = trial % 3 == 0 ? 0.0 : 0.2, t1 = trial % 4 == 0 ? 2.5 : 1.0;  // 2.5: out of the box
+    const double t_last = t1 - 2.0 * res / d.norm();
+    const bool stops = trial % 2 == 1;  // at the first cell above 0.9
+    std::vector<float> walk, leaps;
+    grid.traverse(a, ray, t0, t1, [&](std::size_t, float p, double, double) {
+      walk.push_back(p);
+      return !(stops && p > 0.9f);
+    });
+    const auto cell = [&](std::size_t, float p, double, double) {
+      leaps.push_back(p);
+      return !(stops && p > 0.9f);
+    };
+    grid.traverseAbsent(a, ray, t0, t1, t_last, cell, [&](std::uint64_t n) {
+      EXPECT_GT(n, 0u);
+      leaps.insert(leaps.end(), n, 0.5f);
+      skipped += n, ++runs;
+      return true;
+    });
+    ASSERT_EQ(leaps, walk) << "trial " << trial;
+    cells += walk.size();
+    // Refusing the first run: the walk's cells before it, and no more.
+    leaps.clear();
+    std::size_t before = walk.size();
+    grid.traverseAbsent(a, ray, t0, t1, t_last, cell, [&](std::uint64_t) {
+      before = leaps.size();
+      return false;
+    });
+    ASSERT_EQ(leaps, std::vector<float>(walk.begin(), walk.begin() + long(before))) << "trial " << trial;
+    refused += before < walk.size();
+  }
+  std::cout << "[ measured ] " << cells << " cells, " << skipped << " of them in " << runs << " runs\n";
+  EXPECT_GT(skipped, cells / 2);  // measured: see above
+  EXPECT_GT(refused, 1000u);
+}
+
 // The walk with masks (cache-resident snapshots) and the one with branches (larger ones) visit
 // the same cells with the same t's and report the same steps, also through ties and along axes.
 TEST(OccupancyGrid, TheBranchlessAndTheBranchingWalkAgree) {

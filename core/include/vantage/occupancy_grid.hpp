@@ -48,6 +48,14 @@ inline double floorOfQuotient(double x, double res, double inv_res) {
   const double y = x * inv_res, f = std::floor(y), frac = y - f;
   return frac > 1e-6 && frac < 1.0 - 1e-6 ? f : std::floor(x / res);
 }
+/// The cell of a grid of `n` cells of size `res` from `lo` that contains `p`, clamped into it.
+inline void cellOf(const Eigen::Vector3d& lo, double res, double inv_res, const int n[3], const Eigen::Vector3d& p,
+                   int c[3]) {
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<int>(floorOfQuotient(p[a] - lo[a], res, inv_res));
+    c[a] = c[a] < 0 ? 0 : (c[a] >= n[a] ? n[a] - 1 : c[a]);
+  }
+}
 }  // namespace detail
 
 /// The terms of a ray's cell walk that depend on its direction alone, at a grid resolution: views
@@ -105,10 +113,7 @@ class OccupancyGrid {
   /// The cell containing `p`, clamped into the grid, as coordinates.
   void cellAt(const Eigen::Vector3d& p, int c[3]) const {
     const int n[3] = {nx_, ny_, nz_};
-    for (int a = 0; a < 3; ++a) {
-      c[a] = static_cast<int>(detail::floorOfQuotient(p[a] - origin_[a], res_, inv_res_));
-      c[a] = c[a] < 0 ? 0 : (c[a] >= n[a] ? n[a] - 1 : c[a]);
-    }
+    detail::cellOf(origin_, res_, inv_res_, n, p, c);
   }
   /// Index of the cell containing `p`, clamped into the grid.
   std::size_t cellIndexAt(const Eigen::Vector3d& p) const {
@@ -179,6 +184,18 @@ inline bool clipRayToBox(const Box3d& box, const Eigen::Vector3d& origin, const 
 }
 
 namespace detail {
+/// Where a walk of the segment [t, t1] finds the cell it starts in: a hair past t, so that a
+/// segment starting exactly on a cell face (a box aligned with the map) starts in the cell behind
+/// the face. Every count of the cells between two points of a ray (the leaps) finds both cells
+/// here, as the walk it stands for would, or it could be a cell off.
+inline Eigen::Vector3d segmentStart(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t, double t1) {
+  return origin + dir * (t + std::min(1e-9, 0.5 * (t1 - t)));
+}
+/// The cells a walk, stepping one axis at a time, crosses from cell `a` (counted) to cell `b` (not).
+inline int axisDistance(const int a[3], const int b[3]) {
+  return std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
+}
+
 /// Amanatides-Woo state of a segment through a grid of `n` cells of size `res` from `lo`: the
 /// cell it starts in, the step per axis, where it crosses the next boundary on each axis and how
 /// far apart those crossings are, and the segment [t0, t1] clipped to the grid.
@@ -201,14 +218,9 @@ inline bool startCellWalk(const Eigen::Vector3d& lo, double res, double inv_res,
     const Box3d bounds(lo, lo + res * Eigen::Vector3d(n[0], n[1], n[2]));
     if (!clipRayToBox(bounds, origin, dir, ray.inv, t_begin, t_end, w.t0, w.t1)) return false;
   }
-  // Start cell: the point a hair inside the clipped segment, so that a segment starting exactly
-  // on a cell face (a box aligned with the map) starts in the cell behind the face.
-  const Eigen::Vector3d start = origin + dir * (w.t0 + std::min(1e-9, 0.5 * (w.t1 - w.t0)));
+  cellOf(lo, res, inv_res, n, segmentStart(origin, dir, w.t0, w.t1), w.cell);
   for (int a = 0; a < 3; ++a) {
-    int c = static_cast<int>(floorOfQuotient(start[a] - lo[a], res, inv_res));
-    if (c < 0) c = 0;
-    if (c >= n[a]) c = n[a] - 1;
-    w.cell[a] = c;
+    const int c = w.cell[a];
     w.t_delta[a] = ray.t_delta[a];
     if (dir[a] > 0.0) {
       w.step[a] = 1;

@@ -4,8 +4,10 @@
 // dense OccupancyGrid where that would exceed its limit (a site-sized scene at a fine
 // resolution): memory then grows with what was observed, not with the volume the views span.
 // Same cells, origin and traversal arithmetic as OccupancyGrid, so the same scores.
+#include <algorithm>
 #include <cstdint>
-#include <unordered_map>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "vantage/occupancy_grid.hpp"
@@ -28,13 +30,17 @@ class SparseOccupancyGrid {
   int nz() const { return n_[2]; }
   Box3d bounds() const { return Box3d(origin_, origin_ + res_ * Eigen::Vector3d(n_[0], n_[1], n_[2])); }
   std::uint64_t revision() const { return revision_; }
-  std::size_t blocks() const { return offset_.size(); }
-  /// Cell values plus the block index (hash nodes counted at 32 bytes each).
-  double memoryMiB() const { return (double(p_.size()) * sizeof(float) + 32.0 * double(offset_.size())) / (1 << 20); }
+  std::size_t blocks() const { return p_.size() / kBlockCells; }
+  /// Cell values plus the block index.
+  double memoryMiB() const { return double(p_.size() * sizeof(float) + slots_.size() * sizeof(Slot)) / (1 << 20); }
   /// Occupancy of cell (ix, iy, iz) of the box; 0.5 where nothing was observed.
   float at(int ix, int iy, int iz) const;
 
-  /// As OccupancyGrid::traverse, except that a cell has no linear index: the kernel gets kNoCell.
+  /// The cell containing `p`, clamped into the box, as coordinates (OccupancyGrid::cellAt).
+  void cellAt(const Eigen::Vector3d& p, int c[3]) const { detail::cellOf(origin_, res_, inv_res_, n_, p, c); }
+
+  /// As OccupancyGrid::traverse (with the cell's coordinates too where the kernel takes them),
+  /// except that a cell has no linear index: the kernel gets kNoCell.
   template <class Kernel>
   void traverse(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_begin, double t_end,
                 Kernel&& kernel) const {
@@ -44,17 +50,39 @@ class SparseOccupancyGrid {
   /// generic over both snapshots).
   template <Walk kWalk = Walk::BySize, class Kernel>
   void traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end, Kernel&& kernel,
-                Segment segment = Segment::Clip) const;
+                Segment segment = Segment::Clip) const {
+    traverseAbsent(
+        origin, ray, t_begin, t_end, -std::numeric_limits<double>::infinity(), kernel,
+        [](std::uint64_t) { return true; }, segment);
+  }
+  /// As traverse(), except where the walk steps, after t_begin, into an absent block (every cell
+  /// 0.5) that it leaves before `t_last`: there it calls `absent(n)` once for the n cells of 0.5 it
+  /// would cross in that block and the absent ones straight after it (leaving them before
+  /// t_last), in place of `kernel` per cell, and walks on from the cell after them; false from
+  /// `absent` stops the ray. n is the walk's count: it steps one axis at a time, so from the cell
+  /// it left to the one it resumes in it crosses their axis distance.
+  template <class Kernel, class Absent>
+  void traverseAbsent(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
+                      double t_last, Kernel&& kernel, Absent&& absent, Segment segment = Segment::Clip) const;
 
  private:
   static std::uint64_t blockKey(int bx, int by, int bz) {
     return (std::uint64_t(std::uint32_t(bx)) << 42) | (std::uint64_t(std::uint32_t(by)) << 21) | std::uint32_t(bz);
   }
-  /// The block's first value, or nullptr where the block is absent.
+  static constexpr std::size_t kBlockCells = std::size_t(kBlock) * kBlock * kBlock;
+  /// The block's first value, or nullptr where the block is absent. An open-addressing table,
+  /// not a std::unordered_map: a ray looks a block up every few cells, and the map's division by
+  /// a prime and its chain of nodes were a third of the walk's time (bench scale's 10 m target).
   const float* block(int bx, int by, int bz) const {
-    const auto it = offset_.find(blockKey(bx, by, bz));
-    return it == offset_.end() ? nullptr : p_.data() + it->second;
+    const std::uint64_t key = blockKey(bx, by, bz);
+    for (std::size_t i = slotOf(key);; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.key == key) return p_.data() + s.first;
+      if (s.key == kEmptyKey) return nullptr;
+    }
   }
+  // Fibonacci hashing: the key's high product bits, the table's size a power of two.
+  std::size_t slotOf(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift_); }
   static int inBlock(int x, int y, int z) {
     return (((z & (kBlock - 1)) << kBlockBits | (y & (kBlock - 1))) << kBlockBits) | (x & (kBlock - 1));
   }
@@ -62,30 +90,96 @@ class SparseOccupancyGrid {
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double res_ = 1.0, inv_res_ = 1.0;
   int n_[3] = {0, 0, 0};
-  std::unordered_map<std::uint64_t, std::size_t> offset_;  // block key -> its first value in p_
+  struct Slot {
+    std::uint64_t key;  // kEmptyKey where free: no block's key (its bit 63 is clear)
+    std::size_t first;  // the block's first value in p_
+  };
+  static constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
+  std::vector<Slot> slots_ = std::vector<Slot>(2, Slot{kEmptyKey, 0});  // at most half full
+  std::size_t mask_ = 1;
+  int shift_ = 63;
   std::vector<float> p_;
   std::uint64_t revision_ = 0;
 };
 
-template <Walk, class Kernel>
-void SparseOccupancyGrid::traverse(const Eigen::Vector3d& origin, const RayDirection& ray, double t_begin, double t_end,
-                                   Kernel&& kernel, Segment segment) const {
-  detail::CellWalk w;
-  if (!detail::startCellWalk(origin_, res_, inv_res_, n_, origin, ray, t_begin, t_end, segment, w)) return;
-  // The block is looked up only when the ray enters another one (every few cells).
-  int bx = w.cell[0] >> kBlockBits, by = w.cell[1] >> kBlockBits, bz = w.cell[2] >> kBlockBits;
-  const float* b = block(bx, by, bz);
-  detail::walkCells<true>(
-      w, n_,
-      [&](double t_enter, double t_exit, int cx, int cy, int cz) {
-        return kernel(kNoCell, b ? b[inBlock(cx, cy, cz)] : 0.5f, t_enter, t_exit);
-      },
-      [&](int, int, int, int cx, int cy, int cz) {
-        const int nbx = cx >> kBlockBits, nby = cy >> kBlockBits, nbz = cz >> kBlockBits;
-        if (nbx == bx && nby == by && nbz == bz) return;
-        bx = nbx, by = nby, bz = nbz;
-        b = block(bx, by, bz);
-      });
+// Inlined into its caller, as OccupancyGrid::traverse is (detail::walkCells says why).
+template <class Kernel, class Absent>
+[[gnu::always_inline]] inline void SparseOccupancyGrid::traverseAbsent(const Eigen::Vector3d& origin,
+                                                                       const RayDirection& ray, double t_begin,
+                                                                       double t_end, double t_last, Kernel&& kernel,
+                                                                       Absent&& absent, Segment segment) const {
+  // Where the ray crosses block (bx, by, bz)'s far face on each axis (infinity where it runs
+  // parallel to them), and how far apart the crossings of one axis' block faces are.
+  double tb[3], db[3];
+  const auto faces = [&](int bx, int by, int bz) {
+    const int blk[3] = {bx, by, bz};
+    for (int a = 0; a < 3; ++a) {
+      db[a] = kBlock * ray.t_delta[a];
+      if (ray.dir[a] == 0.0) {
+        tb[a] = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      const int face = (ray.dir[a] > 0.0 ? blk[a] + 1 : blk[a]) << kBlockBits;
+      tb[a] = (origin_[a] + res_ * face - origin[a]) * ray.inv[a];
+    }
+    return std::min({tb[0], tb[1], tb[2]});
+  };
+  const double t_after = t_begin + 1e-9;
+  double t = t_begin;
+  int from[3] = {0, 0, 0};
+  for (bool run = false;; run = true) {
+    detail::CellWalk w;
+    if (!detail::startCellWalk(origin_, res_, inv_res_, n_, origin, ray, t, t_end, segment, w)) return;
+    // Runs also end two cells or more before the ray leaves the box (w.t1: the same for each
+    // restart), so that every restart lies inside it and the walk takes its last cells.
+    if (!run) t_last = std::min(t_last, w.t1 - 2.0 * std::min({w.t_delta[0], w.t_delta[1], w.t_delta[2]}));
+    if (run && !absent(std::uint64_t(detail::axisDistance(from, w.cell)))) return;
+    // The block is looked up only when the ray enters another one (every few cells).
+    int blk[3] = {w.cell[0] >> kBlockBits, w.cell[1] >> kBlockBits, w.cell[2] >> kBlockBits};
+    const float* b = block(blk[0], blk[1], blk[2]);
+    bool entered = false;
+    double t_leave = -1.0;
+    detail::walkCells<true>(
+        w, n_,
+        [&](double t_enter, double t_exit, int cx, int cy, int cz) {
+          if (entered) {
+            entered = false;
+            // t_enter < t_last first: with t_last at -infinity (traverse()) nothing else is computed.
+            if (!b && t_enter < t_last && t_enter > t_after) {
+              const double tl = faces(blk[0], blk[1], blk[2]);
+              if (tl < t_last) {
+                t_leave = tl, from[0] = cx, from[1] = cy, from[2] = cz;
+                return false;
+              }
+            }
+          }
+          if constexpr (std::is_invocable_v<Kernel, std::size_t, float, double, double, int, int, int>)
+            return kernel(kNoCell, b ? b[inBlock(cx, cy, cz)] : 0.5f, t_enter, t_exit, cx, cy, cz);
+          else
+            return kernel(kNoCell, b ? b[inBlock(cx, cy, cz)] : 0.5f, t_enter, t_exit);
+        },
+        [&](int, int, int, int cx, int cy, int cz) {
+          const int nbx = cx >> kBlockBits, nby = cy >> kBlockBits, nbz = cz >> kBlockBits;
+          if (nbx == blk[0] && nby == blk[1] && nbz == blk[2]) return;
+          blk[0] = nbx, blk[1] = nby, blk[2] = nbz;
+          b = block(nbx, nby, nbz);
+          entered = true;
+        });
+    if (t_leave < 0.0) return;
+    // On from block to block through the absent ones straight after, leaving each through the
+    // face it meets first. Where it leaves through an edge, two faces tie: it steps one axis, then
+    // the other at the same t.
+    for (;;) {
+      const int a = tb[0] < tb[1] ? (tb[0] < tb[2] ? 0 : 2) : (tb[1] < tb[2] ? 1 : 2);
+      blk[a] += ray.dir[a] > 0.0 ? 1 : -1;
+      if (unsigned(blk[a]) >= unsigned((n_[a] + kBlock - 1) >> kBlockBits) || block(blk[0], blk[1], blk[2])) break;
+      tb[a] += db[a];
+      const double next = std::min({tb[0], tb[1], tb[2]});
+      if (!(next < t_last)) break;
+      t_leave = next;
+    }
+    t = t_leave;
+  }
 }
 
 }  // namespace vantage

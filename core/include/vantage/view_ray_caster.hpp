@@ -3,7 +3,7 @@
 //
 // Per batch: a snapshot of the map over the region the rays can reach (the target volume and the
 // views; cached by map revision) — dense, or, where a dense one would pass denseLimit() (a site at
-// a fine resolution), sparse blocks of what the map knows (no empty-space skipping then; the
+// a fine resolution), sparse blocks of what the map knows (skipping only its absent blocks; the
 // same scores). Per view: only the rays whose pixels can see the target
 // volume — the image rectangle bounding the projection of its 8 corners, then an exact slab test
 // per ray. Per ray: Amanatides-Woo traversal from the camera to where the ray leaves the target
@@ -240,11 +240,12 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
     });
     return;
   }
+  // Where no segment through the target can be long enough to leap in, the walk without the
+  // leaps: only there, the code they add cost the thesis sweep 5 %.
+  const bool leap = SumsRuns<Kernel>::value && target_.sizes().norm() / grid_.resolution() >= kRunSegmentCells;
   parallelFor(views.size(), threads, [&](std::size_t b, std::size_t e) {
     RayCastStats st;
     DirectionCache cache;
-    // Where no segment through the target can be long enough to leap in, the walk without the
-    // leaps: only there, the code they add cost the thesis sweep 5 %.
     const auto dense = [&](auto walk, auto inside) {
       for (std::size_t i = b; i < e; ++i)
         scores[i] = scoreView<Kernel, OccupancyGrid, decltype(walk)::value, decltype(inside)::value>(
@@ -253,7 +254,6 @@ void ViewRayCaster::scoreBatch(const WorldModel& map, const std::vector<View>& v
     using Masks = std::integral_constant<Walk, Walk::Masks>;
     using Branches = std::integral_constant<Walk, Walk::Branches>;
     using Leap = std::bool_constant<SumsRuns<Kernel>::value>;
-    const bool leap = SumsRuns<Kernel>::value && target_.sizes().norm() / grid_.resolution() >= kRunSegmentCells;
     if (sparse_mode_)
       for (std::size_t i = b; i < e; ++i) scores[i] = scoreView(sparse_grid_, views[i], kernel, &st, &cache);
     else if (grid_.cacheResident())
@@ -354,6 +354,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
   const Box3d within(grid.bounds().min() + Eigen::Vector3d::Constant(res),
                      grid.bounds().max() - Eigen::Vector3d::Constant(res));
   const Segment segment = within.contains(o) && within.contains(target_) ? Segment::Inside : Segment::Clip;
+  const bool absent_passes = !(0.5f > occ);
   if (cache) cache->bind(R, res, rays_.size());
   DirectionCache::Ray own;
   for (int r = r0; r <= r1; ++r)
@@ -379,7 +380,7 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
           if (t < t0) {
             // The cell where counting starts belongs to the counting pass below, also when it
             // began before t0 (near_m inside the box): it is counted there, then may stop the ray.
-            const std::size_t first_counted = grid.cellIndexAt(o + dir * (t0 + std::min(1e-9, 0.5 * (t1 - t0))));
+            const std::size_t first_counted = grid.cellIndexAt(detail::segmentStart(o, dir, t0, t1));
             grid.template traverse<kWalk>(
                 o, ray.d, t, t0,
                 [&](std::size_t idx, float p, double, double) {
@@ -405,6 +406,54 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
           continue;
         }
       }
+      // Every cell from t_start on, counted once the ray is in the box and in range.
+      const auto walk = [&](std::size_t idx, float p, double, double t_exit) {
+        ++steps;
+        total += kernel.cell(idx, p, t_exit > t0 + 1e-9);
+        if (p > occ) {
+          stopped = true;
+          return false;
+        }
+        return true;
+      };
+      if constexpr (!kDense && CountedOnly<Kernel>::value) {
+        // The sparse snapshot has no field: what it leaps over is its absent blocks (all 0.5),
+        // which stop no ray while the threshold is 0.5 or more. As on the dense one, the leaps in
+        // front of the target stop before the cell where counting starts.
+        if (absent_passes) {
+          const double tpc = 1.0 / ray.cells_per_t;
+          int first_counted[3];
+          grid.cellAt(detail::segmentStart(o, dir, t0, t1), first_counted);
+          bool blocked = false;
+          grid.traverseAbsent(
+              o, ray.d, 0.0, t0, t0 - 2.0 * tpc,
+              [&](std::size_t, float p, double, double, int cx, int cy, int cz) {
+                if (cx == first_counted[0] && cy == first_counted[1] && cz == first_counted[2]) return false;
+                ++steps;
+                if (p > occ) blocked = true;
+                return !blocked;
+              },
+              [&](std::uint64_t) { return ++steps, true; }, segment);
+          if (blocked) {
+            total += kernel.endRay(true);
+            continue;
+          }
+          t_start = t0;
+          if constexpr (SumsRuns<Kernel>::value) {
+            // Inside the target n absent cells add g(0.5) n times.
+            grid.traverseAbsent(
+                o, ray.d, t0, t1, t1 - 2.0 * tpc, walk,
+                [&](std::uint64_t n) {
+                  ++steps;
+                  total = detail::addRepeated(total, kernel.cell(kNoCell, 0.5f, true), n);
+                  return true;
+                },
+                segment);
+            total += kernel.endRay(stopped);
+            continue;
+          }
+        }
+      }
       if constexpr (kDense && kField == Clearance::Uniform) {
         if (skip && camera_clear >= 2.0 && t0 > 0.0) {
           // Leaps as above, through cells of the camera cell's probability (none above the
@@ -413,25 +462,14 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
           // The walk steps one axis at a time, so from the cell it starts in to the one it resumes
           // in (both found as traverse() finds a start cell) it crosses their axis distance in cells.
           int a[3], b[3];
-          grid.cellAt(o + dir * std::min(1e-9, 0.5 * t1), a);
-          grid.cellAt(o + dir * (t + std::min(1e-9, 0.5 * (t1 - t))), b);
-          const int n = std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
+          grid.cellAt(detail::segmentStart(o, dir, 0.0, t1), a);
+          grid.cellAt(detail::segmentStart(o, dir, t, t1), b);
+          const int n = detail::axisDistance(a, b);
           if (n > 0) kernel.pass(grid.at(a[0], a[1], a[2]), n);
           t_start = t;
         }
       }
-      grid.template traverse<kWalk>(
-          o, ray.d, t_start, t1,
-          [&](std::size_t idx, float p, double, double t_exit) {
-            ++steps;
-            total += kernel.cell(idx, p, t_exit > t0 + 1e-9);  // counted once the ray is in the box and in range
-            if (p > occ) {
-              stopped = true;
-              return false;
-            }
-            return true;
-          },
-          segment);
+      grid.template traverse<kWalk>(o, ray.d, t_start, t1, walk, segment);
       total += kernel.endRay(stopped);
     }
   if (stats) stats->rays_cast += rays, stats->voxel_steps += steps;
@@ -500,8 +538,8 @@ template <Walk kWalk, class Kernel>
     // as traverse() finds a start cell: the walk steps one axis at a time, so it would have
     // crossed their axis distance.
     int b[3];
-    grid.cellAt(o + dir * (t + std::min(1e-9, 0.5 * (t1 - t))), b);
-    const int n = std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
+    grid.cellAt(detail::segmentStart(o, dir, t, t1), b);
+    const int n = detail::axisDistance(a, b);
     total = detail::addRepeated(total, kernel.cell(from, grid.at(a[0], a[1], a[2]), true), std::uint64_t(n));
   }
 }
