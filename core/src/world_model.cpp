@@ -398,21 +398,43 @@ SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& reg
                 b[inBlock(int(x), int(y), int(z))] = p;
         }
   });
+  // The blocks of one value keep it alone; the others' values move to a vector of their own.
+  std::vector<Slot> filled;
+  filled.reserve(offset.size());
+  std::vector<float> kept;
+  for (const auto& [key, first] : offset) {
+    const float* b = p_.data() + first;
+    if (std::all_of(b, b + kCells, [&](float p) { return p == b[0]; })) {
+      filled.push_back({key, kOneValue, b[0]});
+      continue;
+    }
+    filled.push_back({key, std::uint32_t(kept.size() / kCells), std::numeric_limits<float>::quiet_NaN()});
+    kept.insert(kept.end(), b, b + kCells);
+  }
+  p_ = std::move(kept);
+  blocks_ = filled.size();
+  for (int a = 0; a < 3; ++a) nb_[a] = (n_[a] + kBlock - 1) >> kBlockBits;
+  known_.assign((std::size_t(nb_[0]) * nb_[1] * nb_[2] + 63) / 64, 0);
+  for (const Slot& f : filled) {
+    const int bx = int(f.key >> 42), by = int((f.key >> 21) & ((1u << 21) - 1)), bz = int(f.key & ((1u << 21) - 1));
+    const std::size_t i = (std::size_t(bz) * nb_[1] + std::size_t(by)) * nb_[0] + std::size_t(bx);
+    known_[i >> 6] |= std::uint64_t(1) << (i & 63);
+  }
   int bits = 1;
-  while ((std::size_t(1) << bits) < 2 * offset.size()) ++bits;
-  slots_.assign(std::size_t(1) << bits, Slot{kEmptyKey, 0});
+  while ((std::size_t(1) << bits) < 2 * filled.size()) ++bits;
+  slots_.assign(std::size_t(1) << bits, Slot{kEmptyKey, 0, 0.0f});
   mask_ = slots_.size() - 1;
   shift_ = 64 - bits;
-  for (const auto& [key, first] : offset) {
-    std::size_t i = slotOf(key);
+  for (const Slot& f : filled) {
+    std::size_t i = slotOf(f.key);
     while (slots_[i].key != kEmptyKey) i = (i + 1) & mask_;
-    slots_[i] = {key, first};
+    slots_[i] = f;
   }
 }
 
 float SparseOccupancyGrid::at(int ix, int iy, int iz) const {
-  const float* b = block(ix >> kBlockBits, iy >> kBlockBits, iz >> kBlockBits);
-  return b ? b[inBlock(ix, iy, iz)] : 0.5f;
+  const BlockRef b = block(ix >> kBlockBits, iy >> kBlockBits, iz >> kBlockBits);
+  return b.p ? b.p[inBlock(ix, iy, iz)] : b.value;
 }
 
 }  // namespace vantage

@@ -179,20 +179,38 @@ TEST(OccupancyGrid, InsideSegmentsWalkAsClippedOnes) {
   EXPECT_GT(cells, 2000u * 10);  // the segments cross cells of many probabilities, not one or two
 }
 
-// Where a ray crosses blocks the map knows nothing of, traverseAbsent hands over their cells as
-// counts: expanded, they are the walk's cells in the walk's order, also on rays along an axis or a
-// plane, ending outside the snapshot or stopped by a cell; false from `absent` stops the ray
-// before that run.
-TEST(SparseOccupancyGrid, LeapsOverAbsentBlocksWithTheWalksCellsInItsOrder) {
+// Where a ray crosses blocks of one value (absent, or held at one value throughout), traverseRuns
+// hands over their cells as counts: expanded, they are the walk's cells in the walk's order, also
+// on rays along an axis or a plane, ending outside the snapshot or stopped by a cell; false from
+// `run` stops the ray before that run. Blocks of one value above `most` are walked.
+TEST(SparseOccupancyGrid, LeapsOverBlocksOfOneValueWithTheWalksCellsInItsOrder) {
   WorldModel map;
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0), pr(0.05, 0.95);
-  for (int k = 0; k < 12; ++k) {  // clusters of observed cells, absent blocks between them
+  const Box3d region(Eigen::Vector3d::Constant(-1.2), Eigen::Vector3d::Constant(1.2));
+  const Eigen::Vector3d lo = SparseOccupancyGrid(map, region).origin();
+  const double cell = map.resolution();
+  // Whole blocks of one value: 0.3 (free space seen alike) and 0.9 (above `most`).
+  for (int k = 0; k < 40; ++k) {
+    const int b[3] = {int(rng() % 12), int(rng() % 12), int(rng() % 12)};
+    const double value = k % 8 == 0 ? 0.9 : 0.3;
+    for (int z = 0; z < 8; ++z)
+      for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x)
+          map.setCell(lo + cell * Eigen::Vector3d(b[0] * 8 + x + 0.5, b[1] * 8 + y + 0.5, b[2] * 8 + z + 0.5), value);
+  }
+  for (int k = 0; k < 12; ++k) {  // clusters of cells of many values, absent blocks between them
     const Eigen::Vector3d c(u(rng), u(rng), u(rng));
     for (int i = 0; i < 150; ++i) map.setCell(c + 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng)), pr(rng));
   }
   map.finishEdits();
-  const SparseOccupancyGrid grid(map, Box3d(Eigen::Vector3d::Constant(-1.2), Eigen::Vector3d::Constant(1.2)));
+  const SparseOccupancyGrid grid(map, region);
+  const OccupancyGrid dense(map, region);
+  for (int z = 0; z < dense.nz(); ++z)
+    for (int y = 0; y < dense.ny(); ++y)
+      for (int x = 0; x < dense.nx(); ++x) ASSERT_EQ(grid.at(x, y, z), dense.at(x, y, z)) << x << " " << y << " " << z;
+  EXPECT_GT(grid.uniformBlocks(), 20u);
+  EXPECT_LT(grid.uniformBlocks(), grid.blocks());
   const double res = grid.resolution();
   std::size_t cells = 0, skipped = 0, runs = 0, refused = 0;
   for (int trial = 0; trial < 3000; ++trial) {
@@ -203,19 +221,19 @@ TEST(SparseOccupancyGrid, LeapsOverAbsentBlocksWithTheWalksCellsInItsOrder) {
     const RayDirection ray(d, res);
     const double t0 = trial % 3 == 0 ? 0.0 : 0.2, t1 = trial % 4 == 0 ? 2.5 : 1.0;  // 2.5: out of the box
     const double t_last = t1 - 2.0 * res / d.norm();
-    const bool stops = trial % 2 == 1;  // at the first cell above 0.9
+    const bool stops = trial % 2 == 1;  // at the first cell above 0.8
     std::vector<float> walk, leaps;
     grid.traverse(a, ray, t0, t1, [&](std::size_t, float p, double, double) {
       walk.push_back(p);
-      return !(stops && p > 0.9f);
+      return !(stops && p > 0.8f);
     });
     const auto cell = [&](std::size_t, float p, double, double) {
       leaps.push_back(p);
-      return !(stops && p > 0.9f);
+      return !(stops && p > 0.8f);
     };
-    grid.traverseAbsent(a, ray, t0, t1, t_last, cell, [&](std::uint64_t n) {
+    grid.traverseRuns(a, ray, t0, t1, t_last, 0.8f, cell, [&](std::uint64_t n, float p) {
       EXPECT_GT(n, 0u);
-      leaps.insert(leaps.end(), n, 0.5f);
+      leaps.insert(leaps.end(), n, p);
       skipped += n, ++runs;
       return true;
     });
@@ -224,14 +242,15 @@ TEST(SparseOccupancyGrid, LeapsOverAbsentBlocksWithTheWalksCellsInItsOrder) {
     // Refusing the first run: the walk's cells before it, and no more.
     leaps.clear();
     std::size_t before = walk.size();
-    grid.traverseAbsent(a, ray, t0, t1, t_last, cell, [&](std::uint64_t) {
+    grid.traverseRuns(a, ray, t0, t1, t_last, 0.8f, cell, [&](std::uint64_t, float) {
       before = leaps.size();
       return false;
     });
     ASSERT_EQ(leaps, std::vector<float>(walk.begin(), walk.begin() + long(before))) << "trial " << trial;
     refused += before < walk.size();
   }
-  std::cout << "[ measured ] " << cells << " cells, " << skipped << " of them in " << runs << " runs\n";
+  std::cout << "[ measured ] " << cells << " cells, " << skipped << " of them in " << runs << " runs, "
+            << grid.uniformBlocks() << " of " << grid.blocks() << " blocks of one value\n";
   EXPECT_GT(skipped, cells / 2);  // measured: see above
   EXPECT_GT(refused, 1000u);
 }

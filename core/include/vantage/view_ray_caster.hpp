@@ -3,9 +3,9 @@
 //
 // Per batch: a snapshot of the map over the region the rays can reach (the target volume and the
 // views; cached by map revision) — dense, or, where a dense one would pass denseLimit() (a site at
-// a fine resolution), sparse blocks of what the map knows (skipping only its absent blocks; the
-// same scores). Per view: only the rays whose pixels can see the target
-// volume — the image rectangle bounding the projection of its 8 corners, then an exact slab test
+// a fine resolution), sparse blocks of what the map knows (leaping only over its blocks of one
+// value; the same scores). Per view: only the rays whose pixels can see the target volume — the
+// image rectangle bounding the projection of its 8 corners, then an exact slab test
 // per ray. Per ray: Amanatides-Woo traversal from the camera to where the ray leaves the target
 // volume (or the far range), stopped by the first cell with P > occupied_threshold, also outside
 // the target. Each worker keeps the rays' direction terms while the views' orientation stays
@@ -354,7 +354,6 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
   const Box3d within(grid.bounds().min() + Eigen::Vector3d::Constant(res),
                      grid.bounds().max() - Eigen::Vector3d::Constant(res));
   const Segment segment = within.contains(o) && within.contains(target_) ? Segment::Inside : Segment::Clip;
-  const bool absent_passes = !(0.5f > occ);
   if (cache) cache->bind(R, res, rays_.size());
   DirectionCache::Ray own;
   for (int r = r0; r <= r1; ++r)
@@ -417,41 +416,39 @@ double ViewRayCaster::scoreView(const Grid& grid, const View& view, Kernel kerne
         return true;
       };
       if constexpr (!kDense && CountedOnly<Kernel>::value) {
-        // The sparse snapshot has no field: what it leaps over is its absent blocks (all 0.5),
-        // which stop no ray while the threshold is 0.5 or more. As on the dense one, the leaps in
-        // front of the target stop before the cell where counting starts.
-        if (absent_passes) {
-          const double tpc = 1.0 / ray.cells_per_t;
-          int first_counted[3];
-          grid.cellAt(detail::segmentStart(o, dir, t0, t1), first_counted);
-          bool blocked = false;
-          grid.traverseAbsent(
-              o, ray.d, 0.0, t0, t0 - 2.0 * tpc,
-              [&](std::size_t, float p, double, double, int cx, int cy, int cz) {
-                if (cx == first_counted[0] && cy == first_counted[1] && cz == first_counted[2]) return false;
+        // The sparse snapshot has no field: what it leaps over is its blocks of one value (an
+        // absent block's 0.5, free space seen as often throughout), up to the threshold. As on the
+        // dense one, the leaps in front of the target stop before the cell where counting starts.
+        const double tpc = 1.0 / ray.cells_per_t;
+        int first_counted[3];
+        grid.cellAt(detail::segmentStart(o, dir, t0, t1), first_counted);
+        bool blocked = false;
+        grid.traverseRuns(
+            o, ray.d, 0.0, t0, t0 - 2.0 * tpc, occ,
+            [&](std::size_t, float p, double, double, int cx, int cy, int cz) {
+              if (cx == first_counted[0] && cy == first_counted[1] && cz == first_counted[2]) return false;
+              ++steps;
+              if (p > occ) blocked = true;
+              return !blocked;
+            },
+            [&](std::uint64_t, float) { return ++steps, true; }, segment);
+        if (blocked) {
+          total += kernel.endRay(true);
+          continue;
+        }
+        t_start = t0;
+        if constexpr (SumsRuns<Kernel>::value) {
+          // Inside the target n cells of one probability add its value n times.
+          grid.traverseRuns(
+              o, ray.d, t0, t1, t1 - 2.0 * tpc, occ, walk,
+              [&](std::uint64_t n, float p) {
                 ++steps;
-                if (p > occ) blocked = true;
-                return !blocked;
+                total = detail::addRepeated(total, kernel.cell(kNoCell, p, true), n);
+                return true;
               },
-              [&](std::uint64_t) { return ++steps, true; }, segment);
-          if (blocked) {
-            total += kernel.endRay(true);
-            continue;
-          }
-          t_start = t0;
-          if constexpr (SumsRuns<Kernel>::value) {
-            // Inside the target n absent cells add g(0.5) n times.
-            grid.traverseAbsent(
-                o, ray.d, t0, t1, t1 - 2.0 * tpc, walk,
-                [&](std::uint64_t n) {
-                  ++steps;
-                  total = detail::addRepeated(total, kernel.cell(kNoCell, 0.5f, true), n);
-                  return true;
-                },
-                segment);
-            total += kernel.endRay(stopped);
-            continue;
-          }
+              segment);
+          total += kernel.endRay(stopped);
+          continue;
         }
       }
       if constexpr (kDense && kField == Clearance::Uniform) {
