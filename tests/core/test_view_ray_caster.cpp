@@ -392,10 +392,10 @@ TEST(ViewRayCaster, TheGaussianLeapsThroughUniformSpaceInsideTheTargetWithTheWal
               << "\n";
     EXPECT_LT(steps, 0.5);  // measured 0.30 after one capture, 0.41 after two
     EXPECT_EQ(runs.stats().rays_cast, front.stats().rays_cast);
-    // The sparse snapshot leaps over its absent blocks, in front of the target and inside it.
+    // The sparse snapshot leaps over its blocks of one value, in front of the target and inside it.
     const double sparse_steps = double(sparse.stats().voxel_steps) / double(walk.stats().voxel_steps);
     std::cout << "[ measured ] sparse snapshot: voxel steps leaping / walking every cell " << sparse_steps << "\n";
-    EXPECT_LT(sparse_steps, 0.5);  // measured 0.32 after one capture, 0.40 after two
+    EXPECT_LT(sparse_steps, 0.5);  // measured 0.24 after one capture, 0.33 after two
   }
 }
 
