@@ -143,14 +143,20 @@ void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& view
   sparse_mode_ = dense_mib > std::min(dense_limit_mib_, memory_budget_mb_);
   if (sparse_mode_) {
     grid_ = OccupancyGrid();  // give its memory back before the sparse one is built
+    // Its bit per block of the box is the one part that grows with the box: a box whose bits
+    // alone pass the budget (views kilometres out) is refused before they are allocated.
+    const auto budget = [&](double mib) {
+      checkBudget(mib, memory_budget_mb_,
+                  "the scorer's sparse map snapshot (what the map knows around the target and the views)", "MiB",
+                  "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
+    };
+    budget((extent / (res * SparseOccupancyGrid::kBlock)).array().ceil().prod() / 8.0 / (1 << 20));
     sparse_grid_ = SparseOccupancyGrid(map, region);
-    // Once per rebuild (per map update), so that a user sees why scoring walks every cell.
+    // Once per rebuild (per map update), so that a user sees which snapshot scores.
     spdlog::debug("scorer snapshot: sparse, {} blocks, {:.1f} MiB (dense would take {:.0f} MiB, over {:.0f})",
                   sparse_grid_.blocks(), sparse_grid_.memoryMiB(), dense_mib,
                   std::min(dense_limit_mib_, memory_budget_mb_));
-    checkBudget(sparse_grid_.memoryMiB(), memory_budget_mb_,
-                "the scorer's sparse map snapshot (what the map knows around the target and the views)", "MiB",
-                "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
+    budget(sparse_grid_.memoryMiB());
   } else {
     sparse_grid_ = SparseOccupancyGrid();
     grid_ = OccupancyGrid(map, region);

@@ -508,6 +508,19 @@ TEST(ViewRayCaster, ASparseSnapshotOverTheBudgetIsRefused) {
     EXPECT_NE(std::string(e.what()).find("sparse map snapshot"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("budget.memory_mb"), std::string::npos) << e.what();
   }
+  // Views kilometres out (a radius given in millimetres): the snapshot's bit per block of its box
+  // alone would take terabytes, and the budget refuses it before anything is allocated.
+  std::vector<View> far = views;
+  far.push_back(View(Eigen::Vector3d(2e6, 2e6, 1.0), 0.0, 0.0));
+  ViewRayCaster wide;
+  wide.configure(ctx.camera(), 10, 0.8, ctx.target().box());
+  std::vector<double> far_out(far.size());
+  try {
+    wide.scoreBatch(map, far, far_out, 1, GaussianKernel::make(0.5, 0.1, 1.0));
+    ADD_FAILURE() << "a sparse snapshot over a box 2,000 km wide was built";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("budget.memory_mb"), std::string::npos) << e.what();
+  }
   // Nor is it kept: after a map update that makes the held one stale and the new one too large,
   // scoring refuses every time rather than read the refused snapshot.
   caster.setMemoryBudget(0.01);
