@@ -171,6 +171,9 @@ int printMission(const MissionConfig& cfg, const MissionSummary& s, const std::s
   if (s.prior_error_m)
     std::printf("  pose error           : %.1f mm / %.2f deg estimated -> %.1f mm / %.2f deg registered\n",
                 1000 * *s.prior_error_m, *s.prior_error_deg, 1000 * *s.refined_error_m, *s.refined_error_deg);
+  if (s.prior_point_error_m)
+    std::printf("  points' error        : %.1f mm estimated -> %.1f mm registered (mean, from their true place)\n",
+                1000 * *s.prior_point_error_m, 1000 * *s.refined_point_error_m);
   std::printf("  wall time            : %.1f s\n  results in           : %s\n", s.wall_time_s, out_dir.c_str());
   if (s.status == MissionStatus::Interrupted) {
     std::printf("  interrupted          : %s\n", s.reason.c_str());

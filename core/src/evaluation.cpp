@@ -271,6 +271,16 @@ FScore FScoreAccumulator::result(std::size_t k) const {
   return f;
 }
 
+double meanPointDisplacement(const std::vector<Eigen::Vector3f>& points_camera, const Pose& T_a, const Pose& T_b) {
+  if (points_camera.empty()) return 0.0;
+  // One map from camera to displacement: (T_a - T_b) p, linear part and offset.
+  const Eigen::Matrix3d dR = T_a.linear() - T_b.linear();
+  const Eigen::Vector3d dt = T_a.translation() - T_b.translation();
+  double sum = 0.0;
+  for (const Eigen::Vector3f& p : points_camera) sum += (dR * p.cast<double>() + dt).norm();
+  return sum / double(points_camera.size());
+}
+
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& model,
                                     double radius) {
   SurfaceMetrics m;

@@ -29,6 +29,8 @@ executor:
 modeler:
   type: pose_icp
   registration_voxel_m: 0.05  # the map's resolution: the 5 mm default would keep millions of points a cloud
-  point_sigma_m: 0.015         # a 5 cm voxel's spread (about voxel / sqrt(12)); the 2 mm default suits 5 mm voxels
+  point_sigma_m: 0.3           # about sim_uav's depth noise at these depths (0.25 m at the clouds' median 11.8 m,
+                               # 0.13-0.59 m over 9-18 m); 0.015, a 5 cm voxel's spread, overstated the matches'
+                               # evidence and moved the cameras away (docs/performance.md, "A mission on the facade")
   model_voxel_m: 0.02
   mesh: none                  # at this size the mesh's voxel grows to 5.2 cm and it had 15.4 M triangles (428 MB written)

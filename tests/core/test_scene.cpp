@@ -193,6 +193,31 @@ TEST(Evaluation, CoverageAndChamferOfKnownSets) {
   EXPECT_NEAR(m.coverage, 1.0, 1e-9);
 }
 
+// Two points 1 m and 3 m down the optical axis. Turned 60 degrees about y, a point moves a chord
+// 2 r sin(30 deg) = r. Shifted back by the near point's move, t = (-sin 60, 0, 1 - cos 60), the
+// near point lands in place and the far one 2 m off ((3 sin 60, 0, 3 cos 60 - 3) + t =
+// (sqrt 3, 0, -1)): the camera is 1 m from its place, the points 1 m on average. A pure shift
+// moves every point by its length.
+TEST(Evaluation, PointDisplacementOfAPoseErrorGrowsWithRange) {
+  const std::vector<Eigen::Vector3f> points{{0, 0, 1}, {0, 0, 3}};
+  const Pose truth = Pose::Identity();
+  Pose turned = Pose::Identity();
+  turned.linear() = Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_NEAR(meanPointDisplacement(points, turned, truth), 2.0, 1e-12);  // (1 + 3) / 2
+  Pose turned_back = turned;
+  turned_back.translation() = Eigen::Vector3d(-std::sin(M_PI / 3), 0, 1 - std::cos(M_PI / 3));
+  EXPECT_NEAR(turned_back.translation().norm(), 1.0, 1e-12);
+  EXPECT_NEAR(meanPointDisplacement({points[0]}, turned_back, truth), 0.0, 1e-12);
+  EXPECT_NEAR(meanPointDisplacement({points[1]}, turned_back, truth), 2.0, 1e-12);
+  EXPECT_NEAR(meanPointDisplacement(points, turned_back, truth), 1.0, 1e-12);
+  Pose shifted = Pose::Identity();
+  shifted.translation() = Eigen::Vector3d(0.3, 0, 0.4);
+  EXPECT_NEAR(meanPointDisplacement(points, shifted, truth), 0.5, 1e-12);
+  // The same either way round, and nothing for no points.
+  EXPECT_NEAR(meanPointDisplacement(points, truth, turned_back), 1.0, 1e-12);
+  EXPECT_EQ(meanPointDisplacement({}, turned, truth), 0.0);
+}
+
 // markCovered's answer is "a point within the radius", by the nearest-point search's float
 // distance: checked against brute force where it buckets points on a grid (samples within a
 // 0.3 m cube), where the samples spread too far for that grid (a 3 m cube: a k-d tree over the

@@ -94,9 +94,13 @@ TEST(Missions, ThesisConfigModelsTheObject) {
   ASSERT_TRUE(s.model_chamfer_m);
   EXPECT_GT(*s.model_chamfer_m, 0.0);
   // The joint registration under the config's GPS-like positioning, measured at seed 1: Chamfer
-  // 4.3 mm (the sequential one: 17.5 mm), camera errors 50.1 -> 8.3 mm.
+  // 4.3 mm (the sequential one: 17.5 mm), camera errors 50.1 -> 8.4 mm, the points' 53.3 -> 14.2 mm
+  // (their 0.8 deg of rotation error left, 14 mm at a metre).
   EXPECT_LT(*s.model_chamfer_m, 0.008);
   EXPECT_LT(*s.refined_error_m, 0.3 * *s.prior_error_m);
+  ASSERT_TRUE(s.prior_point_error_m && s.refined_point_error_m);
+  EXPECT_LT(*s.refined_point_error_m, 0.4 * *s.prior_point_error_m);
+  EXPECT_GT(*s.refined_point_error_m, *s.refined_error_m) << "the rotation error left moves the points further";
   for (const char* f : {"config.resolved.yaml", "summary.json", "iterations.csv", "views.csv", "log.txt",
                         "map_final.bt", "model.ply", "clouds/000_help.pcd", "clouds/poses.csv"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
@@ -108,6 +112,9 @@ TEST(Missions, ThesisConfigModelsTheObject) {
   EXPECT_EQ(j["status"], "success");
   EXPECT_EQ(j["seed"], 1);
   EXPECT_EQ(j["unknown_cells_initial"], 1728);
+  EXPECT_DOUBLE_EQ(j["pose_error"]["refined_points_m"].get<double>(), *s.refined_point_error_m);
+  EXPECT_DOUBLE_EQ(j["registration"][0]["prior_point_error_m"].get<double>(),
+                   s.registrations.at(0).prior_point_error_m.value());
   EXPECT_TRUE(j["wall_time_s"].contains("score"));
   EXPECT_TRUE(j["ground_truth"]["available"].get<bool>());
   EXPECT_TRUE(j["model"].contains("chamfer_m"));

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/geometry.hpp"
+
 namespace vantage {
 namespace sim {
 struct Mesh;
@@ -73,6 +75,12 @@ class FScoreAccumulator {
 /// the same at any thread count.
 double meanNearestDistance(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,
                            int threads = 1);
+
+/// Mean distance between where a cloud's points land under `T_a` and under `T_b` (points in the
+/// camera frame; 0 for an empty cloud). A pose error as its points feel it: a rotation error moves
+/// a point in proportion to its range, so at long range a pose with a larger camera translation
+/// error can put the points nearer their place.
+double meanPointDisplacement(const std::vector<Eigen::Vector3f>& points_camera, const Pose& T_a, const Pose& T_b);
 
 SurfaceMetrics compareToGroundTruth(const std::vector<Eigen::Vector3f>& ground_truth,
                                     const std::vector<Eigen::Vector3f>& model, double radius_m);

@@ -67,6 +67,8 @@ struct RegistrationRecord {
   CaptureKind kind = CaptureKind::Main;
   bool converged = false;
   std::optional<double> prior_error_m, refined_error_m, prior_error_deg, refined_error_deg;
+  /// How far the cloud's points land from their true place under each pose (meanPointDisplacement).
+  std::optional<double> prior_point_error_m, refined_point_error_m;
 };
 
 struct MissionSummary {
@@ -93,6 +95,7 @@ struct MissionSummary {
   std::optional<FScore> model_5mm, model_10mm;  ///< the modeller's registered, fused cloud
   /// Means over the clouds whose true pose is known: the executor's estimate, and the modeller's.
   std::optional<double> prior_error_m, refined_error_m, prior_error_deg, refined_error_deg;
+  std::optional<double> prior_point_error_m, refined_point_error_m;
   std::optional<double> model_accuracy_m, model_completeness_m, model_chamfer_m;
   /// The modeller's surface mesh, where it built one: F-scores, accuracy and completeness of its
   /// area-uniform samples, whether it is closed (isClosedSurface), its triangles.

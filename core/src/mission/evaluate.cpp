@@ -138,6 +138,8 @@ std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, co
       r.refined_error_m = (refined.translation() - t.translation()).norm();
       r.prior_error_deg = rad2deg(rotationAngle(prior.linear().transpose() * t.linear()));
       r.refined_error_deg = rad2deg(rotationAngle(refined.linear().transpose() * t.linear()));
+      r.prior_point_error_m = meanPointDisplacement(captures[k].points_camera, prior, t);
+      r.refined_point_error_m = meanPointDisplacement(captures[k].points_camera, refined, t);
     }
     out.push_back(r);
   }
@@ -145,19 +147,22 @@ std::vector<RegistrationRecord> registrationRecords(const ModelResult& model, co
 }
 
 void meanPoseErrors(MissionSummary& s) {
-  double sum[4] = {0, 0, 0, 0};
-  std::size_t n = 0;
-  for (const RegistrationRecord& r : s.registrations) {
-    if (!r.prior_error_m) continue;
-    sum[0] += *r.prior_error_m, sum[1] += *r.refined_error_m, sum[2] += *r.prior_error_deg,
-        sum[3] += *r.refined_error_deg;
-    ++n;
+  // Record member -> summary member, one pair per error.
+  using Field = std::optional<double>;
+  constexpr std::pair<Field RegistrationRecord::*, Field MissionSummary::*> kMeans[] = {
+      {&RegistrationRecord::prior_error_m, &MissionSummary::prior_error_m},
+      {&RegistrationRecord::refined_error_m, &MissionSummary::refined_error_m},
+      {&RegistrationRecord::prior_error_deg, &MissionSummary::prior_error_deg},
+      {&RegistrationRecord::refined_error_deg, &MissionSummary::refined_error_deg},
+      {&RegistrationRecord::prior_point_error_m, &MissionSummary::prior_point_error_m},
+      {&RegistrationRecord::refined_point_error_m, &MissionSummary::refined_point_error_m}};
+  for (const auto& [from, to] : kMeans) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const RegistrationRecord& r : s.registrations)
+      if (r.*from) sum += *(r.*from), ++n;
+    if (n > 0) s.*to = sum / double(n);
   }
-  if (n == 0) return;
-  s.prior_error_m = sum[0] / double(n);
-  s.refined_error_m = sum[1] / double(n);
-  s.prior_error_deg = sum[2] / double(n);
-  s.refined_error_deg = sum[3] / double(n);
 }
 
 }  // namespace vantage::mission

@@ -124,6 +124,12 @@ const std::vector<OutputField<MissionSummary>>& summaryFields() {
        [](const S& s) { return opt(s.prior_error_deg); }},
       {"pose_error.refined_deg", FieldType::Real, "mean rotation error after registration", true, true,
        [](const S& s) { return opt(s.refined_error_deg); }},
+      {"pose_error.prior_points_m", FieldType::Real,
+       "mean distance of the clouds' points from their true place at the estimated poses (a rotation error "
+       "moves a point in proportion to its range)",
+       true, false, [](const S& s) { return opt(s.prior_point_error_m); }},
+      {"pose_error.refined_points_m", FieldType::Real, "the same at the registered poses", true, true,
+       [](const S& s) { return opt(s.refined_point_error_m); }},
       {"wall_time_s.total", FieldType::Real, "wall time of the mission", false, true,
        [](const S& s) { return FieldValue(s.wall_time_s); }},
   };
@@ -340,6 +346,8 @@ nlohmann::json summaryJson(const MissionSummary& s) {
       e["refined_error_m"] = *r.refined_error_m;
       e["prior_error_deg"] = *r.prior_error_deg;
       e["refined_error_deg"] = *r.refined_error_deg;
+      e["prior_point_error_m"] = *r.prior_point_error_m;
+      e["refined_point_error_m"] = *r.refined_point_error_m;
     }
     regs.push_back(e);
   }
