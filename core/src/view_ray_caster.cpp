@@ -150,7 +150,18 @@ void ViewRayCaster::prepare(const WorldModel& map, const std::vector<View>& view
                   "the scorer's sparse map snapshot (what the map knows around the target and the views)", "MiB",
                   "memory_mb", "move the views nearer the target, shrink the target, or coarsen map.resolution_m");
     };
-    budget((extent / (res * SparseOccupancyGrid::kBlock)).array().ceil().prod() / 8.0 / (1 << 20));
+    const Eigen::Array3d blocks = (extent / (res * SparseOccupancyGrid::kBlock)).array().ceil();
+    budget(blocks.prod() / 8.0 / (1 << 20));
+    // A thin box passes the bits' budget but not the keys' 21 bits an axis.
+    if (blocks.maxCoeff() + 1 > double(SparseOccupancyGrid::kMaxBlocksPerAxis))
+      throw ConfigError(
+          "the scorer's sparse map snapshot (what the map knows around the target and the views) "
+          "would span " +
+          std::to_string(static_cast<long long>(blocks.maxCoeff() * res * SparseOccupancyGrid::kBlock / 1000)) +
+          " km along one axis, more than its block keys address (" +
+          std::to_string(SparseOccupancyGrid::kMaxBlocksPerAxis) + " blocks of " +
+          std::to_string(SparseOccupancyGrid::kBlock) +
+          " cells); move the views nearer the target, or coarsen map.resolution_m");
     sparse_grid_ = SparseOccupancyGrid(map, region);
     // Once per rebuild (per map update), so that a user sees which snapshot scores.
     spdlog::debug("scorer snapshot: sparse, {} blocks, {:.1f} MiB (dense would take {:.0f} MiB, over {:.0f})",

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 #include "vantage/detail/octomap_ray.hpp"
@@ -381,6 +383,11 @@ SparseOccupancyGrid::SparseOccupancyGrid(const WorldModel& map, const Box3d& reg
   revision_ = map.revision();
   long lo[3], n[3];
   alignRegion(res_, region, lo, n, origin_);
+  for (int a = 0; a < 3; ++a)
+    if (((n[a] + kBlock - 1) >> kBlockBits) > kMaxBlocksPerAxis)
+      throw std::length_error(
+          "SparseOccupancyGrid: the region spans " + std::to_string((n[a] + kBlock - 1) >> kBlockBits) +
+          " blocks along an axis, more than the " + std::to_string(kMaxBlocksPerAxis) + " its block keys address");
   for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(n[a]);
   constexpr std::size_t kCells = kBlockCells;
   std::unordered_map<std::uint64_t, std::size_t> offset;  // block key -> its first value in p_

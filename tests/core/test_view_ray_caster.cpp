@@ -521,6 +521,25 @@ TEST(ViewRayCaster, ASparseSnapshotOverTheBudgetIsRefused) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("budget.memory_mb"), std::string::npos) << e.what();
   }
+  // A thin box: one view far out along y, 1.2 times as many blocks as the keys' 21 bits address.
+  // Its bits pass the budget (about 2.5 M blocks by a few), so without its own check the keys of
+  // blocks past 2^21 would alias nearer ones; it is refused with what it would span.
+  const double long_m =
+      1.2 * double(SparseOccupancyGrid::kMaxBlocksPerAxis) * SparseOccupancyGrid::kBlock * map.resolution();
+  std::vector<View> thin = views;
+  thin.push_back(View(Eigen::Vector3d(0.0, long_m, 1.0), 0.0, 0.0));
+  ViewRayCaster line;
+  line.configure(ctx.camera(), 10, 0.8, ctx.target().box());
+  std::vector<double> thin_out(thin.size());
+  try {
+    line.scoreBatch(map, thin, thin_out, 1, GaussianKernel::make(0.5, 0.1, 1.0));
+    ADD_FAILURE() << "a sparse snapshot " << long_m / 1000 << " km long was built";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than its block keys address (2097152 blocks"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SparseOccupancyGrid(map, Box3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, long_m, 0.1))),
+               std::length_error);
   // Nor is it kept: after a map update that makes the held one stale and the new one too large,
   // scoring refuses every time rather than read the refused snapshot.
   caster.setMemoryBudget(0.01);

@@ -19,6 +19,9 @@ class SparseOccupancyGrid {
  public:
   static constexpr int kBlockBits = 3;  // 8^3 cells a block: 2 KiB, a few cache lines a ray crosses
   static constexpr int kBlock = 1 << kBlockBits;
+  /// Blocks a side its block keys address (21 bits an axis): the most a box may span along any
+  /// axis (at 5 cm cells, 839 km). The constructor throws std::length_error past it.
+  static constexpr long kMaxBlocksPerAxis = 1L << 21;
 
   SparseOccupancyGrid() = default;
   /// The cells of `map` over `region`, aligned as OccupancyGrid(map, region) aligns them.
@@ -76,7 +79,7 @@ class SparseOccupancyGrid {
   static constexpr double kRunCells = 4.0;
 
  private:
-  static std::uint64_t blockKey(int bx, int by, int bz) {
+  static std::uint64_t blockKey(int bx, int by, int bz) {  // each in [0, kMaxBlocksPerAxis)
     return (std::uint64_t(std::uint32_t(bx)) << 42) | (std::uint64_t(std::uint32_t(by)) << 21) | std::uint32_t(bz);
   }
   static constexpr std::size_t kBlockCells = std::size_t(kBlock) * kBlock * kBlock;
