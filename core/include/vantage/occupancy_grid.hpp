@@ -195,6 +195,16 @@ inline Eigen::Vector3d segmentStart(const Eigen::Vector3d& origin, const Eigen::
 inline int axisDistance(const int a[3], const int b[3]) {
   return std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]) + std::abs(b[2] - a[2]);
 }
+/// A traversal's kernel on one cell: with the cell's coordinates where it takes them (seven
+/// arguments), else without (four).
+template <class Kernel>
+[[gnu::always_inline]] inline bool visitCell(Kernel& kernel, std::size_t idx, float p, double t_enter, double t_exit,
+                                             int cx, int cy, int cz) {
+  if constexpr (std::is_invocable_v<Kernel&, std::size_t, float, double, double, int, int, int>)
+    return kernel(idx, p, t_enter, t_exit, cx, cy, cz);
+  else
+    return kernel(idx, p, t_enter, t_exit);
+}
 
 /// Amanatides-Woo state of a segment through a grid of `n` cells of size `res` from `lo`: the
 /// cell it starts in, the step per axis, where it crosses the next boundary on each axis and how
@@ -361,10 +371,7 @@ template <Walk kWalk, class Kernel>
   std::size_t idx = index(w.cell[0], w.cell[1], w.cell[2]);
   const float* p = p_.data();
   const auto visit = [&](double t_enter, double t_exit, int cx, int cy, int cz) {
-    if constexpr (std::is_invocable_v<Kernel, std::size_t, float, double, double, int, int, int>)
-      return kernel(idx, p[idx], t_enter, t_exit, cx, cy, cz);
-    else
-      return kernel(idx, p[idx], t_enter, t_exit);
+    return detail::visitCell(kernel, idx, p[idx], t_enter, t_exit, cx, cy, cz);
   };
   const auto moved = [&](int mx, int my, int mz, int, int, int) {
     idx += (stride[0] & mx) | (stride[1] & my) | (stride[2] & mz);

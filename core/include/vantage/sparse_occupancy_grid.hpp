@@ -143,10 +143,10 @@ template <class Kernel, class Run>
                                                                      Segment segment) const {
   // Where the ray crosses block (bx, by, bz)'s far face on each axis (infinity where it runs
   // parallel to them), and how far apart the crossings of one axis' block faces are.
-  double tb[3], db[3];
+  const double db[3] = {kBlock * ray.t_delta[0], kBlock * ray.t_delta[1], kBlock * ray.t_delta[2]};
+  double tb[3];
   const auto faces = [&](const int blk[3]) {
     for (int a = 0; a < 3; ++a) {
-      db[a] = kBlock * ray.t_delta[a];
       if (ray.dir[a] == 0.0) {
         tb[a] = std::numeric_limits<double>::infinity();
         continue;
@@ -192,10 +192,7 @@ template <class Kernel, class Run>
             }
           }
           const float p = b.p ? b.p[inBlock(cx, cy, cz)] : b.value;
-          if constexpr (std::is_invocable_v<Kernel, std::size_t, float, double, double, int, int, int>)
-            return kernel(kNoCell, p, t_enter, t_exit, cx, cy, cz);
-          else
-            return kernel(kNoCell, p, t_enter, t_exit);
+          return detail::visitCell(kernel, kNoCell, p, t_enter, t_exit, cx, cy, cz);
         },
         [&](int, int, int, int cx, int cy, int cz) {
           const int nbx = cx >> kBlockBits, nby = cy >> kBlockBits, nbz = cz >> kBlockBits;
