@@ -44,6 +44,11 @@ def summary(exp, run_id):
     return json.load(open(out / exp / "runs" / run_id / "summary.json"))
 
 
+def millimetres(metres):
+    """None stays None: results from before a field was added lack it (ms() prints a dash)."""
+    return None if metres is None else 1000 * metres
+
+
 def ms(values, digits=0):
     values = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     if not values:
@@ -178,8 +183,8 @@ for positioning, anchored, title in (
     md.append(f"\n## Tables 5.4–5.5 — the cage (n = 12, 3 main clouds, {title})\n\n"
               "| object | seeds | help clouds | main clouds | flight time (s) | F-score 5 mm (main clouds) | "
               "lenient coverage | Chamfer (mm) | model F-score 5 mm | pose error prior → registered (mm) | "
-              "(deg) | Chamfer ≤ 15 mm | thesis: help clouds, flight time |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+              "(deg) | points' error prior → registered (mm) | Chamfer ≤ 15 mm | thesis: help clouds, flight time |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     goal_objects = 0
     for obj in ("cereal", "extinguisher", "head", "dinos", "router"):
         ss = cage.get((obj, positioning, anchored), [])
@@ -189,6 +194,8 @@ for positioning, anchored, title in (
         refined = [1000 * s["pose_error"]["refined_m"] for s in ss]
         prior_deg = [s["pose_error"]["prior_deg"] for s in ss]
         refined_deg = [s["pose_error"]["refined_deg"] for s in ss]
+        points = [millimetres(s["pose_error"].get("prior_points_m")) for s in ss]
+        points_refined = [millimetres(s["pose_error"].get("refined_points_m")) for s in ss]
         ok = sum(1 for s in ss if s["model"]["chamfer_m"] <= 0.015)
         goal_objects += ok >= 4
         md.append(f"| {obj} | {len(ss)} | {ms([s['help_clouds'] for s in ss], 1)} | "
@@ -197,7 +204,8 @@ for positioning, anchored, title in (
                   f"{ms([100 * s['lenient_coverage'] for s in ss], 1)} % | "
                   f"{ms([1000 * s['model']['chamfer_m'] for s in ss], 1)} | "
                   f"{ms([100 * s['model']['fscore_5mm'] for s in ss], 1)} % | {ms(prior, 1)} → {ms(refined, 1)} | "
-                  f"{ms(prior_deg, 2)} → {ms(refined_deg, 2)} | {ok}/{len(ss)} | "
+                  f"{ms(prior_deg, 2)} → {ms(refined_deg, 2)} | {ms(points, 1)} → {ms(points_refined, 1)} | "
+                  f"{ok}/{len(ss)} | "
                   f"{THESIS_54[obj][0]}, {THESIS_54[obj][1]} s |")
     md.append(f"\nObjects with a model Chamfer ≤ 15 mm in at least 4 of 5 seeds: {goal_objects} of 5 "
               "(thesis: 3 of 5 objects registered with SIFT).\n")
