@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -176,6 +177,17 @@ TEST(Viewer, APageOfARunDrawsItsViewsAndShowsAPickedViewsRow) {
   EXPECT_EQ(attribute(out, "data-snapshot"), "0");
   EXPECT_EQ(attribute(out, "data-shown-unknown"), before.at(0));
   EXPECT_EQ(attribute(out, "data-glyph"), "cone");
+  // The side panel's pose rows are summary.json's, in millimetres and degrees.
+  std::ifstream js(dir + "/run/summary.json");
+  const auto e = nlohmann::json::parse(js)["pose_error"];
+  char pose[160], points[160];
+  std::snprintf(pose, sizeof pose, "<td>pose error</td><td>%.1f mm / %.2f° → %.1f mm / %.2f°</td>",
+                1000 * e["prior_m"].get<double>(), e["prior_deg"].get<double>(), 1000 * e["refined_m"].get<double>(),
+                e["refined_deg"].get<double>());
+  std::snprintf(points, sizeof points, "<td>points' error</td><td>%.1f mm → %.1f mm</td>",
+                1000 * e["prior_points_m"].get<double>(), 1000 * e["refined_points_m"].get<double>());
+  EXPECT_NE(out.find(pose), std::string::npos) << pose;
+  EXPECT_NE(out.find(points), std::string::npos) << points;
 
   // The slider moved to step 1 (an input event, as a hand moves it): step 1's views and the map
   // after step 0's captures; a pointer over the view step 1 flew to shows that view's row.
