@@ -63,12 +63,13 @@ Cloud::Ptr crop(const Cloud::Ptr& in, const Box3d& box) {
 // overhead was half the modeller's time.
 class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
  public:
-  NanoflannSearch() : pcl::search::KdTree<pcl::PointXYZ>(true) {}
+  // `leaf`: the most points a leaf holds (nanoflann's leaf_max_size).
+  explicit NanoflannSearch(std::size_t leaf = 10) : pcl::search::KdTree<pcl::PointXYZ>(true), leaf_(leaf) {}
   void setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices = IndicesConstPtr()) override {
     if (indices) throw std::logic_error("NanoflannSearch: index subsets are not supported");
     input_ = cloud;
     adaptor_.cloud = cloud.get();
-    index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(leaf_));
     index_->buildIndex();
   }
   int nearestKSearch(const pcl::PointXYZ& p, int k, pcl::Indices& idx, std::vector<float>& d2) const override {
@@ -109,6 +110,7 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
   using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3, int>;
   Adaptor adaptor_;
   std::unique_ptr<Index> index_;
+  std::size_t leaf_;
 };
 
 // PCL's statistical outlier removal (statistical_outlier_removal.hpp, the same arithmetic: a
@@ -117,7 +119,11 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
 // FLANN tree, which opens an OpenMP region for each of the fused model's 125,000 queries (0.64 s
 // of the demo's model stage), and its filter does not let the search be replaced.
 Cloud::Ptr removeOutliers(const Cloud::Ptr& in, int k, double std_mul, int threads) {
-  NanoflannSearch tree;
+  // Larger leaves than the registration's: the search is exact, so any leaves give the same
+  // distances, and for 17 neighbours 24 a leaf was faster (the facade mission's 6.1 M points
+  // 9.2 -> 8.4 s, alternated in one run). The registration keeps 10: its matches pick among
+  // equally near points by the tree's order.
+  NanoflannSearch tree(24);
   tree.setInputCloud(in);
   std::vector<float> mean_distance(in->size(), 0.f);
   std::vector<char> valid(in->size(), 0);
@@ -219,9 +225,11 @@ class TsdfVolume {
   TsdfVolume(const Box3d& box, double voxel_m, double truncation_m)
       : origin_(box.min().cast<float>()), voxel_(float(voxel_m)), trunc_(float(truncation_m)) {
     for (int a = 0; a < 3; ++a) n_[a] = std::max(2, int(std::ceil(box.sizes()[a] / voxel_m)) + 1);
-    origin4_ = F4{origin_.x(), origin_.y(), origin_.z(), 0.0f};
-    voxel4_ = F4{voxel_, voxel_, voxel_, 1.0f};
-    n4_ = I4{n_[0], n_[1], n_[2], 1};
+    lattice_.origin = F4{origin_.x(), origin_.y(), origin_.z(), 0.0f};
+    lattice_.voxel = F4{voxel_, voxel_, voxel_, 1.0f};
+    lattice_.n = I4{n_[0], n_[1], n_[2], 1};
+    lattice_.nx = std::size_t(n_[0]);
+    lattice_.nxy = std::size_t(n_[0]) * std::size_t(n_[1]);
     const std::size_t cells = std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]);
     sum_um_.assign(cells, 0);
     count_.assign(cells, 0);
@@ -241,7 +249,13 @@ class TsdfVolume {
   // Samples each ray through the box, every voxel away from its point and every half voxel near
   // it (a voxel met twice in a row counts once).
   void integrate(const Cloud& points, const Eigen::Vector3f& eye) {
-    const float step = 0.5f * voxel_;
+    // Everything the samples read, in locals: a store through a char may alias any member, and
+    // the compiler reloaded them all after each (the same samples; the demo's 0.675 -> 0.637 s).
+    const Lattice g = lattice_;
+    const float voxel = voxel_, step = 0.5f * voxel_, trunc = trunc_;
+    char* const marks = free_.data();
+    std::int64_t* const sums = sum_um_.data();
+    std::uint32_t* const counts = count_.data();
     const F4 eye4 = {eye.x(), eye.y(), eye.z(), 0.0f};
     for (const auto& q : points) {
       const Eigen::Vector3f p = q.getVector3fMap();
@@ -253,19 +267,19 @@ class TsdfVolume {
       if (!clip(eye, dir, t0, t1)) continue;
       const F4 dir4 = {dir.x(), dir.y(), dir.z(), 0.0f};
       std::size_t last = std::size_t(-1);
-      for (float t = t0; t <= t1; t += (std::abs(length - t) > 2 * trunc_ ? voxel_ : step)) {
+      for (float t = t0; t <= t1; t += (std::abs(length - t) > 2 * trunc ? voxel : step)) {
         const F4 t4 = {t, t, t, t};
-        const std::size_t c = cellAt(eye4 + t4 * dir4);
+        const std::size_t c = g.cellAt(eye4 + t4 * dir4);
         if (c == std::size_t(-1) || c == last) continue;
         last = c;
         const float sdf = length - t;
-        if (sdf > trunc_) {
-          free_[c] |= kFree;
-        } else if (sdf < -trunc_) {
-          free_[c] |= kHidden;
+        if (sdf > trunc) {
+          marks[c] |= kFree;
+        } else if (sdf < -trunc) {
+          marks[c] |= kHidden;
         } else {
-          sum_um_[c] += roundHalfAway(std::max(sdf, -trunc_) * 1e6f);
-          ++count_[c];
+          sums[c] += roundHalfAway(std::max(sdf, -trunc) * 1e6f);
+          ++counts[c];
         }
       }
     }
@@ -286,18 +300,6 @@ class TsdfVolume {
   std::size_t index(int i, int j, int k) const {
     return (std::size_t(k) * std::size_t(n_[1]) + std::size_t(j)) * std::size_t(n_[0]) + std::size_t(i);
   }
-  // The cell nearest x (std::lround of (x - origin) / voxel on each axis, the three at once:
-  // the same quotients as one by one, rounded as roundHalfAway does); -1 outside the grid.
-  std::size_t cellAt(const F4& x) const {
-    const F4 y = (x - origin4_) / voxel4_;
-    I4 ijk = __builtin_convertvector(y, I4);
-    const F4 fraction = y - __builtin_convertvector(ijk, F4);
-    ijk -= fraction >= F4{0.5f, 0.5f, 0.5f, 0.5f};  // a true lane is -1
-    ijk += fraction <= F4{-0.5f, -0.5f, -0.5f, -0.5f};
-    const U4 outside = U4(ijk) >= U4(n4_);  // a negative index is a large unsigned one
-    if (outside[0] | outside[1] | outside[2]) return std::size_t(-1);
-    return index(ijk[0], ijk[1], ijk[2]);
-  }
   // Clips [t0, t1] of the ray to the grid's box (slab test); false when it misses.
   bool clip(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float& t0, float& t1) const {
     for (int a = 0; a < 3; ++a) {
@@ -317,8 +319,25 @@ class TsdfVolume {
   Eigen::Vector3f origin_;
   float voxel_, trunc_;
   int n_[3] = {0, 0, 0};
-  F4 origin4_, voxel4_;  // the fourth lane idles (0 / 1, index 0 of 1)
-  I4 n4_;
+  // The grid's points as the samples find them: the fourth lane idles (0 / 1, index 0 of 1).
+  struct Lattice {
+    F4 origin, voxel;
+    I4 n;
+    std::size_t nx = 0, nxy = 0;
+    // The cell nearest x (std::lround of (x - origin) / voxel on each axis, the three at once:
+    // the same quotients as one by one, rounded as roundHalfAway does); -1 outside the grid.
+    std::size_t cellAt(const F4& x) const {
+      const F4 y = (x - origin) / voxel;
+      I4 ijk = __builtin_convertvector(y, I4);
+      const F4 fraction = y - __builtin_convertvector(ijk, F4);
+      ijk -= fraction >= F4{0.5f, 0.5f, 0.5f, 0.5f};  // a true lane is -1
+      ijk += fraction <= F4{-0.5f, -0.5f, -0.5f, -0.5f};
+      const U4 outside = U4(ijk) >= U4(n);  // a negative index is a large unsigned one
+      if (outside[0] | outside[1] | outside[2]) return std::size_t(-1);
+      return std::size_t(ijk[2]) * nxy + std::size_t(ijk[1]) * nx + std::size_t(ijk[0]);
+    }
+  };
+  Lattice lattice_;
   std::vector<std::int64_t> sum_um_;  // signed distances in micrometres, summed (64 bits: no count overflows)
   std::vector<std::uint32_t> count_;
   static constexpr char kFree = 1, kHidden = 2;
