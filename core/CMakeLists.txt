@@ -15,6 +15,7 @@ add_library(vantage_core SHARED
   src/mission/roles.cpp
   src/mission/step.cpp
   src/mission/world.cpp
+  src/nearest_points.cpp
   src/parameters.cpp
   src/plugin.cpp
   src/plugin_factory.cpp

@@ -52,7 +52,8 @@ endfunction()
 vantage_test(test_core_unit LABEL unit SOURCES
   core/test_parameters.cpp core/test_camera.cpp core/test_target.cpp core/test_world_model.cpp
   core/test_occupancy_grid.cpp core/test_io.cpp core/test_scene.cpp core/test_view_ray_caster.cpp
-  core/test_process_memory.cpp)
+  core/test_process_memory.cpp core/test_nearest_points.cpp)
+target_link_libraries(test_core_unit PRIVATE nanoflann::nanoflann)  # the k-d tree NearestPoints is checked against
 vantage_test(test_config LABEL unit SOURCES core/test_config.cpp)
 vantage_test(test_registry LABEL unit SOURCES core/test_registry.cpp)
 vantage_test(test_thesis_plugins LABEL unit SOURCES

@@ -22,6 +22,7 @@
 
 #include "vantage/context.hpp"
 #include "vantage/io.hpp"
+#include "vantage/nearest_points.hpp"
 #include "vantage/parallel.hpp"
 #include "vantage/progress.hpp"
 #include "vantage/roles/modeler.hpp"
@@ -63,13 +64,12 @@ Cloud::Ptr crop(const Cloud::Ptr& in, const Box3d& box) {
 // overhead was half the modeller's time.
 class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
  public:
-  // `leaf`: the most points a leaf holds (nanoflann's leaf_max_size).
-  explicit NanoflannSearch(std::size_t leaf = 10) : pcl::search::KdTree<pcl::PointXYZ>(true), leaf_(leaf) {}
+  NanoflannSearch() : pcl::search::KdTree<pcl::PointXYZ>(true) {}
   void setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices = IndicesConstPtr()) override {
     if (indices) throw std::logic_error("NanoflannSearch: index subsets are not supported");
     input_ = cloud;
     adaptor_.cloud = cloud.get();
-    index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(leaf_));
+    index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     index_->buildIndex();
   }
   int nearestKSearch(const pcl::PointXYZ& p, int k, pcl::Indices& idx, std::vector<float>& d2) const override {
@@ -110,32 +110,29 @@ class NanoflannSearch : public pcl::search::KdTree<pcl::PointXYZ> {
   using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3, int>;
   Adaptor adaptor_;
   std::unique_ptr<Index> index_;
-  std::size_t leaf_;
 };
 
 // PCL's statistical outlier removal (statistical_outlier_removal.hpp, the same arithmetic: a
 // point's mean distance to its k nearest neighbours, dropped above the mean of those plus
-// `std_mul` standard deviations) on the nanoflann search and the threads. PCL's own builds a
-// FLANN tree, which opens an OpenMP region for each of the fused model's 125,000 queries (0.64 s
-// of the demo's model stage), and its filter does not let the search be replaced.
+// `std_mul` standard deviations) on the threads. PCL's own builds a FLANN tree, which opens an
+// OpenMP region for each of the fused model's 125,000 queries (0.64 s of the demo's model stage),
+// and its filter does not let the search be replaced. The neighbours come from a grid
+// (NearestPoints: the k-d tree's distances), built in a few passes over the points where a k-d
+// tree sorted the facade mission's 6.1 M on one thread (1.7-2.6 s; its fusion 9.2 -> 5.9 s).
 Cloud::Ptr removeOutliers(const Cloud::Ptr& in, int k, double std_mul, int threads) {
-  // Larger leaves than the registration's: the search is exact, so any leaves give the same
-  // distances, and for 17 neighbours 24 a leaf was faster (the facade mission's 6.1 M points
-  // 9.2 -> 8.4 s, alternated in one run). The registration keeps 10: its matches pick among
-  // equally near points by the tree's order.
-  NanoflannSearch tree(24);
-  tree.setInputCloud(in);
+  const std::size_t want = std::size_t(k) + 1;  // [0]: the point itself
+  const NearestPoints near(in->empty() ? nullptr : (*in)[0].data, in->size(), sizeof(pcl::PointXYZ) / sizeof(float),
+                           want);
   std::vector<float> mean_distance(in->size(), 0.f);
   std::vector<char> valid(in->size(), 0);
   parallelFor(in->size(), threads, [&](std::size_t begin, std::size_t end) {
-    pcl::Indices idx;
     std::vector<float> d2;
     for (std::size_t i = begin; i < end; ++i) {
       const pcl::PointXYZ& p = (*in)[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-      if (tree.nearestKSearch(p, k + 1, idx, d2) == 0) continue;
+      near.nearest(p.data, want, d2);  // none for a point that is not finite
+      if (d2.empty()) continue;
       double sum = 0.0;
-      for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(double(d2[j]));  // [0]: the point itself
+      for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(double(d2[j]));
       mean_distance[i] = float(sum / k);
       valid[i] = 1;
     }

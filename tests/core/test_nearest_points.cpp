@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nanoflann.hpp>
+#include <random>
+#include <vector>
+
+#include "vantage/nearest_points.hpp"
+
+namespace vantage {
+namespace {
+
+using Points = std::vector<Eigen::Vector3f>;
+
+NearestPoints gridOf(const Points& pts, std::size_t k_hint, double cell_m = 0) {
+  return NearestPoints(pts.empty() ? nullptr : pts[0].data(), pts.size(), 3, k_hint, cell_m);
+}
+
+std::vector<float> nearest(const NearestPoints& grid, const Eigen::Vector3f& q, std::size_t k) {
+  std::vector<float> d2;
+  grid.nearest(q.data(), k, d2);
+  return d2;
+}
+
+// Every point's squared distance, as nanoflann's L2 computes it, the k smallest ascending.
+std::vector<float> bruteForce(const Points& pts, const Eigen::Vector3f& q, std::size_t k) {
+  std::vector<float> all;
+  for (const auto& p : pts) {
+    float s = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+      const float diff = q[a] - p[a];
+      s += diff * diff;
+    }
+    if (s < std::numeric_limits<float>::max()) all.push_back(s);
+  }
+  std::sort(all.begin(), all.end());
+  all.resize(std::min(all.size(), k));
+  return all;
+}
+
+struct Adaptor {
+  const Points& pts;
+  std::size_t kdtree_get_point_count() const { return pts.size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][int(d)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3, std::size_t>;
+
+std::vector<float> kdTree(const Tree& tree, const Eigen::Vector3f& q, std::size_t k) {
+  std::vector<std::size_t> idx(k);
+  std::vector<float> d2(k);
+  d2.resize(tree.knnSearch(q.data(), k, idx.data(), d2.data()));
+  return d2;
+}
+
+TEST(NearestPoints, FindsTheNearestOfPointsOnALineByHand) {
+  // x = 0, 1, 2, 4, 8 on the x axis.
+  const Points line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {4, 0, 0}, {8, 0, 0}};
+  for (double cell : {0.0, 0.5, 1.0, 100.0}) {  // chosen, many rings, one a point, one for all
+    SCOPED_TRACE(cell);
+    const NearestPoints grid = gridOf(line, 3, cell);
+    EXPECT_EQ(grid.size(), 5u);
+    EXPECT_EQ(nearest(grid, {0, 0, 0}, 3), (std::vector<float>{0, 1, 4}));
+    EXPECT_EQ(nearest(grid, {5, 0, 0}, 2), (std::vector<float>{1, 9}));  // x = 4, then 2 or 8
+    EXPECT_EQ(nearest(grid, {8, 3, 4}, 1), (std::vector<float>{25}));
+    // Outside the points' box: 10 beyond the last along x, 2 off the axis.
+    EXPECT_EQ(nearest(grid, {18, 0, 2}, 2), (std::vector<float>{104, 200}));
+    EXPECT_EQ(nearest(grid, {-3, 0, 0}, 9), (std::vector<float>{9, 16, 25, 49, 121}));  // fewer than k
+  }
+}
+
+TEST(NearestPoints, LeavesOutWhatIsNotFiniteAsTheKdTreeDoes) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const Points pts = {{0, 0, 0}, {nan, 0, 0}, {1, 0, 0}, {0, inf, 0}, {3, 0, 0}};
+  const NearestPoints grid = gridOf(pts, 2);
+  EXPECT_EQ(grid.size(), 3u);
+  EXPECT_EQ(nearest(grid, {0, 0, 0}, 4), (std::vector<float>{0, 1, 9}));
+  EXPECT_TRUE(nearest(grid, {nan, 0, 0}, 2).empty());
+  EXPECT_TRUE(nearest(grid, {0, 0, -inf}, 2).empty());
+  EXPECT_TRUE(nearest(grid, {0, 0, 0}, 0).empty());
+  EXPECT_TRUE(nearest(gridOf({}, 2), {0, 0, 0}, 2).empty());
+  EXPECT_EQ(gridOf({{nan, nan, nan}}, 2).size(), 0u);
+}
+
+TEST(NearestPoints, GivesTheKdTreesDistancesOnANoisySurfaceWithOutliers) {
+  // A sphere's surface, 5 mm noise, some stray points far out, and queries in and around it.
+  std::mt19937 rng(7);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  Points pts;
+  for (int i = 0; i < 6000; ++i) {
+    Eigen::Vector3f d(g(rng), g(rng), g(rng));
+    pts.push_back(Eigen::Vector3f(0.3f, -1.2f, 2.0f) + d.normalized() * (0.5f + 0.005f * g(rng)));
+  }
+  for (int i = 0; i < 30; ++i) pts.emplace_back(3 * g(rng), 3 * g(rng), 3 * g(rng));
+  pts.push_back(pts[10]);  // a duplicate: two points at distance 0
+  Points queries(pts.begin(), pts.begin() + 500);
+  for (int i = 0; i < 200; ++i) queries.emplace_back(5 * g(rng), 5 * g(rng), 5 * g(rng));
+  const Adaptor adaptor{pts};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  for (double cell : {0.0, 0.002, 0.05, 10.0}) {
+    SCOPED_TRACE(cell);
+    const NearestPoints grid = gridOf(pts, 17, cell);
+    EXPECT_EQ(grid.size(), pts.size());
+    for (std::size_t k : {std::size_t(1), std::size_t(17)})
+      for (const auto& q : queries) {
+        const std::vector<float> found = nearest(grid, q, k);
+        ASSERT_EQ(found, bruteForce(pts, q, k));
+        ASSERT_EQ(found, kdTree(tree, q, k));
+      }
+  }
+}
+
+TEST(NearestPoints, SizesItsCellsForTheNeighboursOfASurfacesPoint) {
+  // A 1 m square sampled every 1 cm (10,201 points): half of 16 neighbours a cell wants a cell
+  // about sqrt(8) cm wide; the volume's guess (1 m / 21.7) would hold about 21 points.
+  Points square;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= 100; ++j) square.emplace_back(0.01f * float(i), 0.01f * float(j), 0.0f);
+  const double cell = gridOf(square, 16).cell();
+  EXPECT_GT(cell, 0.02);
+  EXPECT_LT(cell, 0.045);
+  EXPECT_DOUBLE_EQ(gridOf(square, 16, 0.1).cell(), 0.1);
+}
+
+}  // namespace
+}  // namespace vantage
