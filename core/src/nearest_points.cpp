@@ -37,7 +37,7 @@ NearestPoints::NearestPoints(const float* xyz, std::size_t n, std::size_t stride
     for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo_[a]) / h) + 1;
     return c;
   };
-  // Within the cells' budget: the width the budget allows at least.
+  // Widened by quarters until the cells fit their budget.
   const auto fit = [&](double h) {
     for (int tries = 0; tries < 64 && !(cells(h) <= max_cells); ++tries) h *= 1.25;
     return h;

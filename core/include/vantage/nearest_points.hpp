@@ -27,6 +27,8 @@ class NearestPoints {
 
   /// The squared distances from `q` (x, y, z) to its k nearest points, ascending, into `d2`:
   /// fewer where fewer points lie at a finite distance, none for a query that is not finite.
+  /// Made for queries among the points (a cloud's own): one far from all of them scans ring
+  /// after ring of cells, where a k-d tree would prune.
   void nearest(const float* q, std::size_t k, std::vector<float>& d2) const;
 
   /// The cells' width (m).
