@@ -221,13 +221,14 @@ class TsdfVolume {
  public:
   TsdfVolume(const Box3d& box, double voxel_m, double truncation_m)
       : origin_(box.min().cast<float>()), voxel_(float(voxel_m)), trunc_(float(truncation_m)) {
-    for (int a = 0; a < 3; ++a) n_[a] = std::max(2, int(std::ceil(box.sizes()[a] / voxel_m)) + 1);
+    int points[3];
+    for (int a = 0; a < 3; ++a) points[a] = std::max(2, int(std::ceil(box.sizes()[a] / voxel_m)) + 1);
     lattice_.origin = F4{origin_.x(), origin_.y(), origin_.z(), 0.0f};
     lattice_.voxel = F4{voxel_, voxel_, voxel_, 1.0f};
-    lattice_.n = I4{n_[0], n_[1], n_[2], 1};
-    lattice_.nx = std::size_t(n_[0]);
-    lattice_.nxy = std::size_t(n_[0]) * std::size_t(n_[1]);
-    const std::size_t cells = std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]);
+    lattice_.n = I4{points[0], points[1], points[2], 1};
+    lattice_.nx = std::size_t(points[0]);
+    lattice_.nxy = std::size_t(points[0]) * std::size_t(points[1]);
+    const std::size_t cells = lattice_.nxy * std::size_t(points[2]);
     sum_um_.assign(cells, 0);
     count_.assign(cells, 0);
     free_.assign(cells, 0);
@@ -284,8 +285,8 @@ class TsdfVolume {
 
   // The field at grid point (i, j, k): positive outside the object.
   float value(int i, int j, int k) const {
-    if (i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]) return trunc_;
-    const std::size_t c = index(i, j, k);
+    if (i < 0 || j < 0 || k < 0 || i >= n(0) || j >= n(1) || k >= n(2)) return trunc_;
+    const std::size_t c = lattice_.index(i, j, k);
     if (count_[c] > 0) return float(double(sum_um_[c]) * 1e-6 / double(count_[c]));
     return free_[c] == kHidden ? -trunc_ : trunc_;
   }
@@ -294,13 +295,11 @@ class TsdfVolume {
   std::size_t cells() const { return count_.size(); }
 
  private:
-  std::size_t index(int i, int j, int k) const {
-    return (std::size_t(k) * std::size_t(n_[1]) + std::size_t(j)) * std::size_t(n_[0]) + std::size_t(i);
-  }
+  int n(int axis) const { return lattice_.n[axis]; }  // grid points along an axis
   // Clips [t0, t1] of the ray to the grid's box (slab test); false when it misses.
   bool clip(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float& t0, float& t1) const {
     for (int a = 0; a < 3; ++a) {
-      const float lo = origin_[a] - 0.5f * voxel_, hi = origin_[a] + (float(n_[a]) - 0.5f) * voxel_;
+      const float lo = origin_[a] - 0.5f * voxel_, hi = origin_[a] + (float(n(a)) - 0.5f) * voxel_;
       if (std::abs(dir[a]) < 1e-12f) {
         if (o[a] < lo || o[a] > hi) return false;
         continue;
@@ -315,7 +314,6 @@ class TsdfVolume {
 
   Eigen::Vector3f origin_;
   float voxel_, trunc_;
-  int n_[3] = {0, 0, 0};
   // The grid's points as the samples find them: the fourth lane idles (0 / 1, index 0 of 1).
   struct Lattice {
     F4 origin, voxel;
@@ -331,8 +329,10 @@ class TsdfVolume {
       ijk += fraction <= F4{-0.5f, -0.5f, -0.5f, -0.5f};
       const U4 outside = U4(ijk) >= U4(n);  // a negative index is a large unsigned one
       if (outside[0] | outside[1] | outside[2]) return std::size_t(-1);
-      return std::size_t(ijk[2]) * nxy + std::size_t(ijk[1]) * nx + std::size_t(ijk[0]);
+      return index(ijk[0], ijk[1], ijk[2]);
     }
+    // Grid point (i, j, k)'s cell, for i, j, k inside the grid.
+    std::size_t index(int i, int j, int k) const { return std::size_t(k) * nxy + std::size_t(j) * nx + std::size_t(i); }
   };
   Lattice lattice_;
   std::vector<std::int64_t> sum_um_;  // signed distances in micrometres, summed (64 bits: no count overflows)
@@ -353,12 +353,12 @@ sim::Mesh TsdfVolume::extract() const {
   sim::Mesh mesh;
   std::unordered_map<std::uint64_t, int> vertex_of_edge;
   const auto gridKey = [&](int i, int j, int k) {
-    return (std::uint64_t(k + 1) * std::uint64_t(n_[1] + 2) + std::uint64_t(j + 1)) * std::uint64_t(n_[0] + 2) +
+    return (std::uint64_t(k + 1) * std::uint64_t(n(1) + 2) + std::uint64_t(j + 1)) * std::uint64_t(n(0) + 2) +
            std::uint64_t(i + 1);
   };
-  for (int k = -1; k < n_[2]; ++k)
-    for (int j = -1; j < n_[1]; ++j)
-      for (int i = -1; i < n_[0]; ++i) {
+  for (int k = -1; k < n(2); ++k)
+    for (int j = -1; j < n(1); ++j)
+      for (int i = -1; i < n(0); ++i) {
         float f[8];
         int cube = 0;
         for (int c = 0; c < 8; ++c) {
