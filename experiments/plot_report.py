@@ -14,7 +14,8 @@ out = sys.argv[1]
 rows = defaultdict(list)
 with open(f"{out}/curves.csv") as f:
     for r in csv.DictReader(f):
-        rows[r["group"]].append({k: float(v) for k, v in r.items() if k != "group"})
+        # An empty recall: none measured or recorded (a gap in the line, not a recall of 0).
+        rows[r["group"]].append({k: float(v) if v else float("nan") for k, v in r.items() if k != "group"})
 legend = json.load(open(f"{out}/groups.json"))
 
 

@@ -24,8 +24,9 @@ namespace {
 
 struct RunRow {
   std::string id, group;
-  std::map<std::string, double> metrics;     // NaN where not measured (no ground truth)
-  std::vector<std::array<double, 4>> curve;  // per view: unknown_after, recall_5mm, cumulative path, views
+  std::map<std::string, double> metrics;                 // NaN where not measured (no ground truth) or not recorded
+  const std::vector<std::string>* unrecorded = nullptr;  // report columns its database lacks
+  std::vector<std::array<double, 4>> curve;              // per view: unknown_after, recall_5mm, cumulative path, views
 };
 
 // The metrics of the report: the output table's report fields (by column), then recall_5mm_auc.
@@ -68,7 +69,23 @@ std::string fmt(double v) {
   return b;
 }
 
-void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, std::vector<std::string>& axes) {
+// The columns of `table` (none where there is no such table).
+std::vector<std::string> columnsOf(sqlite3* db, const std::string& table) {
+  std::vector<std::string> have;
+  sqlite3_stmt* st = nullptr;
+  const std::string sql = "SELECT name FROM pragma_table_info('" + table + "')";
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) == SQLITE_OK)
+    while (sqlite3_step(st) == SQLITE_ROW) have.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+  sqlite3_finalize(st);
+  return have;
+}
+
+// Reads one database's successful runs into `runs`. A report metric its runs table lacks (a
+// database written before the metric existed) reads as not recorded, listed in `unrecorded`, so
+// adding a metric leaves every earlier sweep reportable; a table or column every version has
+// that is missing means it is no sweep database, and it is refused.
+void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, std::vector<std::string>& axes,
+                  std::vector<std::string>& unrecorded) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
     throw IoError("cannot open database '" + path + "'");
@@ -79,45 +96,57 @@ void readDatabase(const std::string& path, std::map<std::string, RunRow>& runs, 
     for (const auto& a : nlohmann::json::parse(reinterpret_cast<const char*>(sqlite3_column_text(st, 0))))
       if (std::find(axes.begin(), axes.end(), a.get<std::string>()) == axes.end()) axes.push_back(a.get<std::string>());
   sqlite3_finalize(st);
-  const std::vector<std::string> cols = reportColumns();
-  std::string sql = "SELECT run_id, params";
-  for (const auto& c : cols) sql += ", \"" + c + "\"";
-  sql += " FROM runs WHERE status = 'success'";
-  // A database written by another version lacks this version's columns: say so, not "no runs".
-  const auto refuse = [&] {
-    throw IoError("'" + path + "' is not a sweep database of this Vantage version: " + sqlite3_errmsg(db) +
-                  " (its columns are listed by `vantage describe summary|iterations`; rerun the sweep with "
-                  "--rerun-changed into it, or into a new --out)");
+  const auto refuse = [&](const std::string& why) {
+    const std::string error = sqlite3_errmsg(db);
+    sqlite3_close(db);
+    throw IoError("'" + path + "' is not a sweep database: " + why +
+                  " (a sweep's results.sqlite or shards/*.sqlite; its columns are listed by `vantage describe "
+                  "summary|iterations`)" +
+                  (error == "not an error" ? std::string() : "; SQLite says: " + error));
   };
   // SQLite reads a double-quoted name that is no column as a string literal: a missing column
   // would report zeros. The columns are checked first.
-  std::vector<std::string> have;
-  if (sqlite3_prepare_v2(db, "SELECT name FROM pragma_table_info('runs')", -1, &st, nullptr) != SQLITE_OK) refuse();
-  while (sqlite3_step(st) == SQLITE_ROW) have.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
-  sqlite3_finalize(st);
-  std::string missing;
-  for (const auto& c : cols)
-    if (std::find(have.begin(), have.end(), c) == have.end()) missing += (missing.empty() ? "" : ", ") + c;
-  if (!missing.empty())
-    throw IoError("'" + path + "' is not a sweep database of this Vantage version: its runs table lacks " + missing +
-                  " (written by another version: rerun the sweep with --rerun-changed, or into a new --out)");
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) refuse();
+  const auto lacking = [&](const std::string& table, const std::vector<std::string>& need) {
+    const std::vector<std::string> have = columnsOf(db, table);
+    if (have.empty()) return std::string("no ") + table + " table";
+    std::string missing;
+    for (const auto& c : need)
+      if (std::find(have.begin(), have.end(), c) == have.end()) missing += (missing.empty() ? "" : ", ") + c;
+    return missing.empty() ? missing : "its " + table + " table lacks " + missing;
+  };
+  for (const auto& [table, need] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"runs", {"run_id", "params", "status"}},
+           {"iterations", {"run_id", "iteration", "unknown_after", "path_length_m"}}})
+    if (const std::string missing = lacking(table, need); !missing.empty()) refuse(missing);
+  const std::vector<std::string> cols = reportColumns(), have = columnsOf(db, "runs");
+  unrecorded.clear();
+  std::string sql = "SELECT run_id, params";
+  for (const auto& c : cols) {
+    const bool recorded = std::find(have.begin(), have.end(), c) != have.end();
+    if (!recorded) unrecorded.push_back(c);
+    sql += recorded ? ", \"" + c + "\"" : ", NULL";
+  }
+  sql += " FROM runs WHERE status = 'success'";
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) refuse("its runs cannot be read");
   while (sqlite3_step(st) == SQLITE_ROW) {
     RunRow r;
     r.id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     r.group = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+    r.unrecorded = &unrecorded;
     for (std::size_t c = 0; c < cols.size(); ++c)
       r.metrics[cols[c]] =
           sqlite3_column_type(st, int(c) + 2) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(st, int(c) + 2);
     runs[r.id] = r;  // a run recorded in two files (a rerun shard) counts once
   }
   sqlite3_finalize(st);
-  if (sqlite3_prepare_v2(
-          db,
-          "SELECT i.run_id, i.unknown_after, i.recall_5mm, i.path_length_m FROM iterations i JOIN runs r "
-          "ON r.run_id = i.run_id WHERE r.status = 'success' ORDER BY i.run_id, i.iteration",
-          -1, &st, nullptr) != SQLITE_OK)
-    refuse();
+  const std::vector<std::string> steps = columnsOf(db, "iterations");
+  const bool has_recall = std::find(steps.begin(), steps.end(), "recall_5mm") != steps.end();
+  if (!has_recall) unrecorded.push_back("recall_5mm_auc");
+  const std::string curve_sql = std::string("SELECT i.run_id, i.unknown_after, ") +
+                                (has_recall ? "i.recall_5mm" : "NULL") +
+                                ", i.path_length_m FROM iterations i JOIN runs r ON r.run_id = i.run_id WHERE "
+                                "r.status = 'success' ORDER BY i.run_id, i.iteration";
+  if (sqlite3_prepare_v2(db, curve_sql.c_str(), -1, &st, nullptr) != SQLITE_OK) refuse("its iterations cannot be read");
   std::map<std::string, double> travelled;
   std::map<std::string, std::vector<std::array<double, 4>>> curves;
   while (sqlite3_step(st) == SQLITE_ROW) {
@@ -189,7 +218,19 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
   if (files.empty()) throw IoError("'" + dir + "' holds no sweep database (results.sqlite or shards/*.sqlite)");
   std::map<std::string, RunRow> runs;
   std::vector<std::string> axes;
-  for (const auto& f : files) readDatabase(f, runs, axes);
+  std::vector<std::vector<std::string>> unrecorded(files.size());  // each file's; its runs point here
+  std::string unrecorded_note;                                     // for summary.md
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    readDatabase(files[k], runs, axes, unrecorded[k]);
+    if (unrecorded[k].empty()) continue;
+    std::string list;
+    for (const auto& c : unrecorded[k]) list += (list.empty() ? "" : ", ") + c;
+    spdlog::warn(
+        "report: '{}' was written by an earlier Vantage version and records no {}: those cells read "
+        "'not recorded' (rerun the sweep with --rerun-changed to fill them)",
+        files[k], list);
+    unrecorded_note += "- `" + fs::path(files[k]).lexically_relative(dir).string() + "` records no " + list + "\n";
+  }
   if (runs.empty()) throw IoError("'" + dir + "': no successful run recorded yet");
 
   // Groups: the swept values without the seed.
@@ -247,10 +288,14 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
         }
       }
       const Stat s = stat(v);
+      const bool recorded = std::any_of(members.begin(), members.end(), [&](const RunRow* r) {
+        return std::find(r->unrecorded->begin(), r->unrecorded->end(), m) == r->unrecorded->end();
+      });
       // One cell text for summary.md and report.html.
       const std::string cell =
-          s.n == 0 ? "n/a"  // not measured (no ground truth)
-                   : fmt(s.mean) + " ± " + fmt(s.sd) + " [" + fmt(s.mean - s.ci) + ", " + fmt(s.mean + s.ci) + "]";
+          !recorded  ? "not recorded"  // by the databases of this group's runs (an earlier version)
+          : s.n == 0 ? "n/a"           // not measured (no ground truth)
+                     : fmt(s.mean) + " ± " + fmt(s.sd) + " [" + fmt(s.mean - s.ci) + ", " + fmt(s.mean + s.ci) + "]";
       md << cell << " | ";
       pg["cells"].push_back(cell);
       if (s.n == 0) {
@@ -272,8 +317,12 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
           if (!std::isnan(r->curve[k][1])) cov.push_back(r->curve[k][1]);
         }
       const Stat su = stat(unk), sc = stat(cov), sp = stat(path);
-      curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',' << sc.mean << ',' << sc.sd << ','
-             << sp.mean << ',' << su.n << '\n';
+      curves << label << ',' << k + 1 << ',' << su.mean << ',' << su.sd << ',';
+      if (sc.n)
+        curves << sc.mean << ',' << sc.sd;
+      else
+        curves << ',';  // empty: no recall measured or recorded is not a recall of 0
+      curves << ',' << sp.mean << ',' << su.n << '\n';
       pg["curve"].push_back({{"view", k + 1},
                              {"unknown", {su.mean, su.sd}},
                              {"recall_5mm", sc.n ? nlohmann::json{sc.mean, sc.sd} : nlohmann::json()},
@@ -293,7 +342,13 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
          "and recall at 5 mm (views_fscore_5mm, views_recall_5mm); lenient_coverage (any cloud within a voxel) "
          "saturates. recall_5mm_auc: the mean recall at 5 mm over the views flown (the area under "
          "recall-vs-views, normalised).\n\n"
-      << table << "\nGroups (for the plots): ";
+      << table
+      << (unrecorded_note.empty()
+              ? std::string()
+              : "\nWritten by an earlier Vantage version, before these metrics existed (their cells read \"not "
+                "recorded\"):\n" +
+                    unrecorded_note)
+      << "\nGroups (for the plots): ";
     int k = 0;
     for (const auto& [key, m] : groups) o << (k ? ", " : "") << "g" << k << " = " << key, ++k;
     o << "\n";

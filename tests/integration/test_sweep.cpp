@@ -14,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "test_support.hpp"
@@ -345,23 +346,106 @@ TEST(Sweep, SlurmClusterRunsTheJobArray) {
   EXPECT_NE(out.find("| gaussian | 2 |"), std::string::npos) << out;
 }
 
-// SQLite reads a double-quoted name that is no column as a string: a database of another version
-// would have reported zeros. It is refused, naming what it lacks.
-TEST(Report, ADatabaseOfAnotherVersionIsRefusedNotReadAsZeros) {
-  const std::string dir = test::tempDir("report_old");
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open((dir + "/results.sqlite").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "CREATE TABLE sweep(key TEXT, value TEXT); CREATE TABLE runs(run_id TEXT, params TEXT, "
-                         "status TEXT, unknown_cells_final INTEGER); INSERT INTO runs VALUES('a', '{}', 'success', 7)",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+// A file that is no sweep database is refused, naming what it lacks, and nothing is written
+// (SQLite reads a double-quoted name that is no column as a string: it would have reported zeros).
+TEST(Report, AFileThatIsNoSweepDatabaseIsRefusedNotReadAsZeros) {
+  for (const auto& [tables, lacks] : std::vector<std::pair<std::string, std::string>>{
+           {"CREATE TABLE runs(run_id TEXT, params TEXT, unknown_cells_final INTEGER); CREATE TABLE "
+            "iterations(run_id TEXT, iteration INTEGER, unknown_after INTEGER, path_length_m REAL)",
+            "its runs table lacks status"},
+           {"CREATE TABLE runs(run_id TEXT, params TEXT, status TEXT, unknown_cells_final INTEGER)",
+            "no iterations table"}}) {
+    const std::string dir = test::tempDir("report_none");
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir + "/results.sqlite").c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, tables.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+    std::string out;
+    EXPECT_EQ(cli("report " + dir + " --no-plots", &out), 2) << out;
+    EXPECT_NE(out.find("is not a sweep database: " + lacks), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(dir + "/report")) << out;
+  }
+}
+
+// A database written before some report metrics existed stays reportable: those cells read "not
+// recorded" (never a 0 or the "n/a" of a run without ground truth), the report says which and
+// where, and every other cell is the full database's.
+TEST(Report, ADatabaseOfAnEarlierVersionIsReportedWithItsMissingMetricsNotRecorded) {
+  const std::string full = test::tempDir("report_full"), old = test::tempDir("report_earlier");
   std::string out;
-  EXPECT_EQ(cli("report " + dir + " --no-plots", &out), 2) << out;
-  EXPECT_NE(out.find("not a sweep database of this Vantage version"), std::string::npos) << out;
-  EXPECT_NE(out.find("views_fscore_5mm"), std::string::npos) << out;
-  EXPECT_FALSE(fs::exists(dir + "/report/summary.md"));
+  ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + full + " --jobs 2 --quiet", &out), 0) << out;
+  fs::copy_file(full + "/results.sqlite", old + "/results.sqlite");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((old + "/results.sqlite").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "ALTER TABLE runs DROP COLUMN views_fscore_5mm; ALTER TABLE runs DROP COLUMN "
+                         "model_chamfer_m; ALTER TABLE iterations DROP COLUMN recall_5mm",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  ASSERT_EQ(cli("report " + full + " --no-plots", &out), 0) << out;
+  ASSERT_EQ(cli("report " + old + " --no-plots", &out), 0) << out;
+  EXPECT_NE(out.find("records no views_fscore_5mm, model_chamfer_m, recall_5mm_auc"), std::string::npos) << out;
+  // The table's rows, cell by cell.
+  const auto table = [](const std::string& dir) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream md(test::readFile(dir + "/report/summary.md"));
+    for (std::string line; std::getline(md, line);) {
+      if (line.rfind("| ", 0) != 0) continue;
+      std::vector<std::string> cells;
+      for (std::size_t at = 2, bar; (bar = line.find(" | ", at)) != std::string::npos; at = bar + 3)
+        cells.push_back(line.substr(at, bar - at));
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  const auto want = table(full), got = table(old);
+  ASSERT_EQ(got.size(), 3u) << "the header and the two scorers' rows";
+  ASSERT_EQ(want.size(), got.size());
+  std::size_t unrecorded = 0;
+  for (std::size_t c = 0; c < want[0].size(); ++c) {
+    const std::string& name = want[0][c];
+    const bool dropped = name.rfind("views_fscore_5mm ", 0) == 0 || name.rfind("model_chamfer_m ", 0) == 0 ||
+                         name.rfind("recall_5mm_auc ", 0) == 0;
+    for (std::size_t r = 1; r < want.size(); ++r) {
+      ASSERT_EQ(got[r].size(), want[r].size());
+      if (dropped) {
+        EXPECT_EQ(got[r][c], "not recorded") << name;
+        EXPECT_NE(want[r][c].find(" ± "), std::string::npos) << name << ": the full database has it";
+        ++unrecorded;
+      } else {
+        EXPECT_EQ(got[r][c], want[r][c]) << name;
+      }
+    }
+  }
+  EXPECT_EQ(unrecorded, 6u);
+  EXPECT_NE(test::readFile(old + "/report/summary.md")
+                .find("`results.sqlite` records no views_fscore_5mm, model_chamfer_m, recall_5mm_auc"),
+            std::string::npos);
+  // The curves: no recall where none was recorded (empty, not 0), the rest the full database's.
+  std::istringstream a(test::readFile(full + "/report/curves.csv")), b(test::readFile(old + "/report/curves.csv"));
+  std::string la, lb;
+  std::getline(a, la), std::getline(b, lb);
+  ASSERT_EQ(la, "group,view,unknown_mean,unknown_sd,recall_5mm_mean,recall_5mm_sd,path_mean,runs");
+  ASSERT_EQ(la, lb);
+  std::size_t lines = 0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    const auto fields = [](const std::string& l) {
+      std::vector<std::string> f;
+      std::istringstream in(l);
+      for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+      if (!l.empty() && l.back() == ',') f.emplace_back();
+      return f;
+    };
+    const auto fa = fields(la), fb = fields(lb);
+    ASSERT_EQ(fa.size(), 8u) << la;
+    ASSERT_EQ(fb.size(), 8u) << lb;
+    for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(fb[k], k == 4 || k == 5 ? "" : fa[k]) << lb;
+    EXPECT_GT(std::stod(fa[4]), 0.0) << la;
+    ++lines;
+  }
+  EXPECT_EQ(lines, 2u) << "one view of two groups";
 }
 
 // A modeller ablation flies once per seed: the two runs of a seed share one child and one

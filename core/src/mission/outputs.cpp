@@ -128,9 +128,7 @@ const std::vector<OutputField<MissionSummary>>& summaryFields() {
        "mean distance of the clouds' points from their true place at the estimated poses (a rotation error "
        "moves a point in proportion to its range)",
        true, false, [](const S& s) { return opt(s.prior_point_error_m); }},
-      // Not a report metric: `vantage report` refuses a database that lacks one of those, and
-      // would then refuse every sweep recorded before this field.
-      {"pose_error.refined_points_m", FieldType::Real, "the same at the registered poses", true, false,
+      {"pose_error.refined_points_m", FieldType::Real, "the same at the registered poses", true, true,
        [](const S& s) { return opt(s.refined_point_error_m); }},
       {"wall_time_s.total", FieldType::Real, "wall time of the mission", false, true,
        [](const S& s) { return FieldValue(s.wall_time_s); }},
