@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <nanoflann.hpp>
-#include <optional>
 #include <random>
 
+#include "vantage/nearest_points.hpp"
 #include "vantage/parallel.hpp"
 #include "vantage/sim/scene.hpp"
 
@@ -45,116 +45,6 @@ std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries
   return out;
 }
 
-// Cells a little over `radius` wide spanning `samples`, with one to spare on each side: a point
-// within the radius of a sample lies in the sample's cell or one of the 26 around it, which all
-// exist. Cell (x, y, z) is index (z * n[1] + y) * n[0] + x, so a row's x - 1 .. x + 1 are
-// consecutive. `samples` is not empty and `radius` > 0.
-struct SampleGrid {
-  SampleGrid(const std::vector<Eigen::Vector3f>& samples, double radius) : lo(samples[0]), cell(radius * 1.01) {
-    Eigen::Vector3f hi = samples[0];
-    for (const auto& p : samples) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    double extent[3];
-    for (int a = 0; a < 3; ++a) extent[a] = std::floor((double(hi[a]) - lo[a]) / cell) + 3;
-    cells = extent[0] * extent[1] * extent[2];
-    if (cells <= kMaxCells)  // else (or not a number) the callers use no grid
-      for (int a = 0; a < 3; ++a) n[a] = std::size_t(extent[a]);
-  }
-  // False outside the grid (and for a coordinate that is not a number).
-  bool index(const Eigen::Vector3f& p, std::size_t& out) const {
-    std::size_t c[3];
-    for (int a = 0; a < 3; ++a) {
-      const double f = std::floor((double(p[a]) - lo[a]) / cell) + 1;
-      if (!(f >= 0 && f < double(n[a]))) return false;
-      c[a] = std::size_t(f);
-    }
-    out = (c[2] * n[1] + c[1]) * n[0] + c[0];
-    return true;
-  }
-  // The index of cell (x + dx, y + dy, z + dz) for the cell index k of (x, y, z).
-  std::size_t neighbour(std::size_t k, long dx, long dy, long dz) const {
-    return std::size_t(long(k) + (dz * long(n[1]) + dy) * long(n[0]) + dx);
-  }
-  static constexpr double kMaxCells = 64e6;  // the most any caller allocates for
-  Eigen::Vector3f lo;
-  double cell;
-  double cells = 0;  // n[0] * n[1] * n[2] (not a number where a sample is not)
-  std::size_t n[3] = {0, 0, 0};
-};
-
-// The points of `pts` that can lie within `radius` of a point of `near`: those in a cell next to
-// one holding a point of `near`. A sample's nearest point within the radius is always kept, so
-// what is covered does not change, while the k-d tree is built over the few points near the
-// samples not yet covered rather than over every point of every help cloud.
-std::vector<Eigen::Vector3f> pointsNear(const std::vector<Eigen::Vector3f>& near,
-                                        const std::vector<Eigen::Vector3f>& pts, double radius) {
-  if (near.empty()) return {};
-  if (pts.empty() || !(radius > 0)) return pts;
-  const SampleGrid grid(near, radius);
-  if (!(grid.cells <= SampleGrid::kMaxCells)) return pts;  // samples too spread for a grid
-  std::vector<char> mark(std::size_t(grid.cells), 0);
-  for (const auto& p : near) {
-    std::size_t k = 0;
-    if (!grid.index(p, k)) continue;  // only a sample that is not a number
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) mark[grid.neighbour(k, dx, dy, dz)] = 1;
-  }
-  std::vector<Eigen::Vector3f> kept;
-  for (const auto& p : pts) {
-    std::size_t k = 0;
-    if (grid.index(p, k) && mark[k]) kept.push_back(p);
-  }
-  return kept;
-}
-
-// Which of `samples` have a point of `pts` within `radius`, as the nearest-point search says it
-// (nanoflann's float squared distance, sample minus point; covered when its root <= radius): the
-// points bucketed on the samples' grid, each sample scanning its 27 cells, nearest or not (any
-// within reach answers). Building a k-d tree over every point near the target for each batch was
-// most of the evaluation's time. Empty where the samples spread over too many cells for its
-// offsets (pointsNear() and a tree then).
-std::optional<std::vector<char>> withinByGrid(const std::vector<Eigen::Vector3f>& samples,
-                                              const std::vector<Eigen::Vector3f>& pts, double radius, int threads) {
-  if (samples.empty() || !(radius > 0)) return std::nullopt;
-  const SampleGrid grid(samples, radius);
-  if (!(grid.cells <= 16e6)) return std::nullopt;  // 64 MB of offsets
-  // The points in cell order (a counting sort): cell k holds bucket[first[k], first[k + 1]).
-  std::vector<std::uint32_t> first(std::size_t(grid.cells) + 1, 0);
-  std::vector<std::size_t> cell_of(pts.size(), SIZE_MAX);
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (grid.index(pts[i], cell_of[i])) ++first[cell_of[i] + 1];
-  for (std::size_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
-  std::vector<Eigen::Vector3f> bucket(first.back());
-  {
-    std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      if (cell_of[i] != SIZE_MAX) bucket[next[cell_of[i]]++] = pts[i];
-  }
-  std::vector<char> within(samples.size(), 0);
-  parallelFor(samples.size(), threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const Eigen::Vector3f& q = samples[i];
-      std::size_t k = 0;
-      if (!grid.index(q, k)) continue;  // only a sample that is not a number
-      for (long dz = -1; dz <= 1 && !within[i]; ++dz)
-        for (long dy = -1; dy <= 1 && !within[i]; ++dy) {
-          const std::size_t row = grid.neighbour(k, 0, dy, dz);  // its x - 1 .. x + 1 are consecutive
-          for (std::uint32_t j = first[row - 1]; j < first[row + 2]; ++j) {
-            float d2 = 0;
-            for (int a = 0; a < 3; ++a) {
-              const float diff = q[a] - bucket[j][a];
-              d2 += diff * diff;
-            }
-            if (std::sqrt(double(d2)) <= radius) {
-              within[i] = 1;
-              break;
-            }
-          }
-        }
-    }
-  });
-  return within;
-}
 }  // namespace
 
 bool isClosedSurface(const sim::Mesh& mesh) {
@@ -213,17 +103,15 @@ double surfaceCoverage(const std::vector<Eigen::Vector3f>& gt, const std::vector
 std::size_t markCovered(const std::vector<Eigen::Vector3f>& gt, const std::vector<Eigen::Vector3f>& pts, double radius,
                         std::vector<char>& covered, int threads) {
   covered.resize(gt.size(), 0);
-  std::vector<Eigen::Vector3f> open;
-  std::vector<std::size_t> open_index;
-  for (std::size_t i = 0; i < gt.size(); ++i)
-    if (!covered[i]) open.push_back(gt[i]), open_index.push_back(i);
-  if (const auto within = withinByGrid(open, pts, radius, threads)) {
-    for (std::size_t k = 0; k < open.size(); ++k)
-      if ((*within)[k]) covered[open_index[k]] = 1;
-  } else {
-    const auto d = nearestDistances(open, pointsNear(open, pts, radius), threads);
-    for (std::size_t k = 0; k < d.size(); ++k)
-      if (d[k] <= radius) covered[open_index[k]] = 1;
+  if (!pts.empty()) {
+    // A grid of cells about the radius wide over the points: a sample scans the few cells its
+    // radius reaches, whether a point lies there or not, where a k-d tree over every point near
+    // the target (built on one thread) was most of the evaluation's time on a large scene.
+    const NearestPoints near(pts[0].data(), pts.size(), 3, 1, radius > 0 ? radius * 1.01 : 0.0);
+    parallelFor(gt.size(), threads, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        if (!covered[i] && near.within(gt[i].data(), radius)) covered[i] = 1;
+    });
   }
   return std::size_t(std::count(covered.begin(), covered.end(), char(1)));
 }

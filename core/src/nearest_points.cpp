@@ -13,6 +13,18 @@ constexpr double kCellsPerPoint = 2.0;
 
 bool finite(const float* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
 
+// nanoflann's L2_Simple_Adaptor::evalMetric: query minus point, squared, added from zero in order.
+inline float squaredDistance(float qx, float qy, float qz, const float* p) {
+  float s = 0.0f;
+  const float dx = qx - p[0];
+  s += dx * dx;
+  const float dy = qy - p[1];
+  s += dy * dy;
+  const float dz = qz - p[2];
+  s += dz * dz;
+  return s;
+}
+
 }  // namespace
 
 NearestPoints::NearestPoints(const float* xyz, std::size_t n, std::size_t stride, std::size_t k_hint, double cell_m) {
@@ -115,13 +127,7 @@ void NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d
     const float* p = points + 3 * std::size_t(first[row + std::size_t(x0)]);
     const float* const end = points + 3 * std::size_t(first[row + std::size_t(x1) + 1]);
     for (; p != end; p += 3) {
-      float s = 0.0f;  // nanoflann's L2_Simple_Adaptor::evalMetric: query minus point, from zero
-      const float dx = qx - p[0];
-      s += dx * dx;
-      const float dy = qy - p[1];
-      s += dy * dy;
-      const float dz = qz - p[2];
-      s += dz * dz;
+      const float s = squaredDistance(qx, qy, qz, p);
       if (!(s < worst)) continue;
       std::size_t j = count < k ? count++ : k - 1;
       for (; j > 0 && best[j - 1] > s; --j) best[j] = best[j - 1];
@@ -156,6 +162,29 @@ void NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d
     if (count == k && bound > 0 && double(worst) <= bound * bound * (1 - 1e-5)) break;
   }
   d2.resize(count);
+}
+
+bool NearestPoints::within(const float* q, double radius) const {
+  if (points_.empty() || !finite(q) || !(radius >= 0)) return false;
+  // The cells of the cube within the radius of q, grown by a margin over the floats' rounding of
+  // the distances (relative) and of the coordinates (absolute, a few of their last places).
+  long c0[3], c1[3];
+  for (int a = 0; a < 3; ++a) {
+    const double reach = radius * (1 + 1e-4) + 1e-6 * (1 + std::abs(double(q[a])));
+    c0[a] = std::clamp(long(std::floor((double(q[a]) - reach - lo_[a]) / cell_)), 0L, n_[a] - 1);
+    c1[a] = std::clamp(long(std::floor((double(q[a]) + reach - lo_[a]) / cell_)), 0L, n_[a] - 1);
+  }
+  const float qx = q[0], qy = q[1], qz = q[2];
+  for (long z = c0[2]; z <= c1[2]; ++z)
+    for (long y = c0[1]; y <= c1[1]; ++y) {
+      const std::size_t row = std::size_t((z * n_[1] + y) * n_[0]);
+      const float* p = points_.data() + 3 * std::size_t(first_[row + std::size_t(c0[0])]);
+      const float* const end = points_.data() + 3 * std::size_t(first_[row + std::size_t(c1[0]) + 1]);
+      for (; p != end; p += 3) {
+        if (std::sqrt(double(squaredDistance(qx, qy, qz, p))) <= radius) return true;
+      }
+    }
+  return false;
 }
 
 }  // namespace vantage

@@ -59,6 +59,19 @@ std::vector<float> kdTree(const Tree& tree, const Eigen::Vector3f& q, std::size_
   return d2;
 }
 
+// 6,000 points of a sphere's surface (0.5 m about `centre`, 5 mm noise) and 30 strays scattered
+// 3 m about (strays_x, 0, 0).
+Points noisySphere(std::mt19937& rng, const Eigen::Vector3f& centre, float strays_x) {
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  Points pts;
+  for (int i = 0; i < 6000; ++i) {
+    Eigen::Vector3f d(g(rng), g(rng), g(rng));
+    pts.push_back(centre + d.normalized() * (0.5f + 0.005f * g(rng)));
+  }
+  for (int i = 0; i < 30; ++i) pts.emplace_back(strays_x + 3 * g(rng), 3 * g(rng), 3 * g(rng));
+  return pts;
+}
+
 TEST(NearestPoints, FindsTheNearestOfPointsOnALineByHand) {
   // x = 0, 1, 2, 4, 8 on the x axis.
   const Points line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {4, 0, 0}, {8, 0, 0}};
@@ -92,12 +105,7 @@ TEST(NearestPoints, GivesTheKdTreesDistancesOnANoisySurfaceWithOutliers) {
   // A sphere's surface, 5 mm noise, some stray points far out, and queries in and around it.
   std::mt19937 rng(7);
   std::normal_distribution<float> g(0.0f, 1.0f);
-  Points pts;
-  for (int i = 0; i < 6000; ++i) {
-    Eigen::Vector3f d(g(rng), g(rng), g(rng));
-    pts.push_back(Eigen::Vector3f(0.3f, -1.2f, 2.0f) + d.normalized() * (0.5f + 0.005f * g(rng)));
-  }
-  for (int i = 0; i < 30; ++i) pts.emplace_back(3 * g(rng), 3 * g(rng), 3 * g(rng));
+  Points pts = noisySphere(rng, {0.3f, -1.2f, 2.0f}, 0.0f);
   pts.push_back(pts[10]);  // a duplicate: two points at distance 0
   Points queries(pts.begin(), pts.begin() + 500);
   for (int i = 0; i < 200; ++i) queries.emplace_back(5 * g(rng), 5 * g(rng), 5 * g(rng));
@@ -127,6 +135,66 @@ TEST(NearestPoints, SizesItsCellsForTheNeighboursOfASurfacesPoint) {
   EXPECT_GT(cell, 0.02);
   EXPECT_LT(cell, 0.045);
   EXPECT_DOUBLE_EQ(gridOf(square, 16, 0.1).cell(), 0.1);
+}
+
+TEST(NearestPoints, TellsWhetherAPointLiesWithinARadiusByHand) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Points line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {4, 0, 0}, {8, 0, 0}};
+  for (double cell : {0.0, 0.5, 1.0, 100.0}) {
+    SCOPED_TRACE(cell);
+    const NearestPoints grid = gridOf(line, 1, cell);
+    const auto within = [&](const Eigen::Vector3f& q, double r) { return grid.within(q.data(), r); };
+    EXPECT_TRUE(within({3, 0, 0}, 1.0));  // x = 2 and 4, both exactly 1 away
+    EXPECT_FALSE(within({3, 0, 0}, 0.999));
+    EXPECT_TRUE(within({6, 0, 0}, 2.0));
+    EXPECT_FALSE(within({6, 0, 0}, 1.999));
+    // x = 8 alone, exactly 1 away, in the cell that begins where the radius ends (cells 0.5, 1).
+    EXPECT_TRUE(within({7, 0, 0}, 1.0));
+    EXPECT_FALSE(within({7, 0, 0}, 0.999));
+    EXPECT_TRUE(within({8, 3, 4}, 5.0));  // 3-4-5 off the last point
+    EXPECT_FALSE(within({8, 3, 4}, 4.9999));
+    EXPECT_TRUE(within({11, 0, 4}, 5.0));  // outside the points' box
+    EXPECT_FALSE(within({-3, 0, 0}, 2.9));
+    EXPECT_TRUE(within({4, 0, 0}, 0.0));  // on a point
+    EXPECT_FALSE(within({4, 0, 0}, -1.0));
+    EXPECT_FALSE(within({nan, 0, 0}, 100.0));
+    EXPECT_FALSE(within({0, 0, 0}, nan));
+  }
+  const Eigen::Vector3f origin(0, 0, 0);
+  EXPECT_FALSE(gridOf({}, 1).within(origin.data(), 1e9));
+}
+
+TEST(NearestPoints, SaysWithinExactlyWhereTheNearestDistanceIs) {
+  // The noisy sphere and strays again; radii at the nearest point's distance of each query (as
+  // the evaluation compares it: the root in double of nanoflann's float squared distance) and
+  // the double just below it, so a margin too small or too wide shows.
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  const Points pts = noisySphere(rng, {10.3f, -1.2f, 2.0f}, 10.0f);
+  Points queries;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3f& p = pts[std::size_t(i) * 15];
+    queries.push_back(p + 0.004f * Eigen::Vector3f(g(rng), g(rng), g(rng)));
+  }
+  for (int i = 0; i < 100; ++i) queries.emplace_back(10 + 4 * g(rng), 4 * g(rng), 4 * g(rng));
+  const Adaptor adaptor{pts};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  std::size_t near = 0, far = 0;
+  for (double cell : {0.0, 0.005, 0.05, 10.0}) {
+    SCOPED_TRACE(cell);
+    const NearestPoints grid = gridOf(pts, 1, cell);
+    for (const auto& q : queries) {
+      const double d = std::sqrt(double(kdTree(tree, q, 1).at(0)));
+      EXPECT_TRUE(grid.within(q.data(), d)) << d;
+      EXPECT_FALSE(grid.within(q.data(), std::nextafter(d, 0.0))) << d;
+      for (double r : {0.001, 0.005, 0.01, 0.1}) EXPECT_EQ(grid.within(q.data(), r), d <= r) << d << " " << r;
+      near += d <= 0.005;
+      far += d > 0.005;
+    }
+  }
+  EXPECT_GT(near, 4u * 50u) << "both answers, often, at 5 mm";
+  EXPECT_GT(far, 4u * 50u);
 }
 
 }  // namespace

@@ -219,11 +219,11 @@ TEST(Evaluation, PointDisplacementOfAPoseErrorGrowsWithRange) {
 }
 
 // markCovered's answer is "a point within the radius", by the nearest-point search's float
-// distance: checked against brute force where it buckets points on a grid (samples within a
-// 0.3 m cube), where the samples spread too far for that grid (a 3 m cube: a k-d tree over the
-// points near them) and farther still (100 m: a tree over every point), with points placed
-// exactly at the radius from a sample and one float beyond, and in two batches.
-TEST(Evaluation, MarkCoveredIsTheBruteForceAnswerOnEverySearchPath) {
+// distance: checked against brute force with the points' cells the radius wide (within a 0.3 m
+// cube) and grown to fit their budget of two a point (two clusters 3 m and 100 m apart: a cell
+// holds many points, or a whole cluster), with points placed exactly at the radius from a sample
+// and one float beyond, and in two batches.
+TEST(Evaluation, MarkCoveredIsTheBruteForceAnswerAtEveryCellSize) {
   // A power of two and samples on a 1/1024 m lattice: a point at the radius lies there exactly.
   const double radius = 1.0 / 128;
   const auto within = [&](const Eigen::Vector3f& q, const Eigen::Vector3f& p) {

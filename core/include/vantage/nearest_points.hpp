@@ -31,6 +31,11 @@ class NearestPoints {
   /// after ring of cells, where a k-d tree would prune.
   void nearest(const float* q, std::size_t k, std::vector<float>& d2) const;
 
+  /// Whether a point lies within `radius` of `q`, as a nearest-point search says it: the square
+  /// root, in double, of nanoflann's float squared distance at most `radius`. Only the cells the
+  /// radius reaches are scanned, so it suits queries far from every point too; a cell width near
+  /// the radius (`cell_m`) scans the fewest points.
+  bool within(const float* q, double radius) const;
   /// The cells' width (m).
   double cell() const { return cell_; }
   /// The finite points kept.
