@@ -288,14 +288,16 @@ std::string writeReport(const std::string& dir, const ReportOptions& options) {
         }
       }
       const Stat s = stat(v);
-      const bool recorded = std::any_of(members.begin(), members.end(), [&](const RunRow* r) {
+      const auto recorded = std::size_t(std::count_if(members.begin(), members.end(), [&](const RunRow* r) {
         return std::find(r->unrecorded->begin(), r->unrecorded->end(), m) == r->unrecorded->end();
-      });
+      }));
       // One cell text for summary.md and report.html.
-      const std::string cell =
-          !recorded  ? "not recorded"  // by the databases of this group's runs (an earlier version)
-          : s.n == 0 ? "n/a"           // not measured (no ground truth)
+      std::string cell =
+          recorded == 0 ? "not recorded"  // by the databases of this group's runs (an earlier version)
+          : s.n == 0    ? "n/a"           // not measured (no ground truth)
                      : fmt(s.mean) + " ± " + fmt(s.sd) + " [" + fmt(s.mean - s.ci) + ", " + fmt(s.mean + s.ci) + "]";
+      if (recorded > 0 && recorded < members.size())  // shards of two versions: say over how many
+        cell += " (recorded by " + std::to_string(recorded) + " of " + std::to_string(members.size()) + " runs)";
       md << cell << " | ";
       pg["cells"].push_back(cell);
       if (s.n == 0) {

@@ -446,6 +446,27 @@ TEST(Report, ADatabaseOfAnEarlierVersionIsReportedWithItsMissingMetricsNotRecord
     ++lines;
   }
   EXPECT_EQ(lines, 2u) << "one view of two groups";
+
+  // Shards of two versions: a group's cell says over how many of its runs it was taken.
+  const std::string mixed = test::tempDir("report_mixed");
+  for (const char* shard : {"0/2", "1/2"})
+    ASSERT_EQ(cli("sweep " + data("tiny_sweep.yaml") + " --out " + mixed + " --shard " + shard + " --quiet", &out), 0)
+        << out;
+  ASSERT_EQ(sqlite3_open((mixed + "/shards/shard-0-of-2.sqlite").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN views_fscore_5mm", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  ASSERT_EQ(cli("report " + mixed + " --no-plots", &out), 0) << out;
+  const auto rows = table(mixed);
+  ASSERT_EQ(rows.size(), 3u);
+  const auto column = std::find_if(rows[0].begin(), rows[0].end(),
+                                   [](const std::string& c) { return c.rfind("views_fscore_5mm ", 0) == 0; });
+  ASSERT_NE(column, rows[0].end());
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    EXPECT_EQ(rows[r][1], "2") << "each scorer's two seeds, one in each shard";
+    const std::string& cell = rows[r][std::size_t(column - rows[0].begin())];
+    EXPECT_NE(cell.find(" ± 0 ["), std::string::npos) << cell;  // one run's figure
+    EXPECT_NE(cell.find("(recorded by 1 of 2 runs)"), std::string::npos) << cell;
+  }
 }
 
 // A modeller ablation flies once per seed: the two runs of a seed share one child and one
