@@ -24,16 +24,36 @@ struct Cloud {
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3>;
 
-// Distance from each query to its nearest point of `cloud` (infinity when the cloud is empty).
+// Distance from each query to its nearest point of `cloud` (infinity when the cloud is empty), as
+// nanoflann's k-d tree gives it. The points are bucketed on a grid of cells (NearestPoints, the
+// tree's distances) and each query scans the rings of cells around its own: building a tree
+// sorts every point on one thread (about 2 s for a 5.9 M point model whose completeness asks
+// 20,000 queries). A query whose answer lies beyond kMaxRings rings (far from every point, inside
+// a hollow of the cloud) or that is not finite asks the tree, built only for those.
 std::vector<double> nearestDistances(const std::vector<Eigen::Vector3f>& queries,
                                      const std::vector<Eigen::Vector3f>& cloud, int threads = 1) {
+  constexpr std::size_t kMaxRings = 16;  // (2 * 16 + 1)^3 cells at most a query
   std::vector<double> out(queries.size(), std::numeric_limits<double>::infinity());
   if (cloud.empty()) return out;
+  std::vector<char> to_tree(queries.size(), 0);
+  {
+    const NearestPoints near(cloud[0].data(), cloud.size(), 3, 1);
+    parallelFor(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+      std::vector<float> d2;
+      for (std::size_t i = begin; i < end; ++i) {
+        const bool found = near.nearest(queries[i].data(), 1, d2, kMaxRings) && !d2.empty();
+        if (found) out[i] = std::sqrt(double(d2[0]));
+        to_tree[i] = !found;
+      }
+    });
+  }
+  if (std::find(to_tree.begin(), to_tree.end(), char(1)) == to_tree.end()) return out;
   Cloud adaptor{cloud};
   Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   parallelFor(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
+      if (!to_tree[i]) continue;
       std::size_t idx;
       float d2;
       nanoflann::KNNResultSet<float> rs(1);

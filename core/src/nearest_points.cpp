@@ -107,9 +107,9 @@ std::size_t NearestPoints::cellIndex(const double c[3]) const {
   return std::size_t((i[2] * n_[1] + i[1]) * n_[0] + i[0]);
 }
 
-void NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d2) const {
+bool NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d2, std::size_t max_rings) const {
   d2.clear();
-  if (k == 0 || points_.empty() || !finite(q)) return;
+  if (k == 0 || points_.empty() || !finite(q)) return true;
   long c[3];
   for (int a = 0; a < 3; ++a) c[a] = std::clamp(long(std::floor((double(q[a]) - lo_[a]) / cell_)), 0L, n_[a] - 1);
   // The k nearest so far, ascending, in d2's room; a point is taken below the k-th (below the
@@ -136,6 +136,10 @@ void NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d
     }
   };
   for (long r = 0;; ++r) {
+    if (std::size_t(r) > max_rings) {
+      d2.clear();
+      return false;
+    }
     const long z0 = std::max(0L, c[2] - r), z1 = std::min(n_[2] - 1, c[2] + r);
     const long y0 = std::max(0L, c[1] - r), y1 = std::min(n_[1] - 1, c[1] + r);
     const long x0 = std::max(0L, c[0] - r), x1 = std::min(n_[0] - 1, c[0] + r);
@@ -162,6 +166,7 @@ void NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d
     if (count == k && bound > 0 && double(worst) <= bound * bound * (1 - 1e-5)) break;
   }
   d2.resize(count);
+  return true;
 }
 
 bool NearestPoints::within(const float* q, double radius) const {

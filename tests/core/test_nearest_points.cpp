@@ -125,6 +125,32 @@ TEST(NearestPoints, GivesTheKdTreesDistancesOnANoisySurfaceWithOutliers) {
   }
 }
 
+TEST(NearestPoints, GivesUpBeyondItsRingsOnlyWhereTheAnswerLiesThere) {
+  // Points on the x axis, cells 1 m from x = 0: x = 4.5 is the middle of cell 4, its neighbours
+  // 2.5 and 6.5 two cells away, and the grid is one cell high and deep (its own faces there).
+  const Points line = {{0, 0, 0}, {0.5f, 0, 0}, {2.5f, 0, 0}, {4.5f, 0, 0}, {6.5f, 0, 0}, {9, 0, 0}};
+  const NearestPoints grid = gridOf(line, 1, 1.0);
+  std::vector<float> d2;
+  const Eigen::Vector3f middle(4.5f, 0.1f, 0.0f), beyond(-5.0f, 0.0f, 0.0f), off(4.5f, 6.5f, 0.0f);
+  // 0.1 from x = 4.5, nearer than the cell's faces (0.5): ring 0 answers.
+  EXPECT_TRUE(grid.nearest(middle.data(), 1, d2, 0));
+  EXPECT_EQ(d2, bruteForce(line, middle, 1));
+  // Its 3 nearest take ring 2 (x = 2.5 and 6.5).
+  EXPECT_FALSE(grid.nearest(middle.data(), 3, d2, 1));
+  EXPECT_TRUE(d2.empty());
+  EXPECT_TRUE(grid.nearest(middle.data(), 3, d2, 2));
+  EXPECT_EQ(d2, bruteForce(line, middle, 3));
+  // Before the grid's box the query is clamped to cell 0, whose two points are nearer than
+  // cell 1's face (6 m): ring 0 answers.
+  EXPECT_TRUE(grid.nearest(beyond.data(), 2, d2, 0));
+  EXPECT_EQ(d2, (std::vector<float>{25, 30.25f}));
+  // 6.5 m off the axis the answer (x = 4.5) is sure only once no face is nearer than 6.5 m:
+  // after ring 5, where the cube has reached both of the grid's ends.
+  EXPECT_FALSE(grid.nearest(off.data(), 1, d2, 4));
+  EXPECT_TRUE(grid.nearest(off.data(), 1, d2, 5));
+  EXPECT_EQ(d2, (std::vector<float>{42.25f}));
+}
+
 TEST(NearestPoints, SizesItsCellsForTheNeighboursOfASurfacesPoint) {
   // A 1 m square sampled every 1 cm (10,201 points): half of 16 neighbours a cell wants a cell
   // about sqrt(8) cm wide; the volume's guess (1 m / 21.7) would hold about 21 points.

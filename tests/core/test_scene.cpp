@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/evaluation.hpp"
+#include "vantage/nearest_points.hpp"
 #include "vantage/sim/depth_camera.hpp"
 #include "vantage/sim/scene.hpp"
 
@@ -191,6 +192,54 @@ TEST(Evaluation, CoverageAndChamferOfKnownSets) {
   EXPECT_NEAR(m.accuracy_m, 0.01, 1e-3);
   EXPECT_NEAR(m.completeness_m, 0.01, 1e-3);
   EXPECT_NEAR(m.coverage, 1.0, 1e-9);
+}
+
+// meanNearestDistance is the mean of each query's nearest distance as the k-d tree gives it
+// (float squared distance, its root in double), whether the grid answers (queries on a hollow
+// sphere's shell of 60,000 points) or hands the query to the tree (its centre, 5 m from every
+// point, beyond the grid's 16 rings: checked on the same grid), and for a cloud of one point.
+TEST(Evaluation, MeanNearestDistanceIsTheBruteForceMeanNearOrFar) {
+  std::mt19937 rng(3);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::vector<Eigen::Vector3f> shell, near, far;
+  for (int i = 0; i < 60000; ++i) {
+    const Eigen::Vector3f d(g(rng), g(rng), g(rng));
+    shell.push_back(d.normalized() * 5.0f);
+  }
+  for (int i = 0; i < 300; ++i)
+    near.push_back(shell[std::size_t(i) * 199] + 0.01f * Eigen::Vector3f(g(rng), g(rng), g(rng)));
+  for (int i = 0; i < 20; ++i) far.push_back(0.2f * Eigen::Vector3f(g(rng), g(rng), g(rng)));
+  const NearestPoints grid(shell[0].data(), shell.size(), 3, 1);
+  std::vector<float> d2;
+  for (const auto& q : far) ASSERT_FALSE(grid.nearest(q.data(), 1, d2, 16)) << "the tree answers these";
+  for (const auto& q : near) ASSERT_TRUE(grid.nearest(q.data(), 1, d2, 16)) << "the grid answers these";
+  const auto bruteMean = [](const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to) {
+    double sum = 0;
+    for (const auto& q : from) {
+      float best = std::numeric_limits<float>::max();
+      for (const auto& p : to) {
+        float s = 0.0f;
+        for (int a = 0; a < 3; ++a) {
+          const float diff = q[a] - p[a];
+          s += diff * diff;
+        }
+        best = std::min(best, s);
+      }
+      sum += std::sqrt(double(best));
+    }
+    return sum / double(from.size());
+  };
+  std::vector<Eigen::Vector3f> both = near;
+  both.insert(both.begin() + 100, far.begin(), far.end());  // the tree's among the grid's
+  for (const auto* queries : {&near, &far, &both}) {
+    EXPECT_EQ(meanNearestDistance(*queries, shell, 2), bruteMean(*queries, shell));
+    EXPECT_EQ(meanNearestDistance(*queries, shell, 1), bruteMean(*queries, shell));
+  }
+  EXPECT_GT(bruteMean(far, shell), 4.0);
+  EXPECT_LT(bruteMean(near, shell), 0.05);
+  const std::vector<Eigen::Vector3f> one{{3, 0, 4}};
+  EXPECT_EQ(meanNearestDistance({{0, 0, 0}, {3, 0, 0}}, one, 2), (5.0 + 4.0) / 2);
+  EXPECT_EQ(meanNearestDistance({}, one, 2), 0.0);
 }
 
 // Two points 1 m and 3 m down the optical axis. Turned 60 degrees about y, a point moves a chord

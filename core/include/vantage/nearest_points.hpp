@@ -28,8 +28,9 @@ class NearestPoints {
   /// The squared distances from `q` (x, y, z) to its k nearest points, ascending, into `d2`:
   /// fewer where fewer points lie at a finite distance, none for a query that is not finite.
   /// Made for queries among the points (a cloud's own): one far from all of them scans ring
-  /// after ring of cells, where a k-d tree would prune.
-  void nearest(const float* q, std::size_t k, std::vector<float>& d2) const;
+  /// after ring of cells, where a k-d tree would prune. With `max_rings`, it gives up (false,
+  /// `d2` empty) where the answer needs rings of cells beyond that many around the query's.
+  bool nearest(const float* q, std::size_t k, std::vector<float>& d2, std::size_t max_rings = std::size_t(-1)) const;
 
   /// Whether a point lies within `radius` of `q`, as a nearest-point search says it: the square
   /// root, in double, of nanoflann's float squared distance at most `radius`. Only the cells the
