@@ -101,9 +101,14 @@ NearestPoints::NearestPoints(const float* xyz, std::size_t n, std::size_t stride
   }
 }
 
+long NearestPoints::cellAlong(int axis, double x) const {
+  // Clamped before the conversion: a coordinate far outside (or an infinite reach) has no long.
+  return long(std::clamp(std::floor((x - lo_[axis]) / cell_), 0.0, double(n_[axis] - 1)));
+}
+
 std::size_t NearestPoints::cellIndex(const double c[3]) const {
   long i[3];
-  for (int a = 0; a < 3; ++a) i[a] = std::clamp(long(std::floor((c[a] - lo_[a]) / cell_)), 0L, n_[a] - 1);
+  for (int a = 0; a < 3; ++a) i[a] = cellAlong(a, c[a]);
   return std::size_t((i[2] * n_[1] + i[1]) * n_[0] + i[0]);
 }
 
@@ -111,7 +116,7 @@ bool NearestPoints::nearest(const float* q, std::size_t k, std::vector<float>& d
   d2.clear();
   if (k == 0 || points_.empty() || !finite(q)) return true;
   long c[3];
-  for (int a = 0; a < 3; ++a) c[a] = std::clamp(long(std::floor((double(q[a]) - lo_[a]) / cell_)), 0L, n_[a] - 1);
+  for (int a = 0; a < 3; ++a) c[a] = cellAlong(a, q[a]);
   // The k nearest so far, ascending, in d2's room; a point is taken below the k-th (below the
   // largest float while fewer are found), by insertion from the back.
   d2.resize(k);
@@ -176,8 +181,8 @@ bool NearestPoints::within(const float* q, double radius) const {
   long c0[3], c1[3];
   for (int a = 0; a < 3; ++a) {
     const double reach = radius * (1 + 1e-4) + 1e-6 * (1 + std::abs(double(q[a])));
-    c0[a] = std::clamp(long(std::floor((double(q[a]) - reach - lo_[a]) / cell_)), 0L, n_[a] - 1);
-    c1[a] = std::clamp(long(std::floor((double(q[a]) + reach - lo_[a]) / cell_)), 0L, n_[a] - 1);
+    c0[a] = cellAlong(a, double(q[a]) - reach);
+    c1[a] = cellAlong(a, double(q[a]) + reach);
   }
   const float qx = q[0], qy = q[1], qz = q[2];
   for (long z = c0[2]; z <= c1[2]; ++z)

@@ -185,6 +185,14 @@ TEST(NearestPoints, TellsWhetherAPointLiesWithinARadiusByHand) {
     EXPECT_FALSE(within({4, 0, 0}, -1.0));
     EXPECT_FALSE(within({nan, 0, 0}, 100.0));
     EXPECT_FALSE(within({0, 0, 0}, nan));
+    // Far outside, and a reach without end: cells clamped before they become integers (UBSan
+    // would flag a float-to-long overflow).
+    EXPECT_TRUE(within({1e30f, 0, 0}, std::numeric_limits<double>::infinity()));
+    EXPECT_FALSE(within({-3e38f, 0, 0}, 1e30));
+    // 3e38 m off, the float squared distance overflows to infinity: no point is at a finite
+    // distance, as the k-d tree's search says too.
+    EXPECT_FALSE(within({3e38f, 0, 0}, 1e39));
+    EXPECT_TRUE(nearest(grid, {3e38f, 0, 0}, 1).empty());
   }
   const Eigen::Vector3f origin(0, 0, 0);
   EXPECT_FALSE(gridOf({}, 1).within(origin.data(), 1e9));

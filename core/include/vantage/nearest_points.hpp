@@ -43,6 +43,7 @@ class NearestPoints {
   std::size_t size() const { return points_.size() / 3; }
 
  private:
+  long cellAlong(int axis, double x) const;  // the cell holding coordinate x, clamped to the grid
   std::size_t cellIndex(const double c[3]) const;
   double lo_[3] = {0, 0, 0};
   double cell_ = 1;
