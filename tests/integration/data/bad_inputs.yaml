@@ -884,6 +884,20 @@ cases:
   expect: ["--report with --shard or --slurm: a shard's report would hold only its own runs", "vantage report {dir}/o"]
   means: a report asked of one shard, which holds only that shard's runs
   fix: run `vantage report DIR` once every shard has finished
+- name: report_of_a_folder_without_a_database
+  files: {o/notes.txt: "a folder that is not a sweep's\n"}
+  args: report {dir}/o --no-plots
+  exit: 2
+  expect: ["holds no sweep database (results.sqlite or shards/*.sqlite)"]
+  means: the folder holds no sweep database (vantage report DIR reads DIR/results.sqlite and DIR/shards/*.sqlite)
+  fix: give the folder a sweep wrote to (its --out)
+- name: report_of_a_file_that_is_no_database
+  files: {o/results.sqlite: "not a database\n"}
+  args: report {dir}/o --no-plots
+  exit: 2
+  expect: ["results.sqlite' is not a sweep database: no runs table", "file is not a database"]
+  means: results.sqlite is not an SQLite database of a sweep (a copy cut short, another file under its name); nothing is written
+  fix: restore the file, or run the sweep again into a new --out
 - name: shard_junk
   files: {s.yaml: "base: {src}/configs/thesis.yaml\n"}
   args: sweep {dir}/s.yaml --out {dir}/o --shard 0/2junk
